@@ -1,0 +1,33 @@
+"""Array conventions: batch-first float64, one angle-wrapping function, shape checks."""
+from __future__ import annotations
+
+import numpy as np
+import numpy.typing as npt
+
+from pkblc_ros.errors import ShapeError
+
+FloatArray = npt.NDArray[np.float64]
+BoolArray = npt.NDArray[np.bool_]
+
+_TWO_PI = 2.0 * np.pi
+
+
+def wrap(a: npt.ArrayLike) -> FloatArray:
+    """Wrap angles to [-pi, pi): ``(a + pi) mod 2pi - pi`` (the only wrapping in the package)."""
+    return np.mod(np.asarray(a, dtype=np.float64) + np.pi, _TWO_PI) - np.pi
+
+
+def as_batch(value: npt.ArrayLike, cols: int, name: str) -> FloatArray:
+    """Return ``value`` as a float64 ``(N, cols)`` array; a ``(cols,)`` vector becomes ``(1, cols)``.
+
+    Raises
+    ------
+    ShapeError
+        If the shape is anything else.
+    """
+    arr = np.asarray(value, dtype=np.float64)
+    if arr.ndim == 1 and arr.shape[0] == cols:
+        arr = arr[None, :]
+    if arr.ndim != 2 or arr.shape[1] != cols:
+        raise ShapeError(f'{name} must have shape (N, {cols}), got {np.shape(value)}')
+    return arr

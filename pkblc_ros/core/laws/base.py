@@ -1,0 +1,92 @@
+"""The one contract every tracking law honours (DESIGN.md 'The law contract').
+
+A law is a class bound to its frozen, self-validating ``Params`` and the robot model::
+
+    law = make_law('pkblc', {'k_y': 25.0})
+    state = law.init_state(n)                                 # dict of (N, ...) arrays
+    cmd, state = law.step(t, pose_meas, ref, state, dt)       # cmd (N, 2) = [v, omega]
+
+* ``pose_meas`` is the measured pose ``(N, 3)`` ``[x, y, theta]``; ``ref`` is a :class:`Reference`.
+* ``step`` never mutates its inputs and returns a new state; state arrays have the batch as their
+  first axis, so robot i of a batch is ``{k: v[i:i+1]}`` and a batch of N equals N single calls.
+* Saturation is NOT inside a law: the robot model applies it the same way for every law.
+"""
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping
+from typing import Any, ClassVar
+
+import numpy as np
+
+from pkblc_ros.core.arrays import FloatArray
+from pkblc_ros.core.params import Params
+from pkblc_ros.core.robot import RobotParams
+from pkblc_ros.core.trajectories import PathGeometry, RefSample, Trajectory
+
+State = dict[str, np.ndarray]
+
+
+@dataclasses.dataclass(frozen=True)
+class Reference:
+    """Everything a law may legitimately look at: the sample at t and the whole timed trajectory."""
+
+    t: float
+    sample: RefSample
+    trajectory: Trajectory
+
+    def at(self, t: Any) -> RefSample:
+        """The reference at any other time(s) t' (preview)."""
+        return self.trajectory.sample(t)
+
+    @property
+    def geometry(self) -> PathGeometry:
+        return self.trajectory.geometry
+
+    @classmethod
+    def of(cls, trajectory: Trajectory, t: float) -> Reference:
+        """The reference of ``trajectory`` at time t (sample fields as plain floats)."""
+        return cls(t=float(t), sample=trajectory.sample(np.array([float(t)])).row(0),
+                   trajectory=trajectory)
+
+
+class Law:
+    """Base class: subclasses set ``name``, ``Params``, ``has_feedforward`` and implement ``step``."""
+
+    name: ClassVar[str] = ''
+    Params: ClassVar[type[Params]]
+    has_feedforward: ClassVar[bool] = True
+    """Zero tracking error gives exactly (v_d, omega_d)."""
+    model_based: ClassVar[bool] = True
+    """Follows the timed reference (not only the path geometry)."""
+
+    def __init__(self, params: Params | Mapping[str, Any] | None = None,
+                 robot: RobotParams | None = None) -> None:
+        if params is None or isinstance(params, Mapping):
+            params = self.Params.from_mapping(params or {})
+        if not isinstance(params, self.Params):
+            raise TypeError(f'{self.name} needs {self.Params.__name__}, got {type(params).__name__}')
+        self.params = params
+        self.robot = robot if robot is not None else RobotParams()
+
+    def init_state(self, n: int) -> State:
+        """Initial state of n robots (empty for a stateless law)."""
+        return {}
+
+    def step(self, t: float, pose: FloatArray, ref: Reference, state: State,
+             dt: float) -> tuple[FloatArray, State]:
+        raise NotImplementedError
+
+    def lyapunov(self, errors: tuple[FloatArray, FloatArray, FloatArray]) -> FloatArray | None:
+        """The law's Lyapunov function of the body-frame errors, if it has one."""
+        return None
+
+    def __repr__(self) -> str:
+        return f'{type(self).__name__}({self.params!r})'
+
+
+def stack_cmd(v: FloatArray, omega: FloatArray) -> FloatArray:
+    out = np.empty((v.shape[0], 2))
+    out[:, 0] = v
+    out[:, 1] = omega
+    return out

@@ -1,0 +1,89 @@
+"""P-KBLC: preview-kinematic backstepping Lyapunov control (the seed paper, section IV).
+
+A Kanayama-style law (Kanayama, Kimura, Miyazaki, Noguchi, ICRA 1990) on the body-frame error of
+section III::
+
+    v     = v_d cos(e_theta) + k_x e_x                                  (IV, eq. 1)
+    omega = omega_d + v_d (k_y e_y + k_theta sin(e_theta))              (IV, eq. 2)
+
+Lyapunov function (section 4.1) and its derivative along the nominal closed loop::
+
+    V     = e_x^2 / 2 + e_y^2 / 2 + (1 - cos(e_theta)) / k_y
+    V_dot = -k_x e_x^2 - v_d (k_theta / k_y) sin^2(e_theta)  <= 0
+
+Derivation (check of the paper's signs): with e_x' = v_d cos e_theta - v + omega e_y,
+e_y' = v_d sin e_theta - omega e_x, e_theta' = omega_d - omega, the omega e_x e_y terms cancel, the
+v-term gives -k_x e_x^2, and (sin e_theta / k_y)(omega_d - omega) = -v_d e_y sin e_theta
+- v_d (k_theta / k_y) sin^2 e_theta, whose first part cancels e_y v_d sin e_theta.
+
+Gain scheduling (section 4.2) keeps k_y constant so V is unchanged and the bound holds pointwise::
+
+    k_x(e_x) = k_x0 + k_x1 |e_x|,   k_theta(e_theta) = k_theta0 + k_theta1 |e_theta|
+
+The nominal (unscheduled) law is ``k_x1 = k_theta1 = 0``.
+"""
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from pkblc_ros.core.arrays import FloatArray
+from pkblc_ros.core.laws.base import Law, Reference, State, stack_cmd
+from pkblc_ros.core.params import Params, spec
+from pkblc_ros.core.tracking import body_errors
+
+
+@dataclasses.dataclass(frozen=True)
+class PkblcParams(Params):
+    """Gains of P-KBLC. All positive (non-negative for the scheduling slopes)."""
+
+    PREFIX = 'pkblc'
+
+    k_x0: float = spec(1.5, description='longitudinal gain at zero error, k_x(0); '
+                       'v += k_x e_x (sec. IV eq. 1, 4.2)', unit='1/s', gt=0.0)
+    k_x1: float = spec(1.0, description='slope of the scheduled longitudinal gain, '
+                       'k_x = k_x0 + k_x1 |e_x| (sec. 4.2); 0 = nominal law', unit='1/(m s)',
+                       gt_eq=0.0)
+    k_y: float = spec(25.0, description='lateral gain (constant, sec. 4.2: gamma_y); '
+                      'omega += v_d k_y e_y', unit='1/m^2', gt=0.0)
+    k_theta0: float = spec(8.0, description='heading gain at zero error; '
+                           'omega += v_d k_theta sin(e_theta)', unit='1/m', gt=0.0)
+    k_theta1: float = spec(2.0, description='slope of the scheduled heading gain, '
+                           'k_theta = k_theta0 + k_theta1 |e_theta| (sec. 4.2); 0 = nominal law',
+                           unit='1/(m rad)', gt_eq=0.0)
+
+
+def lyapunov(e_x: FloatArray, e_y: FloatArray, e_theta: FloatArray, k_y: float) -> FloatArray:
+    """V = e_x^2 / 2 + e_y^2 / 2 + (1 - cos e_theta) / k_y (section 4.1)."""
+    return 0.5 * (e_x * e_x + e_y * e_y) + (1.0 - np.cos(e_theta)) / k_y
+
+
+def lyapunov_rate(e_x: FloatArray, e_theta: FloatArray, v_d: FloatArray,
+                  params: PkblcParams) -> FloatArray:
+    """Nominal V_dot = -k_x(e_x) e_x^2 - v_d (k_theta(e_theta) / k_y) sin^2(e_theta) (sec. 4.2)."""
+    k_x = params.k_x0 + params.k_x1 * np.abs(e_x)
+    k_th = params.k_theta0 + params.k_theta1 * np.abs(e_theta)
+    s = np.sin(e_theta)
+    return -k_x * e_x * e_x - v_d * (k_th / params.k_y) * s * s
+
+
+class Pkblc(Law):
+    """P-KBLC (nominal and gain-scheduled)."""
+
+    name = 'pkblc'
+    Params = PkblcParams
+
+    def step(self, t: float, pose: FloatArray, ref: Reference, state: State,
+             dt: float) -> tuple[FloatArray, State]:
+        p: PkblcParams = self.params  # type: ignore[assignment]
+        r = ref.sample
+        e_x, e_y, e_th = body_errors(pose, r)
+        k_x = p.k_x0 + p.k_x1 * np.abs(e_x)
+        k_th = p.k_theta0 + p.k_theta1 * np.abs(e_th)
+        v = r.v * np.cos(e_th) + k_x * e_x
+        omega = r.omega + r.v * (p.k_y * e_y + k_th * np.sin(e_th))
+        return stack_cmd(v, omega), state
+
+    def lyapunov(self, errors: tuple[FloatArray, FloatArray, FloatArray]) -> FloatArray:
+        return lyapunov(errors[0], errors[1], errors[2], self.params.k_y)  # type: ignore[attr-defined]

@@ -1,0 +1,93 @@
+"""Differential-drive robot model: parameters, twist <-> wheel speeds, saturation, exact integration.
+
+Kinematics (paper section III, unicycle under no lateral slip)::
+
+    x' = v cos(theta),  y' = v sin(theta),  theta' = omega
+    v = r (w_R + w_L) / 2,          omega = r (w_R - w_L) / L
+    w_R = (2 v + L omega) / (2 r),  w_L = (2 v - L omega) / (2 r)
+
+Wheel-speed arrays are ordered ``[left, right]`` (rad/s), like ros2_control's
+JointGroupVelocityController. Saturation (protocol step 6) is applied here, the same for every law.
+"""
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from pkblc_ros.core.arrays import BoolArray, FloatArray
+from pkblc_ros.core.params import Params, spec
+
+
+@dataclasses.dataclass(frozen=True)
+class RobotParams(Params):
+    """Differential-drive geometry and actuator limits (defaults: STUDY_PROTOCOL 'Robot and loop')."""
+
+    PREFIX = 'robot'
+
+    wheel_radius: float = spec(0.05, description='wheel radius r', unit='m', gt=0.0)
+    wheel_separation: float = spec(0.30, description='distance between the wheels L', unit='m',
+                                   gt=0.0)
+    v_max: float = spec(1.0, description='limit on |v|', unit='m/s', gt=0.0)
+    omega_max: float = spec(2.5, description='limit on |omega|', unit='rad/s', gt=0.0)
+    wheel_speed_max: float = spec(25.0, description='limit on each |wheel speed|', unit='rad/s',
+                                  gt=0.0)
+
+
+def twist_to_wheels(cmd: FloatArray, robot: RobotParams) -> FloatArray:
+    """``(N, 2)`` [v, omega] -> ``(N, 2)`` [w_left, w_right] in rad/s."""
+    v = cmd[:, 0]
+    lw = robot.wheel_separation * cmd[:, 1]
+    two_r = 2.0 * robot.wheel_radius
+    return np.stack(((2.0 * v - lw) / two_r, (2.0 * v + lw) / two_r), axis=1)
+
+
+def wheels_to_twist(wheels: FloatArray, robot: RobotParams) -> FloatArray:
+    """``(N, 2)`` [w_left, w_right] rad/s -> ``(N, 2)`` [v, omega]."""
+    r = robot.wheel_radius
+    left, right = wheels[:, 0], wheels[:, 1]
+    return np.stack((r * (right + left) / 2.0, r * (right - left) / robot.wheel_separation), axis=1)
+
+
+def saturate(cmd: FloatArray, robot: RobotParams) -> tuple[FloatArray, BoolArray]:
+    """Protocol step 6: clip v and omega, then each wheel speed; return (command, saturated).
+
+    ``saturated[i]`` is True when any clip acted on robot i. A command that no clip touches passes
+    through bit for bit (the wheel round trip is only evaluated where a wheel limit acts). Non-finite
+    inputs become a zero command, flagged as saturated, so nothing non-finite reaches the actuators.
+    """
+    finite = np.isfinite(cmd).all(axis=1)
+    raw = np.where(finite[:, None], cmd, 0.0)
+    v = np.clip(raw[:, 0], -robot.v_max, robot.v_max)
+    w = np.clip(raw[:, 1], -robot.omega_max, robot.omega_max)
+    lw = robot.wheel_separation * w
+    two_r = 2.0 * robot.wheel_radius
+    wmax = robot.wheel_speed_max
+    w_right = (2.0 * v + lw) / two_r
+    w_left = (2.0 * v - lw) / two_r
+    wheel_hit = (np.abs(w_right) > wmax) | (np.abs(w_left) > wmax)
+    out = np.stack((v, w), axis=1)
+    if wheel_hit.any():
+        w_right = np.clip(w_right, -wmax, wmax)
+        w_left = np.clip(w_left, -wmax, wmax)
+        r = robot.wheel_radius
+        out[wheel_hit, 0] = (r * (w_right + w_left) * 0.5)[wheel_hit]
+        out[wheel_hit, 1] = (r * (w_right - w_left) / robot.wheel_separation)[wheel_hit]
+    saturated = (v != raw[:, 0]) | (w != raw[:, 1]) | wheel_hit | ~finite
+    return out, saturated
+
+
+def integrate_arc(pose: FloatArray, cmd: FloatArray, dt: float) -> FloatArray:
+    """Protocol step 9: exact integration of a constant (v, omega) over dt (zero-order hold).
+
+    ``h = omega dt / 2``, ``c = v dt sinc(h)``, ``x += c cos(theta + h)``, ``y += c sin(theta + h)``,
+    ``theta += omega dt``. The heading is not wrapped. Returns a new ``(N, 3)`` array.
+    """
+    h = 0.5 * dt * cmd[:, 1]
+    c = dt * cmd[:, 0] * np.sinc(h / np.pi)
+    mid = pose[:, 2] + h
+    out = np.empty_like(pose)
+    out[:, 0] = pose[:, 0] + c * np.cos(mid)
+    out[:, 1] = pose[:, 1] + c * np.sin(mid)
+    out[:, 2] = pose[:, 2] + 2.0 * h
+    return out

@@ -1,0 +1,166 @@
+"""Closed-loop simulation of STUDY_PROTOCOL.md's order of operations, vectorised over N robots.
+
+One Python loop over time; every robot of the batch (trials x scenarios x gain sets) is a row. Per
+step k, with t_k = k dt (computed, never accumulated):
+
+1. reference at t_k (the whole table is sampled up front from the analytic derivatives),
+2. the metric sample uses the TRUE pose before the step (recorded here, evaluated in metrics),
+3. measurement = true pose + disturbances (noise),
+4.-5. the law maps the measured pose and the reference to a raw command,
+6. saturation (robot model, the same for every law),
+7. the energy index uses the commanded (saturated) command (recorded here),
+8. actuation disturbances (slip),
+9. exact arc integration over dt.
+"""
+from __future__ import annotations
+
+import dataclasses
+import time
+from typing import Literal
+
+import numpy as np
+
+from pkblc_ros.core.arrays import BoolArray, FloatArray, as_batch
+from pkblc_ros.core.disturbances import Disturbances
+from pkblc_ros.core.laws.base import Law, Reference
+from pkblc_ros.core.params import Params, spec
+from pkblc_ros.core.robot import RobotParams, integrate_arc, saturate
+from pkblc_ros.core.tracking import body_errors
+from pkblc_ros.core.trajectories import RefSample, Trajectory
+from pkblc_ros.errors import ShapeError
+
+Record = Literal['full', 'metrics', 'none']
+
+
+@dataclasses.dataclass(frozen=True)
+class LoopParams(Params):
+    """Control loop and initial condition (STUDY_PROTOCOL 'Robot and loop', 'Initial pose')."""
+
+    PREFIX = 'loop'
+
+    dt: float = spec(0.02, description='control period (zero-order hold)', unit='s', gt=0.0)
+    initial_dx: float = spec(-0.10, description='initial offset along the reference heading',
+                             unit='m')
+    initial_dy: float = spec(0.15, description='initial offset left of the reference', unit='m')
+    initial_dtheta: float = spec(0.15, description='initial heading offset', unit='rad')
+
+
+def n_steps(trajectory: Trajectory, dt: float) -> int:
+    """N = round(T / dt) control steps."""
+    return int(round(trajectory.span / dt))
+
+
+def initial_pose(trajectory: Trajectory, loop: LoopParams, n: int = 1) -> FloatArray:
+    """The reference pose at t_start displaced by (dx, dy, dtheta) in the reference body frame."""
+    r = trajectory.sample(np.array([trajectory.t_start])).row(0)
+    c, s = np.cos(r.theta), np.sin(r.theta)
+    pose = np.array([r.x + c * loop.initial_dx - s * loop.initial_dy,
+                     r.y + s * loop.initial_dx + c * loop.initial_dy,
+                     r.theta + loop.initial_dtheta])
+    return np.tile(pose, (n, 1))
+
+
+@dataclasses.dataclass
+class SimResult:
+    """Histories of one batch. Shapes: N robots, K steps.
+
+    Always (unless ``record='none'``): ``t (K,)``, ``ref (K, 5)`` [x, y, theta, v, omega],
+    ``pose (N, K, 3)`` true pose before step k, ``cmd (N, K, 2)`` commanded (saturated),
+    ``saturated (N, K)``. With ``record='full'`` also ``pose_meas``, ``cmd_raw``,
+    ``errors (N, K, 3)`` [e_x, e_y, e_theta] from the measured pose and ``V (N, K)`` (NaN when the
+    law defines none). ``final_pose (N, 3)`` is the pose after the last step. ``law_seconds`` is the
+    wall time spent inside ``law.step``.
+    """
+
+    dt: float
+    t: FloatArray
+    ref: FloatArray
+    pose: FloatArray | None
+    cmd: FloatArray | None
+    saturated: BoolArray | None
+    final_pose: FloatArray
+    law_seconds: float
+    pose_meas: FloatArray | None = None
+    cmd_raw: FloatArray | None = None
+    errors: FloatArray | None = None
+    V: FloatArray | None = None
+
+    @property
+    def n(self) -> int:
+        return int(self.final_pose.shape[0])
+
+    def position_error(self) -> FloatArray:
+        """e_k = hypot(x_d - x_k, y_d - y_k) of the true pose, (N, K)."""
+        if self.pose is None:
+            raise ValueError('run was not recorded')
+        return np.hypot(self.ref[None, :, 0] - self.pose[:, :, 0],
+                        self.ref[None, :, 1] - self.pose[:, :, 1])
+
+    def robot(self, i: int) -> SimResult:
+        """Robot i of the batch as a batch of one."""
+        def pick(a: np.ndarray | None) -> np.ndarray | None:
+            return None if a is None else a[i:i + 1]
+        return dataclasses.replace(
+            self, pose=pick(self.pose), cmd=pick(self.cmd), saturated=pick(self.saturated),
+            final_pose=self.final_pose[i:i + 1], pose_meas=pick(self.pose_meas),
+            cmd_raw=pick(self.cmd_raw), errors=pick(self.errors), V=pick(self.V))
+
+
+def reference_table(trajectory: Trajectory, dt: float, k: int) -> RefSample:
+    """The reference at t_k = t_start + k dt for k = 0..K-1."""
+    t = trajectory.t_start + np.arange(k, dtype=np.float64) * dt
+    return trajectory.sample(t)
+
+
+def simulate(law: Law, trajectory: Trajectory, pose0: FloatArray, *,
+             disturbances: Disturbances | None = None, robot: RobotParams | None = None,
+             dt: float = 0.02, steps: int | None = None, record: Record = 'metrics') -> SimResult:
+    """Run the closed loop of ``law`` on ``trajectory`` for the robots ``pose0 (N, 3)``."""
+    pose = as_batch(pose0, 3, 'pose0').copy()
+    n = pose.shape[0]
+    if disturbances is not None and disturbances.n != n:
+        raise ShapeError(f'disturbances are for {disturbances.n} robots, pose0 has {n}')
+    robot = robot if robot is not None else law.robot
+    k_total = n_steps(trajectory, dt) if steps is None else int(steps)
+    table = reference_table(trajectory, dt, k_total)
+    rows = table.rows()
+    full = record == 'full'
+    keep = record != 'none'
+    hist_pose = np.empty((n, k_total, 3)) if keep else None
+    hist_cmd = np.empty((n, k_total, 2)) if keep else None
+    hist_sat = np.empty((n, k_total), dtype=bool) if keep else None
+    hist_meas = np.empty((n, k_total, 3)) if full else None
+    hist_raw = np.empty((n, k_total, 2)) if full else None
+    hist_err = np.empty((n, k_total, 3)) if full else None
+    hist_v = np.full((n, k_total), np.nan) if full else None
+    state = law.init_state(n)
+    law_time = 0.0
+    clock = time.perf_counter
+    for k in range(k_total):
+        sample = rows[k]
+        if keep:
+            hist_pose[:, k] = pose
+        meas = disturbances.measure(k, pose) if disturbances is not None else pose
+        ref = Reference(t=sample.t, sample=sample, trajectory=trajectory)
+        t0 = clock()
+        raw, state = law.step(sample.t, meas, ref, state, dt)
+        law_time += clock() - t0
+        cmd, sat = saturate(raw, robot)
+        if keep:
+            hist_cmd[:, k] = cmd
+            hist_sat[:, k] = sat
+        if full:
+            hist_meas[:, k] = meas
+            hist_raw[:, k] = raw
+            errs = body_errors(meas, sample)
+            hist_err[:, k, 0], hist_err[:, k, 1], hist_err[:, k, 2] = errs
+            v_lyap = law.lyapunov(errs)
+            if v_lyap is not None:
+                hist_v[:, k] = v_lyap
+        exe = disturbances.actuate(k, cmd) if disturbances is not None else cmd
+        pose = integrate_arc(pose, exe, dt)
+    ref_arr = np.stack([np.asarray(table.x), np.asarray(table.y), np.asarray(table.theta),
+                        np.asarray(table.v), np.asarray(table.omega)], axis=1)
+    return SimResult(dt=dt, t=np.asarray(table.t), ref=ref_arr, pose=hist_pose, cmd=hist_cmd,
+                     saturated=hist_sat, final_pose=pose, law_seconds=law_time,
+                     pose_meas=hist_meas, cmd_raw=hist_raw, errors=hist_err, V=hist_v)
