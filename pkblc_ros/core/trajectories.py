@@ -358,15 +358,21 @@ class PathGeometry:
         """
         nseg = len(self.seg)
         if hint is None:
-            _, vert = self._tree.query(xy)
-            cand = np.stack((np.clip(vert - 1, 0, nseg - 1), np.clip(vert, 0, nseg - 1)), axis=1)
+            # global: the segments around the 8 nearest vertices; ties (a closed path's start and
+            # end) go to the earliest point along the path
+            kq = min(8, len(self.points))
+            _, vert = self._tree.query(xy, k=kq)
+            vert = np.asarray(vert).reshape(len(xy), kq)
+            cand = np.concatenate((np.clip(vert - 1, 0, nseg - 1), np.clip(vert, 0, nseg - 1)),
+                                  axis=1)
+            cand.sort(axis=1)
         else:
             nb = int(math.ceil(back / max(self.spacing, 1e-9)))
             na = int(math.ceil(ahead / max(self.spacing, 1e-9)))
             offsets = np.arange(-nb, na + 1)
             cand = np.clip(np.asarray(hint)[:, None] + offsets[None, :], 0, nseg - 1)
         u, d2 = self._project(xy[:, None, :], cand)
-        j = np.argmin(d2, axis=1)
+        j = np.argmax(d2 <= d2.min(axis=1, keepdims=True) + 1e-18, axis=1)
         rows = np.arange(len(xy))
         return self._result(xy, cand[rows, j], u[rows, j])
 

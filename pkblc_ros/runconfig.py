@@ -1,0 +1,134 @@
+"""One closed-loop run, described as data: law, trajectory, scenario, seed, trial and overrides.
+
+Shared by ``pkblc-sim``, ``pkblc-bringup`` and the nodes so that ``--set NAME=VALUE`` means the same
+everywhere. Override groups: ``<law>.<gain>`` (or a bare gain name of the chosen law),
+``robot.<field>``, ``scenario.<field>``, ``loop.<field>``, ``metrics.<field>`` and
+``trajectory.<field>`` (or ``<trajectory name>.<field>``).
+"""
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Iterable, Mapping
+from typing import Any
+
+import yaml
+
+from pkblc_ros.core.disturbances import Disturbances, make_scenario, ScenarioParams
+from pkblc_ros.core.laws import law_class, Law
+from pkblc_ros.core.metrics import MetricParams
+from pkblc_ros.core.params import Params
+from pkblc_ros.core.robot import RobotParams
+from pkblc_ros.core.sim import initial_pose, LoopParams
+from pkblc_ros.core.trajectories import make_trajectory, Trajectory, TRAJECTORIES
+from pkblc_ros.errors import ConfigError
+
+
+def parse_sets(items: Iterable[str]) -> dict[str, Any]:
+    """``['pkblc.k_y=30', 'robot.v_max=0.8']`` -> ``{'pkblc.k_y': 30, 'robot.v_max': 0.8}``."""
+    out: dict[str, Any] = {}
+    for item in items:
+        name, sep, raw = item.partition('=')
+        name = name.strip()
+        if not sep or not name:
+            raise ConfigError(f'--set expects NAME=VALUE, got {item!r}')
+        try:
+            value = yaml.safe_load(raw) if raw.strip() else ''
+        except yaml.YAMLError as err:
+            raise ConfigError(f'--set {name}: cannot parse value {raw!r}') from err
+        out[name] = value
+    return out
+
+
+@dataclasses.dataclass(frozen=True)
+class RunConfig:
+    """Every validated parameter of one run."""
+
+    law: str
+    law_params: Params
+    trajectory_name: str
+    trajectory: Trajectory
+    scenario_name: str
+    scenario: ScenarioParams
+    robot: RobotParams
+    loop: LoopParams
+    metrics: MetricParams
+    seed: int = 0
+    trial: int = 0
+
+    def make_law(self) -> Law:
+        return law_class(self.law)(self.law_params, self.robot)
+
+    def disturbances(self, trials: Iterable[int] | None = None) -> Disturbances:
+        return Disturbances(self.scenario, trajectory=self.trajectory_name,
+                            trials=list(trials) if trials is not None else [self.trial],
+                            base_seed=self.seed)
+
+    def initial_pose(self, n: int = 1) -> Any:
+        return initial_pose(self.trajectory, self.loop, n)
+
+    def describe(self) -> dict[str, Any]:
+        """A JSON-ready description (stored in bags and result folders)."""
+        return {
+            'law': self.law, 'gains': self.law_params.as_dict(),
+            'trajectory': self.trajectory_name,
+            'trajectory_params': self.trajectory.as_dict()  # type: ignore[attr-defined]
+            if isinstance(self.trajectory, Params) else {},
+            'scenario': self.scenario_name, 'scenario_params': self.scenario.as_dict(),
+            'robot': self.robot.as_dict(), 'loop': self.loop.as_dict(),
+            'metrics': self.metrics.as_dict(), 'seed': self.seed, 'trial': self.trial,
+        }
+
+
+def resolve_run(law: str, trajectory: str, scenario: str, *, seed: int = 0, trial: int = 0,
+                sets: Mapping[str, Any] | None = None) -> RunConfig:
+    """Validate names and overrides; raise one ConfigError naming the offending key."""
+    cls = law_class(law)
+    if trajectory not in TRAJECTORIES:
+        make_trajectory(trajectory)   # raises the ConfigError listing valid names
+    make_scenario(scenario)
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise ConfigError(f'seed with value {seed!r} must be an integer >= 0')
+    if isinstance(trial, bool) or not isinstance(trial, int) or trial < 0:
+        raise ConfigError(f'trial with value {trial!r} must be an integer >= 0')
+    gains = {f.name for f in cls.Params.fields()}
+    groups: dict[str, dict[str, Any]] = {g: {} for g in
+                                         ('law', 'robot', 'scenario', 'loop', 'metrics',
+                                          'trajectory')}
+    for key, value in (sets or {}).items():
+        prefix, dot, field = key.partition('.')
+        if not dot:
+            if key in gains:
+                groups['law'][key] = value
+                continue
+            raise ConfigError(
+                f'unknown override {key!r}; use <group>.<field> with group one of {law}, robot, '
+                f'scenario, loop, metrics, trajectory (or a bare {law} gain)')
+        if prefix == law:
+            groups['law'][field] = value
+        elif prefix in ('robot', 'scenario', 'loop', 'metrics', 'trajectory'):
+            groups[prefix][field] = value
+        elif prefix == trajectory:
+            groups['trajectory'][field] = value
+        else:
+            raise ConfigError(f'unknown override group {prefix!r} in {key!r}; valid: {law}, '
+                              f'robot, scenario, loop, metrics, trajectory')
+    problems: list[str] = []
+
+    def build(fn: Any, *args: Any) -> Any:
+        try:
+            return fn(*args)
+        except ConfigError as err:
+            problems.append(str(err))
+            return None
+
+    law_params = build(cls.Params.from_mapping, groups['law'])
+    traj = build(make_trajectory, trajectory, groups['trajectory'])
+    scen = build(make_scenario, scenario, groups['scenario'])
+    robot = build(RobotParams.from_mapping, groups['robot'])
+    loop = build(LoopParams.from_mapping, groups['loop'])
+    metrics = build(MetricParams.from_mapping, groups['metrics'])
+    if problems:
+        raise ConfigError('; '.join(problems))
+    return RunConfig(law=law, law_params=law_params, trajectory_name=trajectory, trajectory=traj,
+                     scenario_name=scenario, scenario=scen, robot=robot, loop=loop,
+                     metrics=metrics, seed=seed, trial=trial)

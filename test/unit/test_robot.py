@@ -1,0 +1,82 @@
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
+from scipy.integrate import solve_ivp
+
+from pkblc_ros.core.robot import (integrate_arc, RobotParams, saturate, twist_to_wheels,
+                                  wheels_to_twist)
+from pkblc_ros.errors import ConfigError
+
+ROBOT = RobotParams()
+finite = st.floats(-50.0, 50.0, allow_nan=False, allow_infinity=False)
+
+
+@given(arrays(np.float64, (7, 2), elements=finite))
+def test_wheel_round_trip_is_exact_to_rounding(cmd):
+    back = wheels_to_twist(twist_to_wheels(cmd, ROBOT), ROBOT)
+    np.testing.assert_allclose(back, cmd, rtol=1e-13, atol=1e-13)
+
+
+def test_wheel_speeds_follow_the_paper():
+    v, w = 0.4, 1.2
+    left, right = twist_to_wheels(np.array([[v, w]]), ROBOT)[0]
+    assert right == pytest.approx((2 * v + 0.30 * w) / (2 * 0.05))
+    assert left == pytest.approx((2 * v - 0.30 * w) / (2 * 0.05))
+
+
+@settings(max_examples=200)
+@given(arrays(np.float64, (9, 2), elements=st.floats(-100, 100, allow_nan=False)))
+def test_saturation_respects_every_limit(cmd):
+    out, sat = saturate(cmd, ROBOT)
+    wheels = twist_to_wheels(out, ROBOT)
+    assert np.all(np.abs(out[:, 0]) <= ROBOT.v_max + 1e-12)
+    assert np.all(np.abs(out[:, 1]) <= ROBOT.omega_max + 1e-12)
+    assert np.all(np.abs(wheels) <= ROBOT.wheel_speed_max + 1e-9)
+    untouched = ~sat
+    assert np.array_equal(out[untouched], cmd[untouched])
+
+
+def test_saturation_flags_each_limit_and_non_finite_input():
+    cmd = np.array([[0.5, 0.1], [2.0, 0.0], [0.0, 3.0], [1.0, 2.4], [np.nan, 0.0], [0.0, np.inf]])
+    out, sat = saturate(cmd, ROBOT)
+    assert sat.tolist() == [False, True, True, True, True, True]
+    assert np.isfinite(out).all()
+    assert np.array_equal(out[4:], np.zeros((2, 2)))
+    # the wheel limit bites for v = 1, omega = 2.4: right wheel (2 + 0.72) / 0.1 = 27.2 > 25
+    assert np.max(np.abs(twist_to_wheels(out[3:4], ROBOT))) == pytest.approx(25.0)
+
+
+def test_saturation_does_not_mutate_input():
+    cmd = np.array([[3.0, 9.0]])
+    keep = cmd.copy()
+    saturate(cmd, ROBOT)
+    assert np.array_equal(cmd, keep)
+
+
+@pytest.mark.parametrize('v, w', [(0.5, 0.0), (0.5, 1.3), (-0.3, -2.0), (0.0, 1.0), (1.0, 1e-9)])
+def test_exact_arc_integration_matches_the_unicycle_ode(v, w):
+    pose = np.array([[0.3, -0.2, 0.7]])
+    dt = 0.37
+    out = integrate_arc(pose, np.array([[v, w]]), dt)[0]
+    sol = solve_ivp(lambda t, q: [v * math.cos(q[2]), v * math.sin(q[2]), w], (0, dt), pose[0],
+                    rtol=1e-12, atol=1e-13)
+    np.testing.assert_allclose(out, sol.y[:, -1], atol=1e-10)
+
+
+def test_integration_keeps_heading_unwrapped():
+    pose = np.array([[0.0, 0.0, 3.1]])
+    out = integrate_arc(pose, np.array([[0.0, 2.0]]), 0.1)
+    assert out[0, 2] == pytest.approx(3.3)
+
+
+@pytest.mark.parametrize('field, value', [('wheel_radius', -0.05), ('v_max', 0.0),
+                                          ('omega_max', float('nan')), ('wheel_speed_max', -1)])
+def test_bad_robot_params_name_field_value_and_rule(field, value):
+    with pytest.raises(ConfigError, match=rf'robot\.{field} with value .* must be'):
+        RobotParams(**{field: value})
