@@ -1,0 +1,114 @@
+"""Kinematic PID on the body-frame errors, with reference feedforward and anti-windup.
+
+The seed paper's 'PID Kinematic' baseline (section VI): two PID channels on the body-frame errors
+of section III, no model-based design (gains are not derived from the error dynamics, hence no
+stability guarantee; Astrom & Hagglund, *Advanced PID Control*, 2006, ch. 3 for the anti-windup and
+derivative filter used here)::
+
+    v     = v_d cos(e_theta) + k_px e_x + k_ix I_x + k_dx D_x
+    omega = omega_d + k_py e_y + k_ptheta e_theta + k_iy I_y + k_dtheta D_theta
+
+Integrators (forward Euler) ``I_x += e_x dt``, ``I_y += e_y dt``, each clamped to ``+-i_max``.
+Derivatives: the backward difference of the error, low-pass filtered with time constant
+``tau_d`` (``D_k = a D_{k-1} + (1 - a)(e_k - e_{k-1}) / dt``, ``a = tau_d / (tau_d + dt)``); on the
+first step there is no previous error and ``D = 0``. The derivative acts on the error, not on the
+measurement alone: the reference moves, so the measured pose's rate is not the error's rate.
+
+Anti-windup by conditional integration: the command is evaluated with the updated integrators;
+where it would saturate under ``self.robot`` (the same clip the robot model applies), an integrator
+keeps its previous value unless its error drives it back toward zero. The law itself never clips
+its output.
+
+Signs: all gains >= 0; e_y > 0 (reference to the left) turns left, e_theta > 0 turns left.
+State: ``integral (N, 2)`` [I_x, I_y], ``prev_error (N, 3)``, ``deriv (N, 2)`` [D_x, D_theta],
+``has_prev (N,)``. Zero error from the initial state gives exactly (v_d, omega_d).
+"""
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from pkblc_ros.core.arrays import FloatArray
+from pkblc_ros.core.laws.base import Law, Reference, State, stack_cmd
+from pkblc_ros.core.params import Params, spec
+from pkblc_ros.core.robot import saturate
+from pkblc_ros.core.tracking import body_errors
+
+
+@dataclasses.dataclass(frozen=True)
+class PidParams(Params):
+    """PID gains of the two channels, integrator clamp and derivative filter."""
+
+    PREFIX = 'pid'
+
+    k_px: float = spec(1.5, description='proportional gain on e_x (v += k_px e_x)', unit='1/s',
+                       gt_eq=0.0)
+    k_ix: float = spec(0.3, description='integral gain on e_x (v += k_ix I_x)', unit='1/s^2',
+                       gt_eq=0.0)
+    k_dx: float = spec(0.0, description='derivative gain on e_x (v += k_dx D_x)', unit='1',
+                       gt_eq=0.0)
+    k_py: float = spec(3.0, description='proportional gain on e_y (omega += k_py e_y)',
+                       unit='rad/(m s)', gt_eq=0.0)
+    k_iy: float = spec(0.5, description='integral gain on e_y (omega += k_iy I_y)',
+                       unit='rad/(m s^2)', gt_eq=0.0)
+    k_ptheta: float = spec(2.5, description='proportional gain on e_theta '
+                           '(omega += k_ptheta e_theta)', unit='1/s', gt_eq=0.0)
+    k_dtheta: float = spec(0.05, description='derivative gain on e_theta '
+                           '(omega += k_dtheta D_theta)', unit='1', gt_eq=0.0)
+    i_max: float = spec(0.5, description='clamp on each integrator |I|', unit='m s', gt=0.0)
+    tau_d: float = spec(0.1, description='time constant of the derivative low-pass filter; '
+                        '0 = raw difference', unit='s', gt_eq=0.0)
+
+
+class Pid(Law):
+    """Kinematic PID with feedforward, conditional-integration anti-windup and filtered D."""
+
+    name = 'pid'
+    Params = PidParams
+    has_feedforward = True
+    model_based = False
+
+    def init_state(self, n: int) -> State:
+        return {'integral': np.zeros((n, 2)), 'prev_error': np.zeros((n, 3)),
+                'deriv': np.zeros((n, 2)), 'has_prev': np.zeros(n, dtype=bool)}
+
+    def _command(self, r_v: FloatArray, r_omega: FloatArray, e: tuple[FloatArray, ...],
+                 i_x: FloatArray, i_y: FloatArray, d_x: FloatArray,
+                 d_th: FloatArray) -> FloatArray:
+        p: PidParams = self.params  # type: ignore[assignment]
+        e_x, e_y, e_th = e
+        v = r_v * np.cos(e_th) + (p.k_px * e_x + p.k_ix * i_x + p.k_dx * d_x)
+        omega = r_omega + (p.k_py * e_y + p.k_ptheta * e_th + p.k_iy * i_y + p.k_dtheta * d_th)
+        return stack_cmd(v, omega)
+
+    def step(self, t: float, pose: FloatArray, ref: Reference, state: State,
+             dt: float) -> tuple[FloatArray, State]:
+        p: PidParams = self.params  # type: ignore[assignment]
+        r = ref.sample
+        e = body_errors(pose, r)
+        e_x, e_y, e_th = e
+        has_prev = state['has_prev']
+        prev = state['prev_error']
+        a = p.tau_d / (p.tau_d + dt)
+        raw_dx = np.where(has_prev, (e_x - prev[:, 0]) / dt, 0.0)
+        raw_dth = np.where(has_prev, (e_th - prev[:, 2]) / dt, 0.0)
+        d_x = a * state['deriv'][:, 0] + (1.0 - a) * raw_dx
+        d_th = a * state['deriv'][:, 1] + (1.0 - a) * raw_dth
+        i_old = state['integral']
+        i_x_new = np.clip(i_old[:, 0] + e_x * dt, -p.i_max, p.i_max)
+        i_y_new = np.clip(i_old[:, 1] + e_y * dt, -p.i_max, p.i_max)
+        trial = self._command(r.v, r.omega, e, i_x_new, i_y_new, d_x, d_th)
+        saturated = saturate(trial, self.robot)[1]
+        # conditional integration: freeze where saturated, unless the error unwinds it
+        keep_x = saturated & (e_x * i_old[:, 0] >= 0.0)
+        keep_y = saturated & (e_y * i_old[:, 1] >= 0.0)
+        i_x = np.where(keep_x, i_old[:, 0], i_x_new)
+        i_y = np.where(keep_y, i_old[:, 1], i_y_new)
+        cmd = np.where((keep_x | keep_y)[:, None],
+                       self._command(r.v, r.omega, e, i_x, i_y, d_x, d_th), trial)
+        new_state = {'integral': np.stack((i_x, i_y), axis=1),
+                     'prev_error': np.stack(e, axis=1),
+                     'deriv': np.stack((d_x, d_th), axis=1),
+                     'has_prev': np.ones_like(has_prev)}
+        return cmd, new_state
