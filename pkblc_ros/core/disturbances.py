@@ -24,8 +24,11 @@ from pkblc_ros.core.params import Params, spec
 from pkblc_ros.core.trajectories import trajectory_key
 from pkblc_ros.errors import ConfigError
 
-CHUNK = 256
-"""Steps drawn per generator call; part of the definition of the random streams."""
+CHUNK = 1024
+"""Most steps drawn per generator call. Not part of the streams' definition: numpy Generators draw
+sequentially, so any chunk size gives the same numbers (a test checks it)."""
+CHUNK_ELEMENTS = 8_000_000
+"""Memory bound of one stream's chunk (64 MB of float64): large batches use shorter chunks."""
 
 _NOISE_STREAM, _SLIP_STREAM = 0, 1
 
@@ -87,25 +90,29 @@ class ActuationModel(Protocol):
     def actuate(self, k: int, cmd: FloatArray) -> FloatArray: ...
 
 
-class _ChunkedNormals:
-    """Per-robot standard normals of shape (cols,) per step, drawn CHUNK steps at a time."""
+class _Chunked:
+    """Per-robot standard normals of shape (cols,) per step, drawn many steps per generator call.
+
+    Each robot's block is contiguous (``out=`` fills it in place); a step reads one row per robot.
+    """
 
     def __init__(self, gens: Sequence[np.random.Generator], cols: int) -> None:
         self._gens = list(gens)
         self._cols = cols
-        self._chunk = -1
-        self._block = np.empty((len(gens), CHUNK, cols))
+        n = max(len(self._gens), 1)
+        self.chunk = int(min(CHUNK, max(16, CHUNK_ELEMENTS // (n * cols))))
+        self._first = 0
+        self._next = 0
+        self._raw = np.empty((len(self._gens), self.chunk, cols))
 
     def at(self, k: int) -> FloatArray:
-        c = k // CHUNK
-        if c != self._chunk:
-            if c < self._chunk:
-                raise ValueError('disturbance streams are read forward only')
-            for _ in range(c - self._chunk):   # skipped chunks are drawn so the stream stays fixed
-                for i, g in enumerate(self._gens):
-                    self._block[i] = g.standard_normal((CHUNK, self._cols))
-            self._chunk = c
-        return self._block[:, k - c * CHUNK, :]
+        if k < self._first:
+            raise ValueError('disturbance streams are read forward only')
+        while k >= self._next:        # skipped chunks are drawn so the stream stays fixed
+            for i, g in enumerate(self._gens):
+                g.standard_normal(out=self._raw[i])
+            self._first, self._next = self._next, self._next + self.chunk
+        return self._raw[:, k - self._first, :]
 
 
 class GaussianNoise:
@@ -113,10 +120,12 @@ class GaussianNoise:
 
     def __init__(self, scenario: ScenarioParams, gens: Sequence[np.random.Generator]) -> None:
         self.sigma = np.array([scenario.sigma_xy, scenario.sigma_xy, scenario.sigma_theta])
-        self._normals = _ChunkedNormals(gens, 3)
+        self._noise = _Chunked(gens, 3)
 
     def measure(self, k: int, pose: FloatArray) -> FloatArray:
-        return pose + self._normals.at(k) * self.sigma
+        out = self._noise.at(k) * self.sigma
+        out += pose
+        return out
 
 
 class WheelSlip:
@@ -130,14 +139,20 @@ class WheelSlip:
         self.scenario = scenario
         self.mean = np.stack([g.uniform(scenario.slip_low, scenario.slip_high, size=2)
                               for g in gens]) if gens else np.empty((0, 2))
-        self._normals = _ChunkedNormals(gens, 2)
+        self._normals = _Chunked(gens, 2)
 
     def factors(self, k: int) -> FloatArray:
+        """The slip (s_v, s_w) of step k, (N, 2)."""
         sc = self.scenario
-        return np.clip(self.mean + sc.slip_jitter * self._normals.at(k), 0.0, sc.slip_max)
+        out = self._normals.at(k) * sc.slip_jitter
+        out += self.mean
+        return np.clip(out, 0.0, sc.slip_max, out=out)
 
     def actuate(self, k: int, cmd: FloatArray) -> FloatArray:
-        return cmd * (1.0 - self.factors(k))
+        keep = self.factors(k)
+        np.subtract(1.0, keep, out=keep)
+        keep *= cmd
+        return keep
 
 
 class Disturbances:

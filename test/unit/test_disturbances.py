@@ -84,6 +84,18 @@ def test_streams_read_forward_only():
         d.measure(0, POSE)
 
 
+def test_chunk_size_is_not_part_of_the_streams(monkeypatch):
+    import pkblc_ros.core.disturbances as dist
+    sc = make_scenario('noise_slip')
+    ref_noise = _noise(Disturbances(sc, trajectory='ellipse', trials=[1, 4]), 300)
+    ref_slip = _slip(Disturbances(sc, trajectory='ellipse', trials=[1, 4]), 300)
+    monkeypatch.setattr(dist, 'CHUNK', 37)
+    assert np.array_equal(_noise(Disturbances(sc, trajectory='ellipse', trials=[1, 4]), 300),
+                          ref_noise)
+    assert np.array_equal(_slip(Disturbances(sc, trajectory='ellipse', trials=[1, 4]), 300),
+                          ref_slip)
+
+
 def test_skipping_ahead_keeps_the_stream_fixed():
     sc = make_scenario('noise')
     a = Disturbances(sc, trajectory='circle', trials=[0])
