@@ -1,0 +1,140 @@
+"""``pkblc-study``: the paper's Monte Carlo study and the gain tuning, from one YAML file.
+
+::
+
+    pkblc-study run config/study_paper.yaml --out results/paper [--trials N] [--laws a,b]
+                [--workers W] [--scheduler tcp://host:8786] [--docs docs/study.md]
+    pkblc-study tune [config/tuning.yaml] [--laws a,b] [--workers W] [--scheduler URL]
+
+``run`` prints the Table-1 summary and writes the results folder. A bad config or option exits with
+status 2 and one line on stderr naming the problem, before anything is simulated.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import NoReturn
+
+from pkblc_ros.errors import ConfigError, PkblcError
+
+PROG = 'pkblc-study'
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with a one-line usage error and exit status 2."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f'{self.prog}: error: {message}\n')
+
+
+def _integer(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f'{text!r} is not an integer') from None
+    return value
+
+
+def _laws(text: str) -> list[str]:
+    names = [n.strip() for n in text.split(',') if n.strip()]
+    if not names:
+        raise argparse.ArgumentTypeError('needs at least one law name')
+    return names
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog=PROG, description='Monte Carlo study of the tracking laws (Table 1).')
+    sub = parser.add_subparsers(dest='command', required=True, parser_class=_Parser)
+    run = sub.add_parser('run', help='run a study and write its results folder')
+    run.add_argument('config', help='study YAML, e.g. config/study_paper.yaml')
+    run.add_argument('--out', help='results folder (default results/<study.name>)')
+    run.add_argument('--trials', type=_integer, help='trials per (law, trajectory, scenario)')
+    run.add_argument('--laws', type=_laws, help='comma-separated subset of the config\'s laws')
+    run.add_argument('--seed', type=_integer, help='base seed of the noise and slip streams')
+    run.add_argument('--workers', type=_integer, help='local worker processes (default: all '
+                     'cores)')
+    run.add_argument('--scheduler', help='Dask scheduler address, e.g. tcp://host:8786')
+    run.add_argument('--no-figures', action='store_true', help='skip Figures 1-3')
+    run.add_argument('--no-rerun', action='store_true', help='skip the Rerun recording')
+    run.add_argument('--docs', help='also write the results page (Markdown) to this path')
+    run.add_argument('--quiet', action='store_true', help='no progress bar, no table')
+    tune = sub.add_parser('tune', help='tune every law\'s gains (protocol) and freeze them')
+    tune.add_argument('config', nargs='?', default='config/tuning.yaml',
+                      help='tuning YAML (default config/tuning.yaml)')
+    tune.add_argument('--laws', type=_laws, help='tune only these laws')
+    tune.add_argument('--workers', type=_integer, help='local worker processes')
+    tune.add_argument('--scheduler', help='Dask scheduler address')
+    tune.add_argument('--gains-out', help='frozen gains YAML (default: the tuning config\'s)')
+    tune.add_argument('--log', help='tuning log Markdown (default: the tuning config\'s)')
+    tune.add_argument('--quiet', action='store_true', help='no progress output')
+    return parser
+
+
+def _check_workers(workers: int | None) -> None:
+    if workers is not None and workers < 1:
+        raise ConfigError(f'--workers with value {workers} must be at least 1')
+
+
+def _run(args: argparse.Namespace) -> int:
+    from pkblc_ros.study.config import load_config
+    _check_workers(args.workers)
+    config = load_config(args.config).with_overrides(trials=args.trials, laws=args.laws,
+                                                     seed=args.seed)
+    out = Path(args.out) if args.out else Path('results') / config.study.name
+    if out.exists() and not out.is_dir():
+        raise ConfigError(f'--out {out} exists and is not a directory')
+    from pkblc_ros.study import report
+    from pkblc_ros.study.runner import run_study
+    result = run_study(config, workers=args.workers, scheduler=args.scheduler,
+                       progress=not args.quiet)
+    report.write_report(result, out)
+    if config.report.figures and not args.no_figures:
+        from pkblc_ros.study import figures
+        figures.write_figures(result, out)
+    if config.report.rerun and not args.no_rerun:
+        from pkblc_ros.study import rerun_log
+        rerun_log.write_recording(result, out / 'study.rrd')
+    if args.docs:
+        from pkblc_ros.study import docpage
+        docpage.write_page(result, out, Path(args.docs))
+    if not args.quiet:
+        print(report.table1_markdown(result), end='')
+        runs = len(result.table)
+        print(f'{runs} runs in {result.wall_seconds:.2f} s ({result.executor}); results in {out}')
+    return 0
+
+
+def _tune(args: argparse.Namespace) -> int:
+    from pkblc_ros.study import tuning
+    _check_workers(args.workers)
+    cfg = tuning.load_tuning(args.config, laws=args.laws)
+    tuning.run_tuning(cfg, workers=args.workers, scheduler=args.scheduler,
+                      gains_out=args.gains_out, log_out=args.log, progress=not args.quiet)
+    return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    os.environ.setdefault('MPLBACKEND', 'Agg')
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return _run(args) if args.command == 'run' else _tune(args)
+    except ConfigError as err:
+        print(f'{PROG}: error: {err}', file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f'{PROG}: interrupted', file=sys.stderr)
+        return 130
+    except PkblcError as err:
+        print(f'{PROG}: error: {err}', file=sys.stderr)
+        return 1
+    except Exception as err:  # noqa: BLE001 - main(): one line, no traceback
+        print(f'{PROG}: error: {type(err).__name__}: {err}', file=sys.stderr)
+        return 1
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,355 @@
+"""Monte Carlo runner: work units of vectorised trials on a local process pool or a Dask cluster.
+
+A work unit is one law on one trajectory for a bounded batch of rows ``(scenario, trial)``: every
+trial of every scenario of that (law, trajectory) goes through ONE core ``simulate()`` call as long
+as it fits in ``study.batch_rows`` robots; larger studies are split into consecutive sub-batches of
+about equal size. The rows of a batch may belong to different scenarios: each scenario's rows get
+the core :class:`~pkblc_ros.core.disturbances.Disturbances` of that scenario (streams keyed by
+``(seed, trajectory, trial)``), so a robot's result does not depend on the batch it ran in, the
+batch size, the number of workers or the scheduler. The units are assembled in canonical order
+``(law, trajectory, scenario, trial)`` whatever order they finish in.
+
+Executors: in-process (``workers=1``), a local process pool (``forkserver`` start method, so no
+worker inherits a forked thread state), or ``dask.distributed`` (``scheduler='tcp://host:8786'``;
+the workers need pkblc_ros importable). Wall-clock figures (``law_seconds``) are kept apart from
+the metrics, which are bit-for-bit reproducible.
+"""
+from __future__ import annotations
+
+import concurrent.futures as cf
+import dataclasses
+import math
+import multiprocessing
+import os
+import sys
+import threading
+import time
+from collections.abc import Callable, Iterable, Iterator, Sequence
+from typing import Any
+
+import numpy as np
+
+from pkblc_ros.core.arrays import FloatArray
+from pkblc_ros.core.disturbances import Disturbances, ScenarioParams
+from pkblc_ros.core.laws import make_law
+from pkblc_ros.core.metrics import METRIC_NAMES, MetricParams, sim_metrics
+from pkblc_ros.core.robot import RobotParams
+from pkblc_ros.core.sim import LoopParams, initial_pose, n_steps, simulate
+from pkblc_ros.core.trajectories import TRAJECTORIES, Trajectory
+from pkblc_ros.errors import ConfigError
+from pkblc_ros.study.config import StudyConfig
+
+TRACE_FIELDS = ('pose', 'pose_meas', 'cmd', 'cmd_raw', 'errors', 'V', 'error', 'saturated')
+"""Per-step arrays of a kept run (besides the shared ``t`` and ``ref``)."""
+
+COST_HINT = {'lqr': 30.0, 'mpc_grid': 5.0, 'pure_pursuit': 6.0, 'adaptive_pure_pursuit': 6.0,
+             'stanley': 4.0, 'pid': 2.0}
+"""Relative cost of a robot-step per law, only used to start the slowest units first."""
+
+
+@dataclasses.dataclass(frozen=True)
+class WorkUnit:
+    """One ``simulate()`` batch, in plain data (cheap to pickle, rebuilt in the worker)."""
+
+    index: int
+    law_label: str
+    law: str
+    gains: dict[str, Any]
+    trajectory: str
+    trajectory_type: str
+    trajectory_params: dict[str, Any]
+    scenarios: tuple[tuple[str, dict[str, Any]], ...]
+    rows: tuple[tuple[int, int], ...]
+    seed: int
+    robot: dict[str, Any]
+    loop: dict[str, Any]
+    metrics: dict[str, Any]
+    keep_trial: int | None
+    steps: int
+
+    @property
+    def cost(self) -> float:
+        return len(self.rows) ** 0.5 * self.steps * COST_HINT.get(self.law, 1.0)
+
+
+@dataclasses.dataclass
+class UnitResult:
+    """What a worker sends back: metrics of every row, traces of the kept rows, timing."""
+
+    index: int
+    metrics: FloatArray
+    traces: dict[int, dict[str, np.ndarray]]
+    t: FloatArray | None
+    ref: FloatArray | None
+    law_seconds: float
+    wall_seconds: float
+    rows: int
+    steps: int
+
+
+@dataclasses.dataclass
+class RunTable:
+    """Per-run metrics in canonical order (law, trajectory, scenario, trial)."""
+
+    law: list[str]
+    trajectory: list[str]
+    scenario: list[str]
+    trial: list[int]
+    values: FloatArray
+
+    def __len__(self) -> int:
+        return len(self.law)
+
+    def column(self, name: str) -> FloatArray:
+        return self.values[:, METRIC_NAMES.index(name)]
+
+    def select(self, **where: str) -> np.ndarray:
+        """Boolean mask of the runs matching ``law=..., trajectory=..., scenario=...``."""
+        mask = np.ones(len(self), dtype=bool)
+        for key, value in where.items():
+            mask &= np.asarray(getattr(self, key)) == value
+        return mask
+
+
+@dataclasses.dataclass
+class StudyResult:
+    config: StudyConfig
+    table: RunTable
+    traces: dict[tuple[str, str, str], dict[str, np.ndarray]]
+    timing: list[dict[str, Any]]
+    wall_seconds: float
+    executor: str
+
+
+def plan(config: StudyConfig, *, keep: bool = True) -> list[WorkUnit]:
+    """The work units of a study, in canonical order."""
+    st = config.study
+    scenarios = tuple((s.name, s.params.as_dict()) for s in config.scenarios)
+    units: list[WorkUnit] = []
+    for law in config.laws:
+        for traj in config.trajectories:
+            rows = [(si, j) for si in range(len(scenarios)) for j in range(st.trials)]
+            n_batches = math.ceil(len(rows) / st.batch_rows)
+            steps = n_steps(traj.params, config.loop.dt)  # type: ignore[arg-type]
+            for chunk in np.array_split(np.arange(len(rows)), n_batches):
+                units.append(WorkUnit(
+                    index=len(units), law_label=law.label, law=law.law,
+                    gains=law.params.as_dict(), trajectory=traj.name, trajectory_type=traj.type,
+                    trajectory_params=traj.params.as_dict(), scenarios=scenarios,
+                    rows=tuple(rows[i] for i in chunk), seed=st.seed,
+                    robot=config.robot.as_dict(), loop=config.loop.as_dict(),
+                    metrics=config.metrics.as_dict(), keep_trial=st.keep_trial if keep else None,
+                    steps=steps))
+    return units
+
+
+class ScenarioBatch:
+    """Disturbances of a batch whose consecutive row blocks belong to different scenarios.
+
+    Each block is handled by its own core :class:`Disturbances`, so row i sees exactly the draws
+    it would see in a batch of its scenario alone.
+    """
+
+    def __init__(self, parts: Sequence[tuple[slice, Disturbances]]) -> None:
+        self.parts = list(parts)
+        self._measure = [(s, d) for s, d in self.parts if d.measurement]
+        self._actuate = [(s, d) for s, d in self.parts if d.actuation]
+
+    @property
+    def n(self) -> int:
+        return sum(d.n for _, d in self.parts)
+
+    def measure(self, k: int, pose: FloatArray) -> FloatArray:
+        if not self._measure:
+            return pose
+        out = pose.copy()
+        for sl, d in self._measure:
+            out[sl] = d.measure(k, pose[sl])
+        return out
+
+    def actuate(self, k: int, cmd: FloatArray) -> FloatArray:
+        if not self._actuate:
+            return cmd
+        out = cmd.copy()
+        for sl, d in self._actuate:
+            out[sl] = d.actuate(k, cmd[sl])
+        return out
+
+
+_TRAJ_CACHE: dict[tuple[str, tuple[tuple[str, Any], ...]], Trajectory] = {}
+_CACHE_LOCK = threading.Lock()
+
+
+def _trajectory(kind: str, params: dict[str, Any]) -> Trajectory:
+    """The trajectory object, cached per process so its path geometry is built once."""
+    key = (kind, tuple(sorted(params.items())))
+    with _CACHE_LOCK:
+        traj = _TRAJ_CACHE.get(key)
+        if traj is None:
+            traj = TRAJECTORIES[kind].from_mapping(params)  # type: ignore[assignment]
+            _TRAJ_CACHE[key] = traj
+    return traj
+
+
+def run_unit(unit: WorkUnit) -> UnitResult:
+    """Simulate one work unit and compute the metrics of every row (runs in a worker)."""
+    start = time.perf_counter()
+    robot = RobotParams.from_mapping(unit.robot)
+    loop = LoopParams.from_mapping(unit.loop)
+    mparams = MetricParams.from_mapping(unit.metrics)
+    traj = _trajectory(unit.trajectory_type, unit.trajectory_params)
+    law = make_law(unit.law, unit.gains, robot)
+    parts: list[tuple[slice, Disturbances]] = []
+    first = 0
+    for i in range(1, len(unit.rows) + 1):
+        if i == len(unit.rows) or unit.rows[i][0] != unit.rows[first][0]:
+            si = unit.rows[first][0]
+            scenario = ScenarioParams.from_mapping(unit.scenarios[si][1])
+            trials = [j for _, j in unit.rows[first:i]]
+            parts.append((slice(first, i), Disturbances(
+                scenario, trajectory=unit.trajectory, trials=trials, base_seed=unit.seed)))
+            first = i
+    dist: Disturbances | ScenarioBatch = parts[0][1] if len(parts) == 1 else ScenarioBatch(parts)
+    keep = [i for i, (_, j) in enumerate(unit.rows) if j == unit.keep_trial]
+    n = len(unit.rows)
+    res = simulate(law, traj, initial_pose(traj, loop, n),
+                   disturbances=dist,  # type: ignore[arg-type]  (same duck type)
+                   robot=robot, dt=loop.dt, steps=unit.steps,
+                   record='full' if keep else 'metrics')
+    metrics = sim_metrics(res, traj, mparams)
+    values = np.column_stack([np.asarray(metrics[name], dtype=np.float64)
+                              for name in METRIC_NAMES])
+    traces: dict[int, dict[str, np.ndarray]] = {}
+    if keep:
+        arrays = {'pose': res.pose, 'pose_meas': res.pose_meas, 'cmd': res.cmd,
+                  'cmd_raw': res.cmd_raw, 'errors': res.errors, 'V': res.V,
+                  'error': res.position_error(), 'saturated': res.saturated}
+        for i in keep:
+            traces[i] = {name: np.array(arr[i]) for name, arr in arrays.items()
+                         if arr is not None}
+    return UnitResult(index=unit.index, metrics=values, traces=traces,
+                      t=res.t if keep else None, ref=res.ref if keep else None,
+                      law_seconds=res.law_seconds, wall_seconds=time.perf_counter() - start,
+                      rows=n, steps=unit.steps)
+
+
+def _warm() -> None:
+    """Worker initialiser: import the laws once so the first unit does not pay for it."""
+    from pkblc_ros.core import laws  # noqa: F401
+
+
+def _local_pool(units: Sequence[WorkUnit], workers: int) -> Iterator[UnitResult]:
+    method = 'forkserver' if 'forkserver' in multiprocessing.get_all_start_methods() else 'spawn'
+    ctx = multiprocessing.get_context(method)
+    with cf.ProcessPoolExecutor(max_workers=workers, mp_context=ctx,
+                                initializer=_warm) as pool:
+        futures = [pool.submit(run_unit, u) for u in sorted(units, key=lambda u: -u.cost)]
+        try:
+            for fut in cf.as_completed(futures):
+                yield fut.result()
+        except BaseException:
+            for fut in futures:
+                fut.cancel()
+            raise
+
+
+def _dask(units: Sequence[WorkUnit], scheduler: str) -> Iterator[UnitResult]:
+    try:
+        from distributed import Client, as_completed
+    except ImportError as err:  # pragma: no cover - dask is a pinned dependency
+        raise ConfigError(f'--scheduler needs dask.distributed ({err})') from err
+    try:
+        client = Client(scheduler, timeout='10s')
+    except (OSError, TimeoutError, ValueError) as err:
+        raise ConfigError(f'cannot connect to the Dask scheduler {scheduler!r}: {err}') from err
+    try:
+        ordered = sorted(units, key=lambda u: -u.cost)
+        futures = [client.submit(run_unit, u, pure=False, priority=int(-i))
+                   for i, u in enumerate(ordered)]
+        for fut in as_completed(futures):
+            yield fut.result()
+    finally:
+        client.close()
+
+
+def execute(units: Sequence[WorkUnit], *, workers: int = 1, scheduler: str | None = None,
+            progress: bool = True) -> tuple[list[UnitResult], str]:
+    """Run units on the chosen executor; results are returned in unit order."""
+    if scheduler:
+        source: Iterable[UnitResult] = _dask(units, scheduler)
+        executor = f'dask {scheduler}'
+    elif workers > 1 and len(units) > 1:
+        source = _local_pool(units, min(workers, len(units)))
+        executor = f'process pool ({min(workers, len(units))} workers)'
+    else:
+        source = map(run_unit, units)
+        executor = 'in-process'
+    bar = _progress(len(units), progress)
+    out: list[UnitResult | None] = [None] * len(units)
+    try:
+        for res in source:
+            out[res.index] = res
+            bar(1)
+    finally:
+        bar(0, close=True)
+    missing = [i for i, r in enumerate(out) if r is None]
+    if missing:
+        raise RuntimeError(f'{len(missing)} work units returned no result')
+    return [r for r in out if r is not None], executor
+
+
+def _progress(total: int, enabled: bool) -> Callable[..., None]:
+    """A tqdm bar on stderr (only on a terminal); returns ``update(n, close=False)``."""
+    if not enabled:
+        return lambda n, close=False: None
+    from tqdm import tqdm
+    bar = tqdm(total=total, desc='pkblc-study', unit='batch', file=sys.stderr, disable=None,
+               leave=False, dynamic_ncols=True)
+
+    def update(n: int, close: bool = False) -> None:
+        if n:
+            bar.update(n)
+        if close:
+            bar.close()
+    return update
+
+
+def default_workers() -> int:
+    """Both cores (or however many this process may use)."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # pragma: no cover - not Linux
+        return max(1, os.cpu_count() or 1)
+
+
+def run_study(config: StudyConfig, *, workers: int | None = None, scheduler: str | None = None,
+              progress: bool = True, keep: bool = True) -> StudyResult:
+    """Run every (law, trajectory, scenario, trial) of a study."""
+    start = time.perf_counter()
+    units = plan(config, keep=keep)
+    results, executor = execute(units, workers=workers or default_workers(),
+                                scheduler=scheduler, progress=progress)
+    scen = config.scenario_names
+    law, traj, scenario, trial, blocks = [], [], [], [], []
+    traces: dict[tuple[str, str, str], dict[str, np.ndarray]] = {}
+    timing = []
+    for unit, res in zip(units, results):
+        for i, (si, j) in enumerate(unit.rows):
+            law.append(unit.law_label)
+            traj.append(unit.trajectory)
+            scenario.append(scen[si])
+            trial.append(j)
+        blocks.append(res.metrics)
+        for i, tr in res.traces.items():
+            si = unit.rows[i][0]
+            traces[(unit.law_label, unit.trajectory, scen[si])] = {
+                't': res.t, 'ref': res.ref, **tr}  # type: ignore[dict-item]
+        timing.append({
+            'law': unit.law_label, 'trajectory': unit.trajectory,
+            'scenarios': ','.join(sorted({scen[si] for si, _ in unit.rows}, key=scen.index)),
+            'rows': res.rows, 'steps': res.steps, 'law_seconds': res.law_seconds,
+            'wall_seconds': res.wall_seconds})
+    table = RunTable(law=law, trajectory=traj, scenario=scenario, trial=trial,
+                     values=np.vstack(blocks) if blocks else np.empty((0, len(METRIC_NAMES))))
+    return StudyResult(config=config, table=table, traces=traces, timing=timing,
+                       wall_seconds=time.perf_counter() - start, executor=executor)
