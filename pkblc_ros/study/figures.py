@@ -51,7 +51,7 @@ def figure_trajectories(result: StudyResult, path: Path) -> None:
         ax.plot(tr['pose'][:, 0], tr['pose'][:, 1], color='tab:blue', lw=1.1, label='robot')
         ax.plot(tr['pose'][0, 0], tr['pose'][0, 1], 'o', color='tab:green', ms=4)
         ax.set_title(display_name(cfg, label), fontsize=9)
-        ax.set_aspect('equal', adjustable='datalim')
+        ax.set_aspect('equal', adjustable='box')
         ax.grid(alpha=0.3)
     if runs:
         axes.flat[0].legend(fontsize=7, loc='upper right')

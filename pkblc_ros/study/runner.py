@@ -24,7 +24,7 @@ import os
 import sys
 import threading
 import time
-from collections.abc import Callable, Iterable, Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
 import numpy as np
@@ -238,64 +238,96 @@ def _warm() -> None:
     from pkblc_ros.core import laws  # noqa: F401
 
 
-def _local_pool(units: Sequence[WorkUnit], workers: int) -> Iterator[UnitResult]:
-    method = 'forkserver' if 'forkserver' in multiprocessing.get_all_start_methods() else 'spawn'
-    ctx = multiprocessing.get_context(method)
-    with cf.ProcessPoolExecutor(max_workers=workers, mp_context=ctx,
-                                initializer=_warm) as pool:
-        futures = [pool.submit(run_unit, u) for u in sorted(units, key=lambda u: -u.cost)]
+class Executor:
+    """Where work units run: in-process, a local process pool, or a Dask cluster.
+
+    A context manager; the pool or client lives until exit, so many small batches (the tuning)
+    do not pay for a new pool each time. :meth:`run` returns results in the order of its units.
+    """
+
+    def __init__(self, *, workers: int | None = None, scheduler: str | None = None) -> None:
+        self.workers = workers or default_workers()
+        self.scheduler = scheduler
+        self._pool: cf.ProcessPoolExecutor | None = None
+        self._client: Any = None
+
+    @property
+    def description(self) -> str:
+        if self.scheduler:
+            return f'dask {self.scheduler}'
+        if self.workers > 1:
+            return f'process pool ({self.workers} workers)'
+        return 'in-process'
+
+    def __enter__(self) -> Executor:
+        if self.scheduler:
+            try:
+                from distributed import Client
+            except ImportError as err:  # pragma: no cover - dask is a pinned dependency
+                raise ConfigError(f'--scheduler needs dask.distributed ({err})') from err
+            try:
+                self._client = Client(self.scheduler, timeout='10s')
+            except (OSError, TimeoutError, ValueError) as err:
+                raise ConfigError(f'cannot connect to the Dask scheduler {self.scheduler!r}: '
+                                  f'{err}') from err
+        elif self.workers > 1:
+            methods = multiprocessing.get_all_start_methods()
+            ctx = multiprocessing.get_context('forkserver' if 'forkserver' in methods else 'spawn')
+            self._pool = cf.ProcessPoolExecutor(max_workers=self.workers, mp_context=ctx,
+                                                initializer=_warm)
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(wait=True, cancel_futures=True)
+            self._pool = None
+        if self._client is not None:
+            self._client.close()
+            self._client = None
+
+    def _completed(self, units: Sequence[WorkUnit]) -> Iterator[tuple[int, UnitResult]]:
+        order = sorted(range(len(units)), key=lambda i: -units[i].cost)
+        if self._client is not None:
+            from distributed import as_completed
+            futures = {self._client.submit(run_unit, units[i], pure=False, priority=-rank): i
+                       for rank, i in enumerate(order)}
+            for fut in as_completed(list(futures)):
+                yield futures[fut], fut.result()
+        elif self._pool is not None and len(units) > 1:
+            pfutures = {self._pool.submit(run_unit, units[i]): i for i in order}
+            try:
+                for fut in cf.as_completed(pfutures):
+                    yield pfutures[fut], fut.result()
+            except BaseException:
+                for fut in pfutures:
+                    fut.cancel()
+                raise
+        else:
+            for i, unit in enumerate(units):
+                yield i, run_unit(unit)
+
+    def run(self, units: Sequence[WorkUnit], *, progress: bool = False) -> list[UnitResult]:
+        """Run units; results in unit order, whatever order they finish in."""
+        bar = _progress(len(units), progress)
+        out: list[UnitResult | None] = [None] * len(units)
         try:
-            for fut in cf.as_completed(futures):
-                yield fut.result()
-        except BaseException:
-            for fut in futures:
-                fut.cancel()
-            raise
+            for i, res in self._completed(units):
+                out[i] = res
+                bar(1)
+        finally:
+            bar(0, close=True)
+        if any(r is None for r in out):
+            raise RuntimeError('a work unit returned no result')
+        return [r for r in out if r is not None]
 
 
-def _dask(units: Sequence[WorkUnit], scheduler: str) -> Iterator[UnitResult]:
-    try:
-        from distributed import Client, as_completed
-    except ImportError as err:  # pragma: no cover - dask is a pinned dependency
-        raise ConfigError(f'--scheduler needs dask.distributed ({err})') from err
-    try:
-        client = Client(scheduler, timeout='10s')
-    except (OSError, TimeoutError, ValueError) as err:
-        raise ConfigError(f'cannot connect to the Dask scheduler {scheduler!r}: {err}') from err
-    try:
-        ordered = sorted(units, key=lambda u: -u.cost)
-        futures = [client.submit(run_unit, u, pure=False, priority=int(-i))
-                   for i, u in enumerate(ordered)]
-        for fut in as_completed(futures):
-            yield fut.result()
-    finally:
-        client.close()
-
-
-def execute(units: Sequence[WorkUnit], *, workers: int = 1, scheduler: str | None = None,
-            progress: bool = True) -> tuple[list[UnitResult], str]:
-    """Run units on the chosen executor; results are returned in unit order."""
-    if scheduler:
-        source: Iterable[UnitResult] = _dask(units, scheduler)
-        executor = f'dask {scheduler}'
-    elif workers > 1 and len(units) > 1:
-        source = _local_pool(units, min(workers, len(units)))
-        executor = f'process pool ({min(workers, len(units))} workers)'
-    else:
-        source = map(run_unit, units)
-        executor = 'in-process'
-    bar = _progress(len(units), progress)
-    out: list[UnitResult | None] = [None] * len(units)
-    try:
-        for res in source:
-            out[res.index] = res
-            bar(1)
-    finally:
-        bar(0, close=True)
-    missing = [i for i, r in enumerate(out) if r is None]
-    if missing:
-        raise RuntimeError(f'{len(missing)} work units returned no result')
-    return [r for r in out if r is not None], executor
+def execute(units: Sequence[WorkUnit], *, workers: int | None = None,
+            scheduler: str | None = None, progress: bool = True) -> tuple[list[UnitResult], str]:
+    """Run units on a fresh executor; results in unit order, and the executor's description."""
+    ex = Executor(workers=min(workers or default_workers(), max(len(units), 1)),
+                  scheduler=scheduler)
+    with ex:
+        return ex.run(units, progress=progress), ex.description
 
 
 def _progress(total: int, enabled: bool) -> Callable[..., None]:
@@ -327,8 +359,7 @@ def run_study(config: StudyConfig, *, workers: int | None = None, scheduler: str
     """Run every (law, trajectory, scenario, trial) of a study."""
     start = time.perf_counter()
     units = plan(config, keep=keep)
-    results, executor = execute(units, workers=workers or default_workers(),
-                                scheduler=scheduler, progress=progress)
+    results, executor = execute(units, workers=workers, scheduler=scheduler, progress=progress)
     scen = config.scenario_names
     law, traj, scenario, trial, blocks = [], [], [], [], []
     traces: dict[tuple[str, str, str], dict[str, np.ndarray]] = {}

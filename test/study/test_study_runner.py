@@ -1,0 +1,98 @@
+"""The runner: results independent of batching, workers and scheduler; rows equal core runs."""
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from pkblc_ros.core.disturbances import Disturbances
+from pkblc_ros.core.laws import make_law
+from pkblc_ros.core.metrics import METRIC_NAMES, sim_metrics
+from pkblc_ros.core.sim import initial_pose, simulate
+from pkblc_ros.study.config import load_config
+from pkblc_ros.study.runner import plan, run_study
+
+
+def _same(a, b):
+    assert a.table.law == b.table.law and a.table.trajectory == b.table.trajectory
+    assert a.table.scenario == b.table.scenario and a.table.trial == b.table.trial
+    assert np.array_equal(a.table.values, b.table.values, equal_nan=True)
+
+
+def test_canonical_order_and_size(small_config):
+    cfg = load_config(small_config)
+    res = run_study(cfg, workers=1, progress=False)
+    n = len(cfg.laws) * len(cfg.trajectories) * len(cfg.scenarios) * cfg.study.trials
+    assert len(res.table) == n
+    keys = list(zip(res.table.law, res.table.trajectory, res.table.scenario, res.table.trial))
+    expected = [(law, t, s, j) for law in cfg.law_labels for t in cfg.trajectory_names
+                for s in cfg.scenario_names for j in range(cfg.study.trials)]
+    assert keys == expected
+    assert set(res.traces) == {(law, t, s) for law in cfg.law_labels
+                               for t in cfg.trajectory_names for s in cfg.scenario_names}
+
+
+def test_row_equals_a_single_core_run(small_config):
+    """Row (law, trajectory, scenario, trial) is the core simulate() of that trial alone."""
+    cfg = load_config(small_config)
+    res = run_study(cfg, workers=1, progress=False, keep=False)
+    traj = cfg.trajectories[1].params
+    scen = cfg.scenarios[2]
+    law = make_law('pid', cfg.law('pid').params, cfg.robot)
+    dist = Disturbances(scen.params, trajectory='sine', trials=[1], base_seed=cfg.study.seed)
+    sim = simulate(law, traj, initial_pose(traj, cfg.loop, 1), disturbances=dist,
+                   robot=cfg.robot, dt=cfg.loop.dt, record='metrics')
+    m = sim_metrics(sim, traj, cfg.metrics)
+    row = res.table.select(law='pid', trajectory='sine', scenario='noise_slip')
+    row &= np.asarray(res.table.trial) == 1
+    got = res.table.values[row][0]
+    want = np.array([m[name][0] for name in METRIC_NAMES])
+    assert np.array_equal(got, want, equal_nan=True)
+
+
+def test_sub_batching_does_not_change_results(small_config):
+    cfg = load_config(small_config).with_overrides(trials=3)
+    whole = run_study(cfg, workers=1, progress=False, keep=False)
+    for rows in (1, 4):
+        small = dataclasses.replace(cfg, study=cfg.study.replace(batch_rows=rows))
+        units = plan(small, keep=False)
+        assert max(len(u.rows) for u in units) <= rows
+        _same(whole, run_study(small, workers=1, progress=False, keep=False))
+
+
+def test_two_workers_equal_one(small_config):
+    cfg = load_config(small_config)
+    one = run_study(cfg, workers=1, progress=False)
+    two = run_study(cfg, workers=2, progress=False)
+    assert two.executor.startswith('process pool')
+    _same(one, two)
+    for key, tr in one.traces.items():
+        for name, arr in tr.items():
+            assert np.array_equal(arr, two.traces[key][name], equal_nan=True), (key, name)
+
+
+def test_dask_local_cluster_equals_local_run(small_config):
+    distributed = pytest.importorskip('distributed')
+    cfg = load_config(small_config)
+    local = run_study(cfg, workers=1, progress=False)
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False,
+                                  host='127.0.0.1', protocol='tcp', dashboard_address=None,
+                                  scheduler_port=0) as cluster:
+        address = cluster.scheduler_address
+        assert address.startswith('tcp://127.0.0.1:')
+        remote = run_study(cfg, scheduler=address, progress=False)
+    assert remote.executor == f'dask {address}'
+    _same(local, remote)
+
+
+def test_kept_trace_matches_its_metrics(small_config):
+    cfg = load_config(small_config)
+    res = run_study(cfg, workers=1, progress=False)
+    tr = res.traces[('pkblc', 'circle', 'noise')]
+    mask = res.table.select(law='pkblc', trajectory='circle', scenario='noise')
+    mask &= np.asarray(res.table.trial) == cfg.study.keep_trial
+    rmse = res.table.column('rmse')[mask][0]
+    assert np.sqrt(np.mean(tr['error'] ** 2)) == rmse
+    assert tr['pose'].shape == (len(tr['t']), 3) and np.isfinite(tr['V']).all()
+    assert not np.array_equal(tr['pose_meas'], tr['pose'])   # the law saw noisy measurements
