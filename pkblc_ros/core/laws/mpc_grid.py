@@ -76,7 +76,7 @@ class MpcGridParams(Params):
                           'summed over the horizon', unit='1', gt_eq=0.0)
     w_v: float = spec(0.002, description='effort weight on (v - v_d)^2', unit='s^2/m^2',
                       gt_eq=0.0)
-    w_omega: float = spec(0.0005, description='effort weight on (omega - omega_d)^2',
+    w_omega: float = spec(0.002, description='effort weight on (omega - omega_d)^2',
                           unit='s^2/rad^2', gt_eq=0.0)
 
     def _check(self) -> list[str]:

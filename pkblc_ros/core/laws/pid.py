@@ -48,7 +48,7 @@ class PidParams(Params):
                        gt_eq=0.0)
     k_dx: float = spec(0.0, description='derivative gain on e_x (v += k_dx D_x)', unit='1',
                        gt_eq=0.0)
-    k_py: float = spec(3.0, description='proportional gain on e_y (omega += k_py e_y)',
+    k_py: float = spec(6.0, description='proportional gain on e_y (omega += k_py e_y)',
                        unit='rad/(m s)', gt_eq=0.0)
     k_iy: float = spec(0.5, description='integral gain on e_y (omega += k_iy I_y)',
                        unit='rad/(m s^2)', gt_eq=0.0)
