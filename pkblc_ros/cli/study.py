@@ -118,6 +118,8 @@ def _tune(args: argparse.Namespace) -> int:
 
 def main(argv: Sequence[str] | None = None) -> int:
     os.environ.setdefault('MPLBACKEND', 'Agg')
+    for name in ('OPENBLAS_NUM_THREADS', 'OMP_NUM_THREADS', 'MKL_NUM_THREADS'):
+        os.environ.setdefault(name, '1')   # before numpy loads: tiny matrices, one thread is faster
     parser = build_parser()
     args = parser.parse_args(argv)
     try:

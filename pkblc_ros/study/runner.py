@@ -42,6 +42,10 @@ from pkblc_ros.study.config import StudyConfig
 TRACE_FIELDS = ('pose', 'pose_meas', 'cmd', 'cmd_raw', 'errors', 'V', 'error', 'saturated')
 """Per-step arrays of a kept run (besides the shared ``t`` and ``ref``)."""
 
+BLAS_ENV = ('OPENBLAS_NUM_THREADS', 'OMP_NUM_THREADS', 'MKL_NUM_THREADS')
+"""Set to 1 for the workers (unless the user set them): the laws solve many tiny (3 x 3) problems,
+where a multi-threaded BLAS is several times slower than one thread (LQR: about 4x here)."""
+
 COST_HINT = {'lqr': 30.0, 'mpc_grid': 5.0, 'pure_pursuit': 6.0, 'adaptive_pure_pursuit': 6.0,
              'stanley': 4.0, 'pid': 2.0}
 """Relative cost of a robot-step per law, only used to start the slowest units first."""
@@ -233,6 +237,13 @@ def run_unit(unit: WorkUnit) -> UnitResult:
                       rows=n, steps=unit.steps)
 
 
+def single_threaded_blas() -> None:
+    """Ask for single-threaded BLAS in processes started from now on (and in this one, if numpy
+    is not imported yet)."""
+    for name in BLAS_ENV:
+        os.environ.setdefault(name, '1')
+
+
 def _warm() -> None:
     """Worker initialiser: import the laws once so the first unit does not pay for it."""
     from pkblc_ros.core import laws  # noqa: F401
@@ -271,6 +282,7 @@ class Executor:
                 raise ConfigError(f'cannot connect to the Dask scheduler {self.scheduler!r}: '
                                   f'{err}') from err
         elif self.workers > 1:
+            single_threaded_blas()
             methods = multiprocessing.get_all_start_methods()
             ctx = multiprocessing.get_context('forkserver' if 'forkserver' in methods else 'spawn')
             self._pool = cf.ProcessPoolExecutor(max_workers=self.workers, mp_context=ctx,

@@ -1,0 +1,35 @@
+# The protocol's tuning procedure (pkblc_ros/study/tuning.py): `pkblc-study tune config/tuning.yaml`.
+# Minimum mean RMSE on the training subset, subject to mean E_u <= 1.5 x E_ref per training
+# (trajectory, scenario); multiplicative coordinate search from each law's documented defaults.
+study: study_paper.yaml      # robot, loop, trajectories, scenarios, metrics (its gains are not used)
+train:
+  trajectories: circle,figure_eight
+  scenarios: ideal,noise
+  trials: 4
+  seed: 1                    # training draws differ from the study's (seed 0)
+search:
+  budget_factor: 1.5
+  initial_step: 2.0
+  min_step: 1.1
+  max_evaluations: 80
+  probe: 0.1
+laws:                        # which gains are tuned; the rest keep their documented values
+  pkblc:
+    tune: [k_x0, k_x1, k_y, k_theta0, k_theta1]
+  lqr:                       # r_v fixes the scale of the quadratic cost; v_floor is structural
+    tune: [q_x, q_y, q_theta, r_omega]
+  sliding_mode:              # boundary layers phi_1, phi_2 fixed (they set the chattering)
+    tune: [k_0, q_1, p_1, q_2, p_2]
+  pid:                       # i_max, tau_d structural; k_dx stays 0 (the kinematic PID)
+    tune: [k_px, k_ix, k_py, k_iy, k_ptheta, k_dtheta]
+  pure_pursuit:              # k_s stays 0: the classic law keeps no time
+    tune: [lookahead]
+  adaptive_pure_pursuit:
+    tune: [lookahead_0, k_v, lookahead_max]
+  stanley:
+    tune: [k_e, k_soft, k_delta]
+  mpc_grid:                  # w_pos fixes the cost scale; grid sizes and horizon structural
+    tune: [v_span, omega_span, w_theta, w_v, w_omega]
+output:
+  gains: tuned_gains.yaml
+  log: ../docs/tuning_log.md

@@ -1,0 +1,398 @@
+"""The protocol's gain tuning: one documented, deterministic procedure for every law.
+
+Objective (STUDY_PROTOCOL 'Laws and their default gains'): the minimum mean RMSE over a training
+subset (by default circle and figure_eight under ideal and noise, with their own seed), subject to
+a control-energy budget: for every training (trajectory, scenario), the mean E_u of the law must
+not exceed ``budget_factor`` (1.5) times the reference's own ``E_ref = sum (v_d^2 + omega_d^2) dt``
+over the same samples, so that no law wins by chattering.
+
+Search: a multiplicative coordinate search from the law's documented starting point (its Params
+defaults, or ``start`` in the tuning config). For each tuned gain in turn, the two candidates
+``g * step`` and ``g / step`` are evaluated (in parallel); the best one is taken if it improves
+the score ``(budget excess, mean RMSE)`` (lexicographic: feasible beats infeasible). Sweeps repeat
+until none improves, then ``step`` becomes ``sqrt(step)``, down to ``min_step``, within
+``max_evaluations``. A gain at 0 is probed at ``probe`` instead. Everything is deterministic: the
+same config gives the same gains on any machine and any number of workers.
+
+Output: the frozen gains (a YAML the study config references as ``gains:``) and the tuning log
+(Markdown: every accepted move, the final per-combination RMSE and energy against the budget).
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+import sys
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from pkblc_ros.core.laws import LAW_NAMES
+from pkblc_ros.core.metrics import METRIC_NAMES
+from pkblc_ros.core.params import Params, spec
+from pkblc_ros.core.sim import n_steps, reference_table
+from pkblc_ros.errors import ConfigError
+from pkblc_ros.study.config import (LawSpec, StudyConfig, _load_law_class, _mapping, _params,
+                                    load_config, read_yaml, unknown_keys)
+from pkblc_ros.study.runner import Executor, plan
+
+_RMSE = METRIC_NAMES.index('rmse')
+_ENERGY = METRIC_NAMES.index('energy')
+
+
+@dataclasses.dataclass(frozen=True)
+class TrainParams(Params):
+    """The training subset."""
+
+    PREFIX = 'train'
+
+    trajectories: str = spec('circle,figure_eight', description='comma-separated trajectories')
+    scenarios: str = spec('ideal,noise', description='comma-separated scenarios')
+    trials: int = spec(4, description='trials per (trajectory, scenario)', gt=0)
+    seed: int = spec(1, description='base seed of the training draws (not the study seed)',
+                     gt_eq=0)
+
+
+@dataclasses.dataclass(frozen=True)
+class SearchParams(Params):
+    """The coordinate search."""
+
+    PREFIX = 'search'
+
+    budget_factor: float = spec(1.5, description='energy budget as a multiple of E_ref', gt=0.0)
+    initial_step: float = spec(2.0, description='first multiplicative step', gt=1.0)
+    min_step: float = spec(1.1, description='stop once the step falls below this', gt=1.0)
+    max_evaluations: int = spec(120, description='evaluations per law at most', gt=0)
+    probe: float = spec(0.1, description='value tried for a gain that starts at 0', gt=0.0)
+
+
+@dataclasses.dataclass(frozen=True)
+class LawTuning:
+    law: str
+    tune: tuple[str, ...]
+    start: Params
+
+
+@dataclasses.dataclass(frozen=True)
+class TuningConfig:
+    study: StudyConfig
+    train: TrainParams
+    search: SearchParams
+    laws: tuple[LawTuning, ...]
+    gains_out: Path
+    log_out: Path
+    source: str
+
+
+def load_tuning(path: str | Path, *, laws: Sequence[str] | None = None) -> TuningConfig:
+    """Read and validate a tuning config (everything is checked before anything runs)."""
+    p = Path(path)
+    top = _mapping(read_yaml(p), str(p))
+    unknown_keys('', top, ['study', 'train', 'search', 'laws', 'output'])
+    base_dir = p.parent
+    study_path = top.get('study')
+    if not isinstance(study_path, str):
+        raise ConfigError(f'{p}: study must be the path of a study config')
+    study = load_config(base_dir / study_path)
+    train: TrainParams = _params(TrainParams, top.get('train'),  # type: ignore[assignment]
+                                 'train')
+    search: SearchParams = _params(SearchParams, top.get('search'),  # type: ignore[assignment]
+                                   'search')
+    if search.min_step >= search.initial_step:
+        raise ConfigError('search.min_step must be less than search.initial_step')
+    trajs = _names(train.trajectories, study.trajectory_names, 'train.trajectories')
+    scens = _names(train.scenarios, study.scenario_names, 'train.scenarios')
+    study = dataclasses.replace(
+        study, trajectories=tuple(t for t in study.trajectories if t.name in trajs),
+        scenarios=tuple(s for s in study.scenarios if s.name in scens),
+        study=study.study.replace(trials=train.trials, seed=train.seed, keep_trial=0),
+        report=study.report.replace(figure_trajectory=trajs[0], figure_scenario=scens[0]))
+    entries = _mapping(top.get('laws'), 'laws')
+    if not entries:
+        raise ConfigError('laws: name the laws to tune and their gains')
+    out = []
+    for name, entry in entries.items():
+        where = f'laws.{name}'
+        if name not in LAW_NAMES:
+            raise ConfigError(f'{where}: unknown law {name!r}; valid laws: {", ".join(LAW_NAMES)}')
+        item = _mapping(entry, where)
+        unknown_keys(f'{where}.', item, ['tune', 'start'])
+        cls = _load_law_class(name, where)
+        fields = {f.name: f for f in cls.Params.fields()}
+        tune = item.get('tune')
+        if not isinstance(tune, list) or not tune:
+            raise ConfigError(f'{where}.tune must be a non-empty list of gains')
+        for g in tune:
+            if g not in fields:
+                unknown_keys(f'{where}.tune: ', {g: None}, list(fields))
+            if fields[g].kind is not float:
+                raise ConfigError(f'{where}.tune: {g} is not a float gain')
+        start = _mapping(item.get('start'), f'{where}.start')
+        unknown_keys(f'{where}.start.', start, list(fields))
+        try:
+            params = cls.Params.from_mapping(start)
+        except ConfigError as err:
+            raise ConfigError(f'{where}.start: {err}') from err
+        out.append(LawTuning(law=name, tune=tuple(tune), start=params))
+    if laws is not None:
+        known = [t.law for t in out]
+        for name in laws:
+            if name not in known:
+                raise ConfigError(f'unknown law {name!r} in --laws; this tuning config has: '
+                                  f'{", ".join(known)}')
+        out = [t for t in out if t.law in laws]
+    outputs = _mapping(top.get('output'), 'output')
+    unknown_keys('output.', outputs, ['gains', 'log'])
+    gains_out = base_dir / str(outputs.get('gains', 'tuned_gains.yaml'))
+    log_out = base_dir / str(outputs.get('log', '../docs/tuning_log.md'))
+    return TuningConfig(study=study, train=train, search=search, laws=tuple(out),
+                        gains_out=gains_out, log_out=log_out, source=str(p))
+
+
+def _names(text: str, valid: Sequence[str], where: str) -> list[str]:
+    names = [n.strip() for n in text.split(',') if n.strip()]
+    if not names:
+        raise ConfigError(f'{where} must name at least one entry')
+    for n in names:
+        if n not in valid:
+            raise ConfigError(f'{where}: {n!r} is not in the study (valid: {", ".join(valid)})')
+    return names
+
+
+def reference_energy(config: StudyConfig) -> dict[str, float]:
+    """E_ref = sum (v_d^2 + omega_d^2) dt over the protocol's samples, per trajectory."""
+    dt = config.loop.dt
+    out = {}
+    for t in config.trajectories:
+        table = reference_table(t.params, dt, n_steps(t.params, dt))  # type: ignore[arg-type]
+        v, w = np.asarray(table.v), np.asarray(table.omega)
+        out[t.name] = float(np.sum((v * v + w * w) * dt))
+    return out
+
+
+@dataclasses.dataclass
+class Evaluation:
+    gains: dict[str, Any]
+    rmse: float
+    excess: float
+    combos: list[dict[str, Any]]
+
+    @property
+    def score(self) -> tuple[float, float]:
+        return (self.excess, self.rmse)
+
+
+class Evaluator:
+    """Evaluates gain sets of one law on the training subset (batched over candidates)."""
+
+    def __init__(self, cfg: TuningConfig, law: str, executor: Executor) -> None:
+        self.cfg = cfg
+        self.law = law
+        self.executor = executor
+        self.e_ref = reference_energy(cfg.study)
+        self.count = 0
+        self._cache: dict[tuple[tuple[str, Any], ...], Evaluation] = {}
+
+    def evaluate(self, candidates: Sequence[Params]) -> list[Evaluation]:
+        todo = []
+        for c in candidates:
+            key = tuple(sorted(c.as_dict().items()))
+            if key not in self._cache and key not in [k for k, _ in todo]:
+                todo.append((key, c))
+        units, owners = [], []
+        for j, (_, c) in enumerate(todo):
+            study = dataclasses.replace(self.cfg.study, laws=(LawSpec(self.law, self.law, c),))
+            for u in plan(study, keep=False):
+                units.append(u)
+                owners.append(j)
+        results = self.executor.run(units) if units else []
+        scen = self.cfg.study.scenario_names
+        budget = self.cfg.search.budget_factor
+        for j, (key, c) in enumerate(todo):
+            rmse, combos = [], []
+            for u, r, owner in zip(units, results, owners):
+                if owner != j:
+                    continue
+                rows = np.array([si for si, _ in u.rows])
+                for si in sorted(set(rows.tolist())):
+                    sel = rows == si
+                    e_mean = float(r.metrics[sel, _ENERGY].mean())
+                    combos.append({'trajectory': u.trajectory, 'scenario': scen[si],
+                                   'rmse': float(r.metrics[sel, _RMSE].mean()),
+                                   'energy': e_mean, 'budget': budget * self.e_ref[u.trajectory]})
+                rmse.append(r.metrics[:, _RMSE])
+            excess = max(0.0, max(cb['energy'] / cb['budget'] for cb in combos) - 1.0)
+            self._cache[key] = Evaluation(gains=c.as_dict(),
+                                          rmse=float(np.concatenate(rmse).mean()),
+                                          excess=excess, combos=combos)
+            self.count += 1
+        return [self._cache[tuple(sorted(c.as_dict().items()))] for c in candidates]
+
+
+def _better(a: Evaluation, b: Evaluation) -> bool:
+    """a strictly better than b: less budget excess, or equal excess and a lower RMSE."""
+    if a.excess < b.excess - 1e-12:
+        return True
+    return abs(a.excess - b.excess) <= 1e-12 and a.rmse < b.rmse * (1.0 - 1e-9)
+
+
+def tune_law(cfg: TuningConfig, lt: LawTuning, executor: Executor,
+             progress: bool = False) -> dict[str, Any]:
+    """Coordinate search for one law; returns the record written to the gains file."""
+    ev = Evaluator(cfg, lt.law, executor)
+    sp = cfg.search
+    current = lt.start
+    best = ev.evaluate([current])[0]
+    start_eval = best
+    moves: list[dict[str, Any]] = []
+    step = sp.initial_step
+    while step >= sp.min_step and ev.count < sp.max_evaluations:
+        improved = True
+        while improved and ev.count < sp.max_evaluations:
+            improved = False
+            for g in lt.tune:
+                value = getattr(current, g)
+                values = [sp.probe] if value == 0.0 else [value * step, value / step]
+                cands = []
+                for v in values:
+                    try:
+                        cands.append(current.replace(**{g: float(v)}))
+                    except ConfigError:
+                        continue
+                cands = cands[:max(sp.max_evaluations - ev.count, 0)]
+                if not cands:
+                    continue
+                evals = ev.evaluate(cands)
+                pick = None
+                for c, e in zip(cands, evals):
+                    if _better(e, best) and (pick is None or _better(e, pick[1])):
+                        pick = (c, e)
+                if pick is not None:
+                    moves.append({'evaluation': ev.count, 'gain': g, 'from': float(value),
+                                  'to': float(getattr(pick[0], g)), 'step': float(step),
+                                  'rmse': pick[1].rmse, 'excess': pick[1].excess})
+                    current, best = pick
+                    improved = True
+                    if progress:
+                        print(f'  {lt.law}: {g} {value:.6g} -> {getattr(current, g):.6g}  '
+                              f'rmse {best.rmse:.5f}  excess {best.excess:.3f}', file=sys.stderr)
+                if ev.count >= sp.max_evaluations:
+                    break
+        step = math.sqrt(step)
+    return {
+        'law': lt.law, 'tuned': list(lt.tune), 'start': lt.start.as_dict(),
+        'start_rmse': start_eval.rmse, 'start_excess': start_eval.excess,
+        'start_combos': start_eval.combos,
+        'final': current.as_dict(), 'final_rmse': best.rmse, 'final_excess': best.excess,
+        'final_combos': best.combos, 'evaluations': ev.count,
+        'stopped': 'max_evaluations' if ev.count >= sp.max_evaluations else 'min_step',
+        'moves': moves,
+    }
+
+
+def _plain(value: Any) -> Any:
+    if isinstance(value, Mapping):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if isinstance(value, (np.floating, float)):
+        return float(value)
+    if isinstance(value, (np.integer,)):
+        return int(value)
+    return value
+
+
+def run_tuning(cfg: TuningConfig, *, workers: int | None = None, scheduler: str | None = None,
+               gains_out: str | None = None, log_out: str | None = None,
+               progress: bool = True) -> dict[str, Any]:
+    """Tune every law of the config, then write the frozen gains and the tuning log."""
+    gains_path = Path(gains_out) if gains_out else cfg.gains_out
+    log_path = Path(log_out) if log_out else cfg.log_out
+    previous: dict[str, Any] = {}
+    if gains_path.exists():
+        prev = read_yaml(gains_path) or {}
+        if isinstance(prev, Mapping):
+            previous = dict(prev.get('tuning', {}).get('laws', {}) or {})
+    records = dict(previous)
+    with Executor(workers=workers, scheduler=scheduler) as ex:
+        for lt in cfg.laws:
+            if progress:
+                print(f'tuning {lt.law} ({", ".join(lt.tune)})', file=sys.stderr)
+            records[lt.law] = _plain(tune_law(cfg, lt, ex, progress=progress))
+    ordered = {law: records[law] for law in LAW_NAMES if law in records}
+    meta = {
+        'config': cfg.source, 'train': cfg.train.as_dict(), 'search': cfg.search.as_dict(),
+        'reference_energy': reference_energy(cfg.study),
+        'objective': 'min mean RMSE over the training runs s.t. mean E_u <= budget_factor x '
+                     'E_ref for every training (trajectory, scenario)',
+        'laws': ordered,
+    }
+    doc = {'gains': {law: rec['final'] for law, rec in ordered.items()}, 'tuning': _plain(meta)}
+    gains_path.parent.mkdir(parents=True, exist_ok=True)
+    header = ('# Frozen default gains of every law, written by `pkblc-study tune` '
+              f'({Path(cfg.source).name}).\n# Do not edit by hand: rerun the tuning. The log is '
+              'docs/tuning_log.md.\n')
+    gains_path.write_text(header + yaml.safe_dump(doc, sort_keys=False, width=99),
+                          encoding='utf-8')
+    log_path.parent.mkdir(parents=True, exist_ok=True)
+    log_path.write_text(tuning_log(meta, cfg), encoding='utf-8')
+    return doc
+
+
+def _g(v: float) -> str:
+    return f'{v:.6g}'
+
+
+def tuning_log(meta: Mapping[str, Any], cfg: TuningConfig) -> str:
+    """The Markdown tuning log (generated from the recorded search)."""
+    tr, sp = meta['train'], meta['search']
+    lines = [
+        '# Tuning log', '',
+        'Generated by `pkblc-study tune ' + cfg.source + '`; do not edit by hand. The frozen '
+        'gains are in `' + str(cfg.gains_out.name) + '`, which `config/study_paper.yaml` '
+        'references.',
+        '',
+        '## Procedure', '',
+        f'- Training subset: trajectories {tr["trajectories"]}, scenarios {tr["scenarios"]}, '
+        f'{tr["trials"]} trials each, seed {tr["seed"]} (the study itself uses its own seed).',
+        '- Objective: the minimum mean RMSE over the training runs, subject to the energy budget: '
+        f'for every training (trajectory, scenario) the mean E_u <= {sp["budget_factor"]:g} x '
+        'E_ref, E_ref = sum (v_d^2 + omega_d^2) dt of the reference over the same samples. '
+        'Score = (budget excess, mean RMSE), compared lexicographically.',
+        f'- Search: multiplicative coordinate search from each law\'s documented starting point '
+        f'(its Params defaults unless `start` is given): for each tuned gain, try g x step and '
+        f'g / step, keep the better if it improves the score; sweep until no gain improves, then '
+        f'step <- sqrt(step); initial step {sp["initial_step"]:g}, stop below {sp["min_step"]:g} '
+        f'or after {sp["max_evaluations"]} evaluations. A gain at 0 is probed at '
+        f'{sp["probe"]:g}. Deterministic.',
+        '- E_ref per trajectory: ' + ', '.join(f'{k} {v:.4f}' for k, v in
+                                               meta['reference_energy'].items()) + '.',
+        '',
+        '## Result', '',
+        '| Law | Tuned gains | Start RMSE | Final RMSE | Final excess | Evaluations | Stop |',
+        '| --- | --- | ---: | ---: | ---: | ---: | --- |',
+    ]
+    for law, rec in meta['laws'].items():
+        gains = ', '.join(f'{g} {_g(rec["start"][g])} -> {_g(rec["final"][g])}'
+                          for g in rec['tuned'])
+        lines.append(f'| {law} | {gains} | {rec["start_rmse"]:.5f} | {rec["final_rmse"]:.5f} | '
+                     f'{rec["final_excess"]:.3f} | {rec["evaluations"]} | {rec["stopped"]} |')
+    for law, rec in meta['laws'].items():
+        lines += ['', f'## {law}', '',
+                  'Final gains: ' + ', '.join(f'`{k} = {v!r}`' for k, v in rec['final'].items()),
+                  '', '| Trajectory | Scenario | RMSE start | RMSE final | E_u final | Budget |',
+                  '| --- | --- | ---: | ---: | ---: | ---: |']
+        for a, b in zip(rec['start_combos'], rec['final_combos']):
+            lines.append(f'| {b["trajectory"]} | {b["scenario"]} | {a["rmse"]:.5f} | '
+                         f'{b["rmse"]:.5f} | {b["energy"]:.4f} | {b["budget"]:.4f} |')
+        lines += ['', '| Evaluation | Gain | From | To | Step | RMSE | Excess |',
+                  '| ---: | --- | ---: | ---: | ---: | ---: | ---: |']
+        for m in rec['moves']:
+            lines.append(f'| {m["evaluation"]} | {m["gain"]} | {_g(m["from"])} | {_g(m["to"])} '
+                         f'| {m["step"]:.4f} | {m["rmse"]:.5f} | {m["excess"]:.3f} |')
+        if not rec['moves']:
+            lines.append('| - | (no move improved the starting point) | | | | | |')
+    lines.append('')
+    return '\n'.join(lines)

@@ -1,0 +1,203 @@
+#!/usr/bin/env python3
+"""Benchmark of the Monte Carlo study: wall time, peak memory, throughput beside a bare numpy loop.
+
+Measures, on this machine, in one run:
+
+* the full paper study (8 laws x 5 trajectories x 3 scenarios x 8 trials = 960 runs), and
+* 100 trials per combination (12 000 runs),
+
+each as the real command (``pkblc-study run ... --workers W``, figures and Rerun included), with
+the peak memory of the whole process tree (psutil, sampled every 50 ms) and the study's own
+robot-step throughput. Beside it, the core benchmark's hand-written numpy loop of the unicycle +
+P-KBLC (``scripts/bench_core.py: bare_loop``) runs the SAME batches (rows x steps of every work
+unit) on the same number of worker processes: the ratio bare / study says how far the framework and
+the law mix are from that ceiling. Per-law compute time comes from the study's ``timing.csv``.
+Figures, never assertions (targets: paper study < 10 s, 12 000 runs < 2 min, peak < 4 GiB).
+
+    python scripts/bench_study.py [--workers 2] [--skip-large] [--docs docs/study.md]
+"""
+from __future__ import annotations
+
+import argparse
+import concurrent.futures as cf
+import csv
+import importlib.util
+import json
+import multiprocessing
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+GIB = 1024 ** 3
+
+
+def _bench_core():
+    spec = importlib.util.spec_from_file_location('bench_core', ROOT / 'scripts' / 'bench_core.py')
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def bare_batch(rows: int, steps: int) -> float:
+    """Seconds of the bare numpy loop for one batch (runs in a worker)."""
+    rate = _bench_core().bare_loop(rows, steps, True)
+    return rows * steps / rate
+
+
+class TreeMemory:
+    """Peak resident memory of a process and all its descendants (sampled)."""
+
+    def __init__(self, pid: int, period: float = 0.05) -> None:
+        import psutil
+        self._root = psutil.Process(pid)
+        self._psutil = psutil
+        self.peak = 0
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._run, args=(period,), daemon=True)
+        self._thread.start()
+
+    def _run(self, period: float) -> None:
+        while not self._stop.is_set():
+            try:
+                procs = [self._root] + self._root.children(recursive=True)
+                total = 0
+                for p in procs:
+                    try:
+                        total += p.memory_info().rss
+                    except self._psutil.Error:
+                        pass
+                self.peak = max(self.peak, total)
+            except self._psutil.Error:
+                return
+            time.sleep(period)
+
+    def stop(self) -> int:
+        self._stop.set()
+        self._thread.join()
+        return self.peak
+
+
+def run_study(config: Path, out: Path, workers: int, extra: list[str]) -> dict:
+    cmd = [sys.executable, '-m', 'pkblc_ros.cli.study', 'run', str(config), '--out', str(out),
+           '--workers', str(workers)] + extra
+    env = {**os.environ, 'MPLBACKEND': 'Agg'}
+    t0 = time.perf_counter()
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env=env)
+    mem = TreeMemory(proc.pid)
+    stdout, stderr = proc.communicate()
+    wall = time.perf_counter() - t0
+    peak = mem.stop()
+    if proc.returncode != 0:
+        raise SystemExit(f'study failed ({proc.returncode}): {stderr.strip()}')
+    m = re.search(r'(\d+) runs in ([0-9.]+) s', stdout)
+    runs, study_s = int(m.group(1)), float(m.group(2))
+    timing = list(csv.DictReader((out / 'timing.csv').open()))
+    robot_steps = sum(int(t['rows']) * int(t['steps']) for t in timing)
+    per_law: dict[str, dict[str, float]] = {}
+    for t in timing:
+        d = per_law.setdefault(t['law'], {'law_seconds': 0.0, 'wall_seconds': 0.0,
+                                          'robot_steps': 0})
+        d['law_seconds'] += float(t['law_seconds'])
+        d['wall_seconds'] += float(t['wall_seconds'])
+        d['robot_steps'] += int(t['rows']) * int(t['steps'])
+    return {'runs': runs, 'command_seconds': wall, 'study_seconds': study_s,
+            'peak_rss_bytes': peak, 'robot_steps': robot_steps,
+            'throughput': robot_steps / study_s, 'per_law': per_law,
+            'batches': [(int(t['rows']), int(t['steps'])) for t in timing]}
+
+
+def bare(batches: list[tuple[int, int]], workers: int) -> float:
+    """Wall seconds of the bare loop over the same batches on ``workers`` processes."""
+    ctx = multiprocessing.get_context('forkserver')
+    with cf.ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+        list(pool.map(bare_batch, [1], [10]))   # start the workers before timing
+        t0 = time.perf_counter()
+        list(pool.map(bare_batch, [r for r, _ in batches], [s for _, s in batches]))
+        return time.perf_counter() - t0
+
+
+def _law_table(res: dict) -> list[str]:
+    lines = ['| law | law time (s) | batch wall (s) | law time per robot-step (us) | share of '
+             'law time |', '| --- | ---: | ---: | ---: | ---: |']
+    total = sum(d['law_seconds'] for d in res['per_law'].values())
+    for law, d in sorted(res['per_law'].items(), key=lambda kv: -kv[1]['law_seconds']):
+        lines.append(f'| {law} | {d["law_seconds"]:.2f} | {d["wall_seconds"]:.2f} | '
+                     f'{1e6 * d["law_seconds"] / d["robot_steps"]:.2f} | '
+                     f'{100 * d["law_seconds"] / total:.1f} % |')
+    return lines
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split('\n')[0])
+    parser.add_argument('--config', default=str(ROOT / 'config' / 'study_paper.yaml'))
+    parser.add_argument('--workers', type=int, default=len(os.sched_getaffinity(0)))
+    parser.add_argument('--large-trials', type=int, default=100)
+    parser.add_argument('--skip-large', action='store_true')
+    parser.add_argument('--json', help='write the figures as JSON here')
+    parser.add_argument('--docs', help='update the bench block of this results page')
+    args = parser.parse_args()
+    os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
+    results = {'workers': args.workers, 'cpus': os.cpu_count(),
+               'load_average_before': os.getloadavg()}
+    with tempfile.TemporaryDirectory(prefix='bench_study_') as tmp:
+        cases = [('paper', [])]
+        if not args.skip_large:
+            cases.append(('large', ['--trials', str(args.large_trials)]))
+        cases.append(('pkblc_only', ['--laws', 'pkblc', '--no-figures', '--no-rerun']))
+        for name, extra in cases:
+            res = run_study(Path(args.config), Path(tmp) / name, args.workers, extra + [])
+            res['bare_seconds'] = bare(res['batches'], args.workers)
+            res['bare_throughput'] = res['robot_steps'] / res['bare_seconds']
+            res['ratio_bare_over_study'] = res['bare_throughput'] / res['throughput']
+            del res['batches']
+            results[name] = res
+            print(f'{name:10s} {res["runs"]:6d} runs: command {res["command_seconds"]:7.2f} s, '
+                  f'study {res["study_seconds"]:7.2f} s, peak RSS '
+                  f'{res["peak_rss_bytes"] / GIB:.2f} GiB, {res["throughput"]:,.0f} '
+                  f'robot-steps/s, '
+                  f'bare {res["bare_throughput"]:,.0f} robot-steps/s, bare/study '
+                  f'{res["ratio_bare_over_study"]:.2f}x', flush=True)
+    results['load_average_after'] = os.getloadavg()
+    lines = ['## Benchmark', '',
+             f'`python scripts/bench_study.py` on this machine ({results["cpus"]} CPUs, '
+             f'{args.workers} workers; load average before '
+             f'{results["load_average_before"][0]:.2f}, after '
+             f'{results["load_average_after"][0]:.2f}: other jobs shared the cores). Command '
+             '= the whole `pkblc-study run` (start-up, pool, report, figures, Rerun); study = the '
+             'runs alone. Bare = the core benchmark\'s hand-written numpy unicycle + P-KBLC loop '
+             'over the same batches (rows x steps) on the same number of processes, measured in '
+             'the same run.', '',
+             '| case | runs | command (s) | study (s) | peak RSS (GiB) | robot-steps/s | bare '
+             'robot-steps/s | bare / study |', '| --- | ---: | ---: | ---: | ---: | ---: | ---: '
+             '| ---: |']
+    for name in ('paper', 'large', 'pkblc_only'):
+        if name not in results:
+            continue
+        r = results[name]
+        lines.append(f'| {name} | {r["runs"]} | {r["command_seconds"]:.2f} | '
+                     f'{r["study_seconds"]:.2f} | {r["peak_rss_bytes"] / GIB:.2f} | '
+                     f'{r["throughput"]:,.0f} | {r["bare_throughput"]:,.0f} | '
+                     f'{r["ratio_bare_over_study"]:.2f} |')
+    lines += ['', 'Targets: paper study < 10 s, 12 000 runs < 2 min, peak memory < 4 GiB, '
+              'throughput within 2x of the bare ceiling. Per-law compute time, paper study:', '']
+    lines += _law_table(results['paper'])
+    text = '\n'.join(lines) + '\n'
+    print(text)
+    if args.json:
+        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.json).write_text(json.dumps(results, indent=2) + '\n', encoding='utf-8')
+    if args.docs:
+        from pkblc_ros.study.docpage import replace_bench
+        replace_bench(Path(args.docs), text)
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

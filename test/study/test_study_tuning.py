@@ -1,0 +1,86 @@
+"""pkblc-study tune: the protocol's procedure, deterministic, budget-constrained, frozen in config."""
+from __future__ import annotations
+
+import math
+
+import pytest
+import yaml
+
+from pkblc_ros.cli import study as cli
+from pkblc_ros.errors import ConfigError
+from pkblc_ros.study.config import load_config
+from pkblc_ros.study.tuning import load_tuning, reference_energy
+from study_helpers import write_config
+
+
+def _tuning(tmp_path, small_data, **search):
+    small_data['trajectories'] = {'circle': {'duration': 3.0}, 'figure_eight': {'duration': 3.0}}
+    small_data['report']['figure_trajectory'] = 'circle'
+    study = write_config(tmp_path, small_data)
+    data = {
+        'study': study.name,
+        'train': {'trajectories': 'circle,figure_eight', 'scenarios': 'ideal,noise',
+                  'trials': 2, 'seed': 1},
+        'search': {'max_evaluations': 7, **search},
+        'laws': {'pkblc': {'tune': ['k_x0', 'k_theta0']}},
+        'output': {'gains': 'gains.yaml', 'log': 'log.md'},
+    }
+    return write_config(tmp_path, data, 'tuning.yaml')
+
+
+def test_tuning_is_deterministic_and_improves(tmp_path, small_data):
+    # 3-s runs are mostly the initial transient: a looser budget keeps the start feasible
+    path = _tuning(tmp_path, small_data, budget_factor=3.0)
+    assert cli.main(['tune', str(path), '--workers', '1', '--quiet']) == 0
+    first = (tmp_path / 'gains.yaml').read_bytes()
+    log = (tmp_path / 'log.md').read_text()
+    assert cli.main(['tune', str(path), '--workers', '2', '--quiet']) == 0
+    assert (tmp_path / 'gains.yaml').read_bytes() == first
+    assert (tmp_path / 'log.md').read_text() == log
+    doc = yaml.safe_load(first)
+    rec = doc['tuning']['laws']['pkblc']
+    assert rec['evaluations'] <= 7 and rec['final_rmse'] <= rec['start_rmse']
+    assert rec['final_excess'] == 0.0
+    assert rec['start']['k_x0'] == 1.5 and rec['start']['k_theta0'] == 8.0
+    untouched = {'k_x1', 'k_y', 'k_theta1'}
+    assert all(doc['gains']['pkblc'][g] == rec['start'][g] for g in untouched)
+    for move in rec['moves']:
+        assert move['gain'] in ('k_x0', 'k_theta0') and move['excess'] == 0.0
+    assert '## pkblc' in log and 'E_ref' in log
+    # the study consumes the frozen gains
+    small_data['gains'] = 'gains.yaml'
+    cfg = load_config(write_config(tmp_path, small_data, 'with_gains.yaml'))
+    assert cfg.law('pkblc').params.as_dict() == doc['gains']['pkblc']
+
+
+def test_budget_beats_rmse(tmp_path, small_data):
+    """With a budget below the start's energy, only moves that cut the excess are taken."""
+    path = _tuning(tmp_path, small_data, budget_factor=0.5)
+    assert cli.main(['tune', str(path), '--workers', '1', '--quiet']) == 0
+    rec = yaml.safe_load((tmp_path / 'gains.yaml').read_text())['tuning']['laws']['pkblc']
+    assert rec['start_excess'] > 0.0
+    excess = [rec['start_excess']] + [m['excess'] for m in rec['moves']]
+    assert all(b < a for a, b in zip(excess, excess[1:]))
+
+
+def test_reference_energy_of_the_circle(tmp_path, small_data):
+    cfg = load_tuning(_tuning(tmp_path, small_data))
+    circle = cfg.study.trajectories[0].params
+    w = 2 * math.pi / circle.period
+    n = round(circle.duration / cfg.study.loop.dt)
+    expected = ((circle.radius * w) ** 2 + w ** 2) * n * cfg.study.loop.dt
+    assert reference_energy(cfg.study)['circle'] == pytest.approx(expected, rel=1e-6)
+
+
+def test_bad_tuning_config_exits_2(tmp_path, small_data, capsys):
+    path = _tuning(tmp_path, small_data)
+    data = yaml.safe_load(path.read_text())
+    data['laws']['pkblc']['tune'] = ['k_x0', 'k_zeta']
+    write_config(tmp_path, data, 'tuning.yaml')
+    assert cli.main(['tune', str(path), '--quiet']) == 2
+    err = capsys.readouterr().err
+    assert err.count('\n') == 1 and 'k_zeta' in err
+    data['laws']['pkblc']['tune'] = ['k_x0']
+    write_config(tmp_path, data, 'tuning.yaml')
+    with pytest.raises(ConfigError, match="unknown law 'lqr' in --laws"):
+        load_tuning(path, laws=['lqr'])
