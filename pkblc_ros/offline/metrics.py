@@ -313,6 +313,8 @@ def run_metrics(run: BagRun, params: MetricParams | None = None) -> dict[str, An
     """Every metric of :data:`METRIC_NAMES` for one bag (JSON-ready), via core.metrics."""
     if len(run.t) < 2:
         raise BagError(f'{run.name}: fewer than 2 samples to compute metrics from')
+    if not run.dt > 0.0:
+        raise BagError(f'{run.name}: the odometry stamps do not advance (dt = {run.dt:g} s)')
     ref = run.reference.sample(run.t)
     err = np.hypot(np.asarray(ref.x) - run.pose[:, 0], np.asarray(ref.y) - run.pose[:, 1])
     heading = wrap(np.asarray(ref.theta) - run.pose[:, 2])
