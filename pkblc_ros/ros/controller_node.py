@@ -1,0 +1,386 @@
+"""controller: any registered tracking law behind cmd_vel, usable on a real robot.
+
+``ros2 run pkblc_ros controller --ros-args -p law:=pkblc``
+
+* ``law`` selects the law (read-only); its gains are the parameters ``<law>.<field>`` declared from
+  the law's params dataclass (description, unit, range), validated on set (a violation is rejected
+  with its reason) and applied live; the robot limits are ``robot.<field>``.
+* The reference is a stamped ``reference/path`` (nav_msgs/Path, transient-local) from the
+  reference node or any planner, turned into a core :class:`TimedPath`; it is evaluated at the
+  odometry stamp.
+* Output: ``cmd_vel`` (Twist, or TwistStamped with ``enable_stamped_cmd_vel``), optionally
+  ``wheel_speeds`` ([left, right] rad/s), and ``~/tracking`` (layout
+  :data:`pkblc_ros.topics.TRACKING_FIELDS`) for every command.
+* Safety: non-finite or degenerate odometry is rejected (counted, throttled warning); the command
+  is zero when odometry is older than ``odom_timeout``, the reference is missing, stale
+  (``reference_timeout``), not started or ended, and on SIGINT / SIGTERM before exit. Commands go
+  through the core saturation, so nothing non-finite or beyond a limit is ever published.
+
+Modes: ``realtime`` runs a timer at ``rate_hz`` from the latest odometry (law dt = 1 / rate_hz);
+``lockstep`` computes on each odometry message immediately (law dt = ``dt``), stamps a TwistStamped
+with the odometry stamp, answers a repeated odometry with the same command, and subscribes to the
+odometry only once it holds a reference (so the simulator's wait for subscribers also waits for it).
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from collections.abc import Sequence
+from typing import Any
+
+from geometry_msgs.msg import Twist, TwistStamped
+from nav_msgs.msg import Odometry, Path
+import numpy as np
+from rclpy.duration import Duration
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos_overriding_options import QoSOverridingOptions
+from std_msgs.msg import Float64MultiArray
+
+from pkblc_ros import topics
+from pkblc_ros.core.laws import law_class, make_law
+from pkblc_ros.core.laws.base import Law, Reference
+from pkblc_ros.core.params import Params, spec
+from pkblc_ros.core.robot import RobotParams, saturate, twist_to_wheels
+from pkblc_ros.core.tracking import body_errors
+from pkblc_ros.core.trajectories import TimedPath
+from pkblc_ros.errors import ConfigError
+from pkblc_ros.ros.conversions import (ns_to_time, odometry_pose, path_to_timed_path,
+                                       PathSampler, time_to_ns, tracking_message)
+from pkblc_ros.ros.node_main import main_for, PkblcNode
+from pkblc_ros.ros.params import ParamsBinding
+from pkblc_ros.topics import TRACKING_FIELDS
+
+_NAN = float('nan')
+_IDX = {name: i for i, name in enumerate(TRACKING_FIELDS)}
+
+
+@dataclasses.dataclass(frozen=True)
+class ControllerNodeParams(Params):
+    """The controller node's own parameters (gains are ``<law>.*``, limits ``robot.*``)."""
+
+    PREFIX = ''
+
+    law: str = spec('pkblc', description='tracking law (see pkblc_ros.core.laws.LAW_NAMES)',
+                    read_only=True)
+    mode: str = spec('realtime', description='realtime: timer at rate_hz from the latest '
+                     'odometry; lockstep: compute on each odometry message',
+                     one_of=('realtime', 'lockstep'), read_only=True)
+    rate_hz: float = spec(50.0, description='real-time control rate', unit='Hz', gt=0.0,
+                          read_only=True)
+    dt: float = spec(0.02, description='control period given to the law in lock-step mode',
+                     unit='s', gt=0.0, read_only=True)
+    odom_timeout: float = spec(0.25, description='zero command when the latest odometry is '
+                               'older than this (by arrival)', unit='s', gt=0.0)
+    reference_timeout: float = spec(0.0, description='zero command when the reference path is '
+                                    'older than this (by arrival); 0 = a path never goes stale',
+                                    unit='s', gt_eq=0.0)
+    enable_stamped_cmd_vel: bool = spec(False, description='publish geometry_msgs/TwistStamped '
+                                        '(ros2_control Jazzy diff_drive_controller) instead of '
+                                        'Twist', read_only=True)
+    publish_wheel_speeds: bool = spec(False, description='also publish wheel_speeds [left, '
+                                      'right] rad/s', read_only=True)
+    odom_frame: str = spec('odom', description='expected frame of odometry and reference',
+                           read_only=True)
+    base_frame: str = spec('base_link', description='frame of the robot (TwistStamped header)',
+                           read_only=True)
+    odom_trigger: bool = spec(True, description='real time: a new odometry message runs the '
+                              'control step at once and re-phases the timer to it; the timer runs '
+                              'the step from the latest odometry when none came for a period',
+                              read_only=True)
+    warn_period: float = spec(2.0, description='minimum time between repeated warnings',
+                              unit='s', gt=0.0)
+
+
+class Controller(PkblcNode):
+    """The controller node (see the module docstring)."""
+
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__('controller', **kwargs)
+        self.cfg = ParamsBinding(self, ControllerNodeParams, prefix='',
+                                 on_change=self._on_node_params).value
+        cfg = self.cfg
+        self.law_name = cfg.law
+        law_cls = law_class(cfg.law)   # unknown law -> ConfigError listing the valid ones
+        self._robot_params = ParamsBinding(self, RobotParams, prefix='robot',
+                                           on_change=self._on_robot)
+        self._gains = ParamsBinding(self, law_cls.Params, prefix=cfg.law,
+                                    on_change=self._on_gains)
+        self.robot: RobotParams = self._robot_params.value
+        self.law: Law = make_law(cfg.law, self._gains.value, self.robot)
+        self.state = self.law.init_state(1)
+        self.lockstep = cfg.mode == 'lockstep'
+        self.period = 1.0 / cfg.rate_hz
+        self.law_dt = cfg.dt if self.lockstep else self.period
+
+        self.path: TimedPath | None = None
+        self.sampler: PathSampler | None = None
+        self.path_origin_ns = 0
+        self.path_received = 0.0
+        self.odom: tuple[float, float, float] | None = None
+        self.odom_ns = 0
+        self.odom_received = 0.0
+        self.rejected = 0
+        self.out_of_order = 0
+        self.commands = 0
+        self.zero_commands = 0
+        self.missed = 0
+        self._last_tick = 0.0
+        self._last_key: int | None = None
+        self._last_cmd = (0.0, 0.0)
+        self._pose = np.zeros((1, 3))
+        self._zero_reason = ''
+
+        reliable = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
+                              durability=DurabilityPolicy.VOLATILE,
+                              history=HistoryPolicy.KEEP_LAST)
+        qos_opts = QoSOverridingOptions.with_default_policies()
+        if cfg.enable_stamped_cmd_vel:
+            self.cmd_msg: Twist | TwistStamped = TwistStamped()
+            self.cmd_msg.header.frame_id = cfg.base_frame
+            self._twist = self.cmd_msg.twist
+            self.cmd_pub = self.create_publisher(TwistStamped, topics.CMD_VEL, reliable,
+                                                 qos_overriding_options=qos_opts)
+        else:
+            self.cmd_msg = Twist()
+            self._twist = self.cmd_msg
+            self.cmd_pub = self.create_publisher(Twist, topics.CMD_VEL, reliable,
+                                                 qos_overriding_options=qos_opts)
+        self.wheel_pub = None
+        if cfg.publish_wheel_speeds:
+            self.wheel_msg = Float64MultiArray()
+            self.wheel_msg.data = [0.0, 0.0]
+            self.wheel_pub = self.create_publisher(Float64MultiArray, topics.WHEEL_SPEEDS,
+                                                   reliable, qos_overriding_options=qos_opts)
+        track_qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
+                               durability=DurabilityPolicy.VOLATILE,
+                               history=HistoryPolicy.KEEP_LAST)
+        self.tracking_pub = self.create_publisher(Float64MultiArray, '~/tracking', track_qos)
+        self.tracking_msg = tracking_message()
+        self._track = [_NAN] * len(TRACKING_FIELDS)
+
+        latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL,
+                             history=HistoryPolicy.KEEP_LAST)
+        self.create_subscription(Path, topics.REFERENCE_PATH, self._on_path, latched)
+        # sensor-compatible: a best-effort subscription matches reliable and best-effort writers
+        self._odom_qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT,
+                                    durability=DurabilityPolicy.VOLATILE,
+                                    history=HistoryPolicy.KEEP_LAST)
+        self._odom_sub = None
+        self._timer = None
+        self._last_step = 0.0
+        if not self.lockstep:
+            self._subscribe_odom()
+            self._last_tick = time.monotonic()
+            self._timer = self.create_timer(self.period, self._on_timer)
+        self.get_logger().info(
+            f'ready: law {cfg.law}, {cfg.mode}'
+            + ('' if self.lockstep else f' at {cfg.rate_hz} Hz')
+            + f', {"TwistStamped" if cfg.enable_stamped_cmd_vel else "Twist"} on '
+            f'{self.cmd_pub.topic_name}')
+
+    # ---- parameters -----------------------------------------------------------------------
+    def _on_gains(self, old: Params, new: Params) -> None:
+        self.law = make_law(self.law_name, new, self.robot)
+        self.get_logger().info(f'{self.law_name} gains: {new.as_dict()}')
+
+    def _on_robot(self, old: RobotParams, new: RobotParams) -> None:
+        self.robot = new
+        self.law = make_law(self.law_name, self._gains.value, new)
+
+    def _on_node_params(self, old: ControllerNodeParams, new: ControllerNodeParams) -> None:
+        self.cfg = new
+
+    # ---- inputs ---------------------------------------------------------------------------
+    def _subscribe_odom(self) -> None:
+        self._odom_sub = self.create_subscription(
+            Odometry, topics.ODOM, self._on_odom, self._odom_qos,
+            qos_overriding_options=QoSOverridingOptions.with_default_policies())
+
+    def _warn(self, text: str) -> None:
+        self.get_logger().warning(text, throttle_duration_sec=self.cfg.warn_period)
+
+    def _on_path(self, msg: Path) -> None:
+        try:
+            path, origin = path_to_timed_path(msg)
+        except ConfigError as err:
+            self._warn(f'reference path rejected: {err}')
+            return
+        if msg.header.frame_id and msg.header.frame_id != self.cfg.odom_frame:
+            self._warn(f'reference path is in frame {msg.header.frame_id!r}, expected '
+                       f'{self.cfg.odom_frame!r} (no transform is applied)')
+        self.path, self.path_origin_ns = path, origin
+        self.sampler = PathSampler(path)
+        self.path_received = time.monotonic()
+        self.get_logger().info(
+            f'reference: {len(msg.poses)} poses over {path.span:.3f} s, starting at '
+            f'{origin * 1e-9:.9f} s')
+        if self.lockstep and self._odom_sub is None:
+            self._subscribe_odom()
+
+    def _on_odom(self, msg: Odometry) -> None:
+        pose = odometry_pose(msg)
+        if pose is None:
+            self.rejected += 1
+            self._warn(f'odometry rejected (non-finite or degenerate pose); {self.rejected} '
+                       'so far')
+            return
+        stamp_ns = time_to_ns(msg.header.stamp)
+        if msg.header.frame_id and msg.header.frame_id != self.cfg.odom_frame:
+            self._warn(f'odometry is in frame {msg.header.frame_id!r}, expected '
+                       f'{self.cfg.odom_frame!r}')
+        if self.lockstep:
+            if stamp_ns == self._last_key:   # the simulator sent this step again
+                self._publish(self._last_cmd[0], self._last_cmd[1], stamp_ns)
+                return
+            self._last_key = stamp_ns
+            self.odom, self.odom_ns = pose, stamp_ns
+            self._control(pose, stamp_ns, stamp_ns)
+            return
+        if self.odom is not None and stamp_ns < self.odom_ns:
+            self.out_of_order += 1
+            self._warn(f'odometry older than the previous one ignored; {self.out_of_order} '
+                       'so far')
+            return
+        self.odom, self.odom_ns = pose, stamp_ns
+        now = time.monotonic()
+        self.odom_received = now
+        if self.cfg.odom_trigger and now - self._last_tick >= 0.5 * self.period:
+            self._timer.reset()   # the next timer step is a full period after this one
+            self._step(now)
+
+    def _on_timer(self) -> None:
+        self._step(time.monotonic())
+
+    def _step(self, now: float) -> None:
+        """One real-time control period from the latest odometry."""
+        gap = now - self._last_tick
+        if gap > 1.5 * self.period:
+            self.missed += int(round(gap / self.period)) - 1
+        self._last_tick = now
+        cmd_stamp = self.get_clock().now().nanoseconds
+        if self.odom is None:
+            self._zero('no odometry yet', cmd_stamp)
+            return
+        if now - self.odom_received > self.cfg.odom_timeout:
+            self._zero('odometry is stale', cmd_stamp)
+            return
+        self._control(self.odom, self.odom_ns, cmd_stamp)
+
+    # ---- control --------------------------------------------------------------------------
+    def _control(self, pose: tuple[float, float, float], odom_ns: int, cmd_ns: int) -> None:
+        path = self.path
+        if path is None:
+            self._zero('no reference path', cmd_ns, odom_ns)
+            return
+        rt = self.cfg.reference_timeout
+        if rt > 0.0 and time.monotonic() - self.path_received > rt:
+            self._zero('reference path is stale', cmd_ns, odom_ns)
+            return
+        tau = (odom_ns - self.path_origin_ns) * 1e-9
+        if tau < path.t_start:
+            self._zero('reference has not started', cmd_ns, odom_ns)
+            return
+        if tau > path.t_end:
+            self._zero('reference has ended', cmd_ns, odom_ns)
+            return
+        sample = self.sampler.sample(tau)
+        ref = Reference(t=tau, sample=sample, trajectory=path)
+        p = self._pose
+        p[0, 0], p[0, 1], p[0, 2] = pose
+        raw, self.state = self.law.step(tau, p, ref, self.state, self.law_dt)
+        cmd, sat = saturate(raw, self.robot)
+        v, w = float(cmd[0, 0]), float(cmd[0, 1])
+        if not self._within_limits(v, w):   # defence in depth; saturate already guarantees it
+            v, w = 0.0, 0.0
+        self._zero_reason = ''
+        self._publish(v, w, cmd_ns)
+        self._last_cmd = (v, w)
+        self.commands += 1
+        e_x, e_y, e_th = body_errors(p, sample)
+        lyap = self.law.lyapunov((e_x, e_y, e_th))
+        tr = self._track
+        tr[_IDX['odom_stamp']] = odom_ns * 1e-9
+        tr[_IDX['t_ref']] = tau
+        tr[_IDX['e_x']] = float(e_x[0])
+        tr[_IDX['e_y']] = float(e_y[0])
+        tr[_IDX['e_theta']] = float(e_th[0])
+        tr[_IDX['distance']] = math.hypot(sample.x - pose[0], sample.y - pose[1])
+        tr[_IDX['V']] = float(lyap[0]) if lyap is not None else _NAN
+        tr[_IDX['V_dot_bound']] = self._v_dot_bound(e_x, e_th, sample.v)
+        tr[_IDX['saturated']] = 1.0 if bool(sat[0]) else 0.0
+        tr[_IDX['v_raw']] = float(raw[0, 0])
+        tr[_IDX['omega_raw']] = float(raw[0, 1])
+        tr[_IDX['v']] = v
+        tr[_IDX['omega']] = w
+        self.tracking_msg.data = tr
+        self.tracking_pub.publish(self.tracking_msg)
+
+    def _v_dot_bound(self, e_x: np.ndarray, e_th: np.ndarray, v_d: float) -> float:
+        if self.law_name != 'pkblc':
+            return _NAN
+        from pkblc_ros.core.laws.pkblc import lyapunov_rate
+        return float(lyapunov_rate(e_x, e_th, np.asarray(v_d), self.law.params)[0])
+
+    def _within_limits(self, v: float, w: float) -> bool:
+        r = self.robot
+        if not (math.isfinite(v) and math.isfinite(w)):
+            return False
+        lim = 1.0 + 1e-9
+        if abs(v) > r.v_max * lim or abs(w) > r.omega_max * lim:
+            return False
+        lw, two_r = r.wheel_separation * w, 2.0 * r.wheel_radius
+        wmax = r.wheel_speed_max * lim
+        return abs((2.0 * v - lw) / two_r) <= wmax and abs((2.0 * v + lw) / two_r) <= wmax
+
+    def _zero(self, reason: str, cmd_ns: int, odom_ns: int | None = None) -> None:
+        if reason != self._zero_reason:
+            self.get_logger().info(f'zero command: {reason}')
+            self._zero_reason = reason
+        self._publish(0.0, 0.0, cmd_ns)
+        self._last_cmd = (0.0, 0.0)
+        self.zero_commands += 1
+        tr = self._track
+        for i in range(len(tr)):
+            tr[i] = _NAN
+        if odom_ns is not None:
+            tr[_IDX['odom_stamp']] = odom_ns * 1e-9
+        tr[_IDX['saturated']] = 0.0
+        tr[_IDX['v']] = 0.0
+        tr[_IDX['omega']] = 0.0
+        self.tracking_msg.data = tr
+        self.tracking_pub.publish(self.tracking_msg)
+
+    def _publish(self, v: float, w: float, stamp_ns: int) -> None:
+        self._twist.linear.x = v
+        self._twist.angular.z = w
+        if isinstance(self.cmd_msg, TwistStamped):
+            ns_to_time(max(stamp_ns, 0), self.cmd_msg.header.stamp)
+        self.cmd_pub.publish(self.cmd_msg)
+        if self.wheel_pub is not None:
+            wheels = twist_to_wheels(np.array([[v, w]]), self.robot)
+            self.wheel_msg.data = [float(wheels[0, 0]), float(wheels[0, 1])]
+            self.wheel_pub.publish(self.wheel_msg)
+
+    # ---- stop -----------------------------------------------------------------------------
+    def on_stop(self) -> None:
+        """Zero command on SIGINT / SIGTERM, delivered (acknowledged) before the node goes."""
+        stamp = self.get_clock().now().nanoseconds
+        if self.lockstep and self.odom_ns:
+            stamp = max(stamp, self.odom_ns)
+        self._publish(0.0, 0.0, stamp)
+        self.cmd_pub.wait_for_all_acked(Duration(seconds=1.0))
+        if self.wheel_pub is not None:
+            self.wheel_pub.wait_for_all_acked(Duration(seconds=1.0))
+        self.get_logger().info(
+            f'stopped with a zero command: {self.commands} commands, {self.zero_commands} zero, '
+            f'{self.missed} missed periods, {self.rejected} odometry rejected')
+
+
+def main(args: Sequence[str] | None = None) -> int:
+    return main_for(Controller, args, prog='controller')
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

@@ -1,0 +1,407 @@
+"""kinematic_sim: the core robot model and the protocol's disturbance streams behind ROS topics.
+
+Per step k (STUDY_PROTOCOL's order of operations, t_k = k dt computed, never accumulated)::
+
+    measured_k = Disturbances.measure(k, true_k)           -> odom (stamp t_k), ground_truth/odom
+    cmd_k      = saturate(command received for step k)    (the robot model's limits)
+    true_k+1   = integrate_arc(true_k, Disturbances.actuate(k, cmd_k), dt)
+
+The streams are keyed by ``(seed, trajectory, trial)`` exactly as in the study, so a lock-step run
+reproduces :func:`pkblc_ros.core.sim.simulate` of the same seed.
+
+Modes
+-----
+``lockstep``: publish ``/clock`` (t_k, when ``use_clock``) and the odometry of step k, wait for the
+command of step k (a TwistStamped whose stamp is t_k; with Twist or wheel speeds, the first command
+after the odometry), integrate, repeat, as fast as the loop allows. The odometry of a step is sent
+again every ``resend_timeout`` until its command arrives (best-effort subscribers may miss one).
+
+``realtime``: a timer at ``rate_hz``; the command in force is held (zero-order) and a command that
+arrives within a period takes effect from its arrival (the period is integrated piecewise); a
+command older than ``cmd_timeout`` stops the robot. Odometry of step k is stamped
+``start + k dt`` (start = the wall/ROS time of step 0).
+
+At the end (``steps``, 0 = the trajectory's length) the node writes ``report_path`` (JSON: times,
+true and measured poses, commands, counts) and, with ``exit_on_end``, exits.
+"""
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import threading
+import time
+from collections.abc import Sequence
+from pathlib import Path as FilePath
+from typing import Any
+
+from geometry_msgs.msg import Twist, TwistStamped
+from nav_msgs.msg import Odometry
+import numpy as np
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy)
+from rclpy.qos_overriding_options import QoSOverridingOptions
+from rosgraph_msgs.msg import Clock
+from std_msgs.msg import Float64MultiArray
+
+from pkblc_ros import topics
+from pkblc_ros.core.disturbances import Disturbances, make_scenario, SCENARIOS, ScenarioParams
+from pkblc_ros.core.params import Params, spec
+from pkblc_ros.core.robot import integrate_arc, RobotParams, saturate, wheels_to_twist
+from pkblc_ros.core.sim import initial_pose, LoopParams, n_steps
+from pkblc_ros.core.trajectories import make_trajectory, TRAJECTORIES
+from pkblc_ros.errors import ConfigError
+from pkblc_ros.ros.conversions import ns_to_time, pose_covariance_6x6, seconds_to_ns
+from pkblc_ros.ros.node_main import main_for, PkblcNode
+from pkblc_ros.ros.params import ParamsBinding
+
+CMD_INPUTS = ('twist', 'twist_stamped', 'wheel_speeds')
+
+
+@dataclasses.dataclass(frozen=True)
+class SimNodeParams(Params):
+    """kinematic_sim's own parameters (robot.*, scenario.* and <trajectory>.* come from core)."""
+
+    PREFIX = ''
+
+    mode: str = spec('realtime', description='realtime: timer at rate_hz; lockstep: wait for the '
+                     'command of each step', one_of=('realtime', 'lockstep'), read_only=True)
+    trajectory: str = spec('figure_eight', description='trajectory name: seed key, initial pose '
+                           'and length', one_of=tuple(TRAJECTORIES), read_only=True)
+    scenario: str = spec('ideal', description='disturbance scenario',
+                         one_of=tuple(SCENARIOS), read_only=True)
+    seed: int = spec(0, description='base seed of the disturbance streams', gt_eq=0,
+                     read_only=True)
+    trial: int = spec(0, description='trial index (stream key)', gt_eq=0, read_only=True)
+    dt: float = spec(0.02, description='model step (lock-step; real time uses 1 / rate_hz)',
+                     unit='s', gt=0.0, read_only=True)
+    rate_hz: float = spec(50.0, description='real-time step rate', unit='Hz', gt=0.0,
+                          read_only=True)
+    steps: int = spec(0, description='number of steps; 0 = round(trajectory length / dt)',
+                      gt_eq=0, read_only=True)
+    use_clock: bool = spec(False, description='publish /clock (sim time) at every step',
+                           read_only=True)
+    wait_for_subscribers: int = spec(1, description='odometry subscribers to wait for before '
+                                     'step 0', gt_eq=0, read_only=True)
+    cmd_input: str = spec('twist', description='command input: Twist or TwistStamped on cmd_vel, '
+                          'or Float64MultiArray [left, right] rad/s on wheel_speeds',
+                          one_of=CMD_INPUTS, read_only=True)
+    cmd_timeout: float = spec(0.5, description='real time: stop the robot when the last command '
+                              'is older than this', unit='s', gt=0.0)
+    resend_timeout: float = spec(0.25, description='lock-step: send the odometry of a step again '
+                                 'when its command has not come within this', unit='s', gt=0.0)
+    initial_pose: str = spec('', description="'x,y,theta' (m, m, rad); empty = the reference pose "
+                             'at t=0 displaced by the initial offsets', read_only=True)
+    initial_dx: float = spec(-0.10, description='initial offset along the reference heading',
+                             unit='m', read_only=True)
+    initial_dy: float = spec(0.15, description='initial offset left of the reference', unit='m',
+                             read_only=True)
+    initial_dtheta: float = spec(0.15, description='initial heading offset', unit='rad',
+                                 read_only=True)
+    odom_frame: str = spec('odom', description='frame of the odometry pose', read_only=True)
+    base_frame: str = spec('base_link', description='child frame of the odometry',
+                           read_only=True)
+    exit_on_end: bool = spec(False, description='exit when the last step is done',
+                             read_only=True)
+    report_path: str = spec('', description='JSON report written at the end (empty = none)',
+                            read_only=True)
+
+
+def _parse_pose(text: str) -> np.ndarray:
+    parts = [p for p in text.replace(' ', '').split(',') if p]
+    try:
+        vals = [float(p) for p in parts]
+    except ValueError:
+        vals = []
+    if len(vals) != 3 or not all(math.isfinite(v) for v in vals):
+        raise ConfigError(f"initial_pose with value {text!r} must be 'x,y,theta' (3 numbers)")
+    return np.array([vals])
+
+
+class KinematicSim(PkblcNode):
+    """The simulator node (see the module docstring)."""
+
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__('kinematic_sim', **kwargs)
+        self.cfg = ParamsBinding(self, SimNodeParams, prefix='').value
+        cfg = self.cfg
+        self.robot = ParamsBinding(self, RobotParams, prefix='robot',
+                                   read_only=tuple(f.name for f in RobotParams.fields())).value
+        base = make_scenario(cfg.scenario)
+        self.scenario: ScenarioParams = ParamsBinding(
+            self, ScenarioParams, prefix='scenario', defaults=base.as_dict(),
+            read_only=tuple(f.name for f in ScenarioParams.fields())).value
+        traj_cls = TRAJECTORIES[cfg.trajectory]
+        traj_params = ParamsBinding(self, traj_cls, prefix=cfg.trajectory,
+                                    read_only=tuple(f.name for f in traj_cls.fields())).value
+        self.trajectory = make_trajectory(cfg.trajectory, traj_params.as_dict())
+        self.realtime = cfg.mode == 'realtime'
+        self.dt = 1.0 / cfg.rate_hz if self.realtime else cfg.dt
+        self.steps = cfg.steps if cfg.steps > 0 else n_steps(self.trajectory, self.dt)
+        if cfg.initial_pose:
+            pose0 = _parse_pose(cfg.initial_pose)
+        else:
+            loop = LoopParams(dt=self.dt, initial_dx=cfg.initial_dx, initial_dy=cfg.initial_dy,
+                              initial_dtheta=cfg.initial_dtheta)
+            pose0 = initial_pose(self.trajectory, loop, 1)
+        self.pose = pose0.astype(np.float64)
+        self.disturbances = Disturbances(self.scenario, trajectory=cfg.trajectory,
+                                         trials=[cfg.trial], base_seed=cfg.seed)
+        cov = pose_covariance_6x6(self.disturbances.pose_covariance())
+
+        reliable = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
+                              durability=DurabilityPolicy.VOLATILE,
+                              history=HistoryPolicy.KEEP_LAST)
+        qos_opts = QoSOverridingOptions.with_default_policies()
+        self.odom_pub = self.create_publisher(Odometry, topics.ODOM, reliable,
+                                              qos_overriding_options=qos_opts)
+        self.truth_pub = self.create_publisher(Odometry, topics.GROUND_TRUTH, reliable)
+        self.clock_pub = (self.create_publisher(Clock, topics.CLOCK, reliable)
+                          if cfg.use_clock else None)
+        self.odom_msg = self._odometry(cov)
+        self.truth_msg = self._odometry([0.0] * 36)
+        self.clock_msg = Clock()
+
+        # latest command: (v, omega, stamp_ns or None, monotonic receipt time)
+        self._cmd: tuple[float, float, int | None, float] | None = None
+        self._arrivals: list[tuple[float, float, float]] = []   # (receipt, v, omega) this period
+        self._held: tuple[float, float, float] | None = None     # the command in force
+        self._cmd_event = False
+        if cfg.cmd_input == 'twist':
+            self.create_subscription(Twist, topics.CMD_VEL, self._on_twist, reliable,
+                                     qos_overriding_options=qos_opts)
+        elif cfg.cmd_input == 'twist_stamped':
+            self.create_subscription(TwistStamped, topics.CMD_VEL, self._on_twist_stamped,
+                                     reliable, qos_overriding_options=qos_opts)
+        else:
+            self.create_subscription(Float64MultiArray, topics.WHEEL_SPEEDS, self._on_wheels,
+                                     reliable, qos_overriding_options=qos_opts)
+
+        n = self.steps
+        self.hist_pose = np.full((n, 3), np.nan)
+        self.hist_meas = np.full((n, 3), np.nan)
+        self.hist_cmd = np.full((n, 2), np.nan)
+        self.hist_stamp = np.zeros(n, dtype=np.int64)
+        self.k = 0
+        self.missed = 0
+        self.resent = 0
+        self.late = 0
+        self.start_ns = 0
+        self.loop_s = 0.0
+        self._last_exec = np.zeros((1, 2))
+        self._timer = None
+        self.get_logger().info(
+            f'ready: {cfg.mode}, trajectory {cfg.trajectory}, scenario {cfg.scenario}, seed '
+            f'{cfg.seed}, trial {cfg.trial}, {self.steps} steps of {self.dt} s')
+
+    # ---- messages -------------------------------------------------------------------------
+    def _odometry(self, cov: Sequence[float]) -> Odometry:
+        msg = Odometry()
+        msg.header.frame_id = self.cfg.odom_frame
+        msg.child_frame_id = self.cfg.base_frame
+        msg.pose.covariance = [float(c) for c in cov]
+        return msg
+
+    def _fill(self, msg: Odometry, pose: np.ndarray, stamp_ns: int) -> None:
+        ns_to_time(stamp_ns, msg.header.stamp)
+        p = msg.pose.pose
+        p.position.x = float(pose[0])
+        p.position.y = float(pose[1])
+        h = 0.5 * float(pose[2])
+        p.orientation.z = math.sin(h)
+        p.orientation.w = math.cos(h)
+        msg.twist.twist.linear.x = float(self._last_exec[0, 0])
+        msg.twist.twist.angular.z = float(self._last_exec[0, 1])
+
+    def _publish_step(self, k: int, stamp_ns: int) -> None:
+        """Measure step k (exactly once per k), record, publish clock, odometry, ground truth."""
+        meas = self.disturbances.measure(k, self.pose)
+        self.hist_pose[k] = self.pose[0]
+        self.hist_meas[k] = meas[0]
+        self.hist_stamp[k] = stamp_ns
+        self._fill(self.odom_msg, meas[0], stamp_ns)
+        self._fill(self.truth_msg, self.pose[0], stamp_ns)
+        self._send(stamp_ns)
+
+    def _send(self, stamp_ns: int) -> None:
+        if self.clock_pub is not None:
+            ns_to_time(stamp_ns, self.clock_msg.clock)
+            self.clock_pub.publish(self.clock_msg)
+        self.odom_pub.publish(self.odom_msg)
+        self.truth_pub.publish(self.truth_msg)
+
+    # ---- commands -------------------------------------------------------------------------
+    def _take(self, v: float, w: float, stamp_ns: int | None) -> None:
+        now = time.monotonic()
+        self._cmd = (v, w, stamp_ns, now)
+        self._arrivals.append((now, v, w))
+        self._cmd_event = True
+
+    def _on_twist(self, msg: Twist) -> None:
+        self._take(msg.linear.x, msg.angular.z, None)
+
+    def _on_twist_stamped(self, msg: TwistStamped) -> None:
+        st = msg.header.stamp
+        self._take(msg.twist.linear.x, msg.twist.angular.z, st.sec * 1_000_000_000 + st.nanosec)
+
+    def _on_wheels(self, msg: Float64MultiArray) -> None:
+        if len(msg.data) != 2:
+            self.get_logger().warning(f'wheel_speeds needs [left, right], got {len(msg.data)} '
+                                      'values; ignored', throttle_duration_sec=2.0)
+            return
+        vw = wheels_to_twist(np.array([[msg.data[0], msg.data[1]]]), self.robot)
+        self._take(float(vw[0, 0]), float(vw[0, 1]), None)
+
+    def _apply(self, k: int, cmd: np.ndarray, duration: float) -> np.ndarray:
+        """Saturate (robot model), slip of step k, exact arc over ``duration``."""
+        sat, _ = saturate(cmd, self.robot)
+        exe = self.disturbances.actuate(k, sat)
+        self.pose = integrate_arc(self.pose, exe, duration)
+        self._last_exec = exe
+        return sat
+
+    # ---- lock-step ------------------------------------------------------------------------
+    def _wait_subscribers(self, executor: SingleThreadedExecutor,
+                          stop: threading.Event) -> None:
+        want = self.cfg.wait_for_subscribers
+        if want <= 0:
+            return
+        logged = time.monotonic()
+        while not stop.is_set() and self.odom_pub.get_subscription_count() < want:
+            executor.spin_once()
+            if time.monotonic() - logged > 5.0:
+                logged = time.monotonic()
+                self.get_logger().info(
+                    f'waiting for {want} odometry subscriber(s), have '
+                    f'{self.odom_pub.get_subscription_count()}')
+
+    def run(self, executor: SingleThreadedExecutor, stop: threading.Event) -> None:
+        self._wait_subscribers(executor, stop)
+        if stop.is_set():
+            return
+        t0 = time.monotonic()
+        if self.realtime:
+            self._run_realtime(executor, stop)
+        else:
+            self._run_lockstep(executor, stop)
+        self.loop_s = time.monotonic() - t0
+        if self.k >= self.steps:
+            self._finish()
+        if self.cfg.exit_on_end:
+            self.done = True
+        super().run(executor, stop)
+
+    def _run_lockstep(self, executor: SingleThreadedExecutor, stop: threading.Event) -> None:
+        dt = self.dt
+        resend = self.cfg.resend_timeout
+        stamped = self.cfg.cmd_input == 'twist_stamped'
+        cmd = np.zeros((1, 2))
+        spin = executor.spin_once
+        clock = time.monotonic
+        while self.k < self.steps and not stop.is_set():
+            k = self.k
+            stamp_ns = seconds_to_ns(k * dt)
+            self._cmd = None
+            self._cmd_event = False
+            self._publish_step(k, stamp_ns)
+            sent = clock()
+            while not stop.is_set():
+                if self._cmd_event:
+                    self._cmd_event = False
+                    c = self._cmd
+                    if c is not None and (not stamped or c[2] == stamp_ns):
+                        break
+                spin()
+                if not self._cmd_event and clock() - sent > resend:
+                    self.resent += 1
+                    self._send(stamp_ns)
+                    sent = clock()
+            else:
+                return
+            cmd[0, 0] = c[0]
+            cmd[0, 1] = c[1]
+            self.hist_cmd[k] = self._apply(k, cmd, dt)[0]
+            self.k = k + 1
+
+    # ---- real time ------------------------------------------------------------------------
+    def _run_realtime(self, executor: SingleThreadedExecutor, stop: threading.Event) -> None:
+        period = 1.0 / self.cfg.rate_hz
+        self.start_ns = self.get_clock().now().nanoseconds
+        self._publish_step(0, self.start_ns)
+        self._t_prev = time.monotonic()
+        self._arrivals = []
+        self._timer = self.create_timer(period, self._on_tick)
+        while not stop.is_set() and self.k < self.steps:
+            executor.spin_once()
+        self.destroy_timer(self._timer)
+        self._timer = None
+
+    def _on_tick(self) -> None:
+        """Integrate the period that just ended, then measure and publish the next step."""
+        if self.k >= self.steps:
+            return
+        now = time.monotonic()
+        k = self.k
+        period = 1.0 / self.cfg.rate_hz
+        span = max(now - self._t_prev, 1e-9)
+        if span > 1.5 * period:
+            self.late += 1
+        timeout = self.cfg.cmd_timeout
+        # piecewise zero-order hold: the command in force at the start, then each arrival
+        pieces: list[tuple[float, float, float]] = []
+        prev = self._held
+        arrivals = self._arrivals
+        self._arrivals = []
+        if not arrivals and k > 0 and self._cmd is not None:
+            self.missed += 1
+        start_cmd = prev if prev is not None and self._t_prev - prev[0] <= timeout else None
+        pieces.append((self._t_prev, *(start_cmd[1:] if start_cmd else (0.0, 0.0))))
+        for a in arrivals:
+            pieces.append((min(max(a[0], self._t_prev), now), a[1], a[2]))
+        if arrivals:
+            self._held = arrivals[-1]
+        cmd = np.zeros((1, 2))
+        sat = np.zeros((1, 2))
+        for i, (t0, v, w) in enumerate(pieces):
+            t1 = pieces[i + 1][0] if i + 1 < len(pieces) else now
+            if t1 <= t0:
+                continue
+            cmd[0, 0], cmd[0, 1] = v, w
+            sat = self._apply(k, cmd, self.dt * (t1 - t0) / span)
+        self.hist_cmd[k] = sat[0]
+        self._t_prev = now
+        self.k = k + 1
+        if self.k < self.steps:
+            self._publish_step(self.k, self.start_ns + seconds_to_ns(self.k * self.dt))
+
+    # ---- end ------------------------------------------------------------------------------
+    def _finish(self) -> None:
+        self.get_logger().info(
+            f'done: {self.steps} steps in {self.loop_s:.3f} s, resent {self.resent}, missed '
+            f'{self.missed}, late {self.late}')
+        path = self.cfg.report_path
+        if not path:
+            return
+        cfg = self.cfg
+        report = {
+            'mode': cfg.mode, 'trajectory': cfg.trajectory, 'scenario': cfg.scenario,
+            'seed': cfg.seed, 'trial': cfg.trial, 'dt': self.dt, 'steps': self.steps,
+            'start_ns': self.start_ns, 'resent': self.resent, 'missed': self.missed,
+            'late': self.late, 'loop_s': self.loop_s,
+            't': (np.arange(self.steps) * self.dt).tolist(),
+            'stamp_ns': self.hist_stamp.tolist(),
+            'pose': self.hist_pose.tolist(), 'pose_meas': self.hist_meas.tolist(),
+            'cmd': self.hist_cmd.tolist(), 'final_pose': self.pose[0].tolist(),
+        }
+        out = FilePath(path)
+        tmp = out.with_name(out.name + '.tmp')
+        tmp.write_text(json.dumps(report))
+        tmp.replace(out)
+
+
+def main(args: Sequence[str] | None = None) -> int:
+    return main_for(KinematicSim, args, prog='kinematic_sim')
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())
