@@ -1,7 +1,7 @@
 """One closed-loop run, described as data: law, trajectory, scenario, seed, trial and overrides.
 
-Shared by ``pkblc-sim``, ``pkblc-bringup`` and the nodes so that ``--set NAME=VALUE`` means the same
-everywhere. Override groups: ``<law>.<gain>`` (or a bare gain name of the chosen law),
+Shared by ``pkblc-sim``, ``pkblc-bringup`` and the nodes so that ``--set NAME=VALUE`` means the
+same everywhere. Override groups: ``<law>.<gain>`` (or a bare gain name of the chosen law),
 ``robot.<field>``, ``scenario.<field>``, ``loop.<field>``, ``metrics.<field>`` and
 ``trajectory.<field>`` (or ``<trajectory name>.<field>``).
 """

@@ -28,8 +28,8 @@ def bare_loop(n: int, steps: int, noisy: bool, dt: float = 0.02) -> float:
     traj = make_trajectory('figure_eight')
     t = np.arange(steps) * dt
     ref = traj.sample(t)
-    xr, yr, thr, vr, wr = (np.asarray(a).tolist() for a in (ref.x, ref.y, ref.theta, ref.v,
-                                                             ref.omega))
+    xr, yr, thr, vr, wr = (np.asarray(a).tolist()
+                           for a in (ref.x, ref.y, ref.theta, ref.v, ref.omega))
     pose = initial_pose(traj, LoopParams(), n)
     x, y, th = pose[:, 0].copy(), pose[:, 1].copy(), pose[:, 2].copy()
     rng = np.random.default_rng(0)
@@ -91,7 +91,8 @@ def step_cost_us(law_name: str, n: int = 1, repeats: int = 300) -> float:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument('--steps', type=int, default=2000, help='steps per throughput run (2000 = a 40 s protocol run)')
+    ap.add_argument('--steps', type=int, default=2000,
+                    help='steps per throughput run (2000 = a 40 s protocol run)')
     ap.add_argument('--laws', default=','.join(LAW_NAMES))
     ap.add_argument('--quick', action='store_true', help='N = 10 000 only for pkblc')
     args = ap.parse_args(argv)
@@ -100,8 +101,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f'numpy {np.__version__}, python {sys.version.split()[0]}, {steps} steps per run')
     ceil_ideal = bare_loop(10_000, steps, noisy=False)
     ceil_noisy = bare_loop(10_000, steps, noisy=True)
-    print(f'bare numpy loop (unicycle + P-KBLC), N = 10 000: {ceil_ideal:,.0f} robot-steps/s ideal,'
-          f' {ceil_noisy:,.0f} with noise and slip')
+    print(f'bare numpy loop (unicycle + P-KBLC), N = 10 000: {ceil_ideal:,.0f} robot-steps/s '
+          f'ideal, {ceil_noisy:,.0f} with noise and slip')
     print()
     head = (f'{"law":<22} {"step N=1 [us]":>14} {"N=1 [steps/s]":>14} {"N=100":>12} '
             f'{"N=10k ideal":>12} {"ratio":>6} {"N=10k n+s":>12} {"ratio":>6}')

@@ -10,3 +10,5 @@ if [ -z "${ROS_DOMAIN_ID:-}" ]; then
 fi
 export ROS_PYTHON_CHECK_FIELDS="${ROS_PYTHON_CHECK_FIELDS:-1}"
 export PYTHONDONTWRITEBYTECODE=1
+# Small dense solves (LQR's DARE) are 20x slower with OpenBLAS threads fighting on a busy 2-core box.
+export OPENBLAS_NUM_THREADS="${OPENBLAS_NUM_THREADS:-1}" OMP_NUM_THREADS="${OMP_NUM_THREADS:-1}"

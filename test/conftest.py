@@ -1,10 +1,14 @@
-"""Test-wide environment: loopback-only DDS on a domain of this run's own, checked message fields."""
+"""Test-wide environment: loopback-only DDS on a domain of this run's own, checked fields."""
 from __future__ import annotations
 
 import fcntl
 import os
 
-import pytest
+# before numpy loads: one BLAS thread (small solves are far slower with threads on 2 busy cores)
+os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
+os.environ.setdefault('OMP_NUM_THREADS', '1')
+
+import pytest  # noqa: E402 (after the BLAS environment)
 
 _DOMAIN_LOCK = None
 

@@ -11,8 +11,6 @@ import sys
 from collections.abc import Sequence
 from typing import Any
 
-import numpy as np
-
 from pkblc_ros.core.disturbances import SCENARIOS
 from pkblc_ros.core.laws import LAW_NAMES
 from pkblc_ros.core.metrics import METRIC_NAMES, run_record, sim_metrics

@@ -18,7 +18,8 @@ def wrap(a: npt.ArrayLike) -> FloatArray:
 
 
 def as_batch(value: npt.ArrayLike, cols: int, name: str) -> FloatArray:
-    """Return ``value`` as a float64 ``(N, cols)`` array; a ``(cols,)`` vector becomes ``(1, cols)``.
+    """Return ``value`` as a float64 ``(N, cols)`` array; a ``(cols,)`` vector becomes
+    ``(1, cols)``.
 
     Raises
     ------

@@ -74,7 +74,8 @@ def make_scenario(name: str, overrides: Mapping[str, Any] | None = None) -> Scen
     return base.replace(**dict(overrides or {})) if overrides else base
 
 
-def stream_seed(base_seed: int, trajectory: str, trial: int, stream: int) -> np.random.SeedSequence:
+def stream_seed(base_seed: int, trajectory: str, trial: int,
+                stream: int) -> np.random.SeedSequence:
     """The seed of one random stream of one trial (stable across machines and numpy versions)."""
     if base_seed < 0 or trial < 0:
         raise ConfigError(f'seed and trial must be >= 0, got seed={base_seed}, trial={trial}')

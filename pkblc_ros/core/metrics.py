@@ -8,9 +8,9 @@ Per run (samples k = 0..K-1, TRUE pose against the timed reference)::
     in_tolerance_pct = 100 * mean(e_k <= tolerance)
     accepted = in_tolerance_pct >= 100 * accept_fraction   (our rule; the paper defines none)
 
-Beyond the paper: heading RMSE, cross-track (contour) RMSE = distance to the path as a set (fair to
-the geometric laws, which do not follow the clock), final error, settling time into the band (NaN if
-the run ends outside it), share of saturated steps, and omega's total variation per second
+Beyond the paper: heading RMSE, cross-track (contour) RMSE = distance to the path as a set (fair
+to the geometric laws, which do not follow the clock), final error, settling time into the band
+(NaN if the run ends outside it), share of saturated steps, and omega's total variation per second
 (chattering).
 """
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """Parameters as data with a schema (generate_parameter_library's vocabulary).
 
-A parameter set is a frozen dataclass whose fields are declared with :func:`spec`. It validates itself
-on construction and raises one :class:`ConfigError` listing every violation, e.g.
+A parameter set is a frozen dataclass whose fields are declared with :func:`spec`. It validates
+itself on construction and raises one :class:`ConfigError` listing every violation, e.g.
 ``pkblc.k_y with value -1.0 must be greater than 0.0``. The ROS nodes declare each field as a ROS
 parameter from the same metadata (description, unit, range, read_only), and the study YAML goes
 through :meth:`Params.from_mapping`.

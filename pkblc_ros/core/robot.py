@@ -1,4 +1,4 @@
-"""Differential-drive robot model: parameters, twist <-> wheel speeds, saturation, exact integration.
+"""Differential-drive robot model: parameters, twist <-> wheel speeds, saturation, integration.
 
 Kinematics (paper section III, unicycle under no lateral slip)::
 
@@ -21,7 +21,7 @@ from pkblc_ros.core.params import Params, spec
 
 @dataclasses.dataclass(frozen=True)
 class RobotParams(Params):
-    """Differential-drive geometry and actuator limits (defaults: STUDY_PROTOCOL 'Robot and loop')."""
+    """Differential-drive geometry and actuator limits (STUDY_PROTOCOL 'Robot and loop')."""
 
     PREFIX = 'robot'
 
@@ -46,15 +46,17 @@ def wheels_to_twist(wheels: FloatArray, robot: RobotParams) -> FloatArray:
     """``(N, 2)`` [w_left, w_right] rad/s -> ``(N, 2)`` [v, omega]."""
     r = robot.wheel_radius
     left, right = wheels[:, 0], wheels[:, 1]
-    return np.stack((r * (right + left) / 2.0, r * (right - left) / robot.wheel_separation), axis=1)
+    return np.stack((r * (right + left) / 2.0, r * (right - left) / robot.wheel_separation),
+                    axis=1)
 
 
 def saturate(cmd: FloatArray, robot: RobotParams) -> tuple[FloatArray, BoolArray]:
     """Protocol step 6: clip v and omega, then each wheel speed; return (command, saturated).
 
     ``saturated[i]`` is True when any clip acted on robot i. A command that no clip touches passes
-    through bit for bit (the wheel round trip is only evaluated where a wheel limit acts). Non-finite
-    inputs become a zero command, flagged as saturated, so nothing non-finite reaches the actuators.
+    through bit for bit (the wheel round trip is only evaluated where a wheel limit acts).
+    Non-finite inputs become a zero command, flagged as saturated, so nothing non-finite reaches
+    the actuators.
     """
     finite = np.isfinite(cmd).all(axis=1)
     raw = np.where(finite[:, None], cmd, 0.0)
@@ -80,8 +82,9 @@ def saturate(cmd: FloatArray, robot: RobotParams) -> tuple[FloatArray, BoolArray
 def integrate_arc(pose: FloatArray, cmd: FloatArray, dt: float) -> FloatArray:
     """Protocol step 9: exact integration of a constant (v, omega) over dt (zero-order hold).
 
-    ``h = omega dt / 2``, ``c = v dt sinc(h)``, ``x += c cos(theta + h)``, ``y += c sin(theta + h)``,
-    ``theta += omega dt``. The heading is not wrapped. Returns a new ``(N, 3)`` array.
+    ``h = omega dt / 2``, ``c = v dt sinc(h)``, ``x += c cos(theta + h)``,
+    ``y += c sin(theta + h)``, ``theta += omega dt``. The heading is not wrapped. Returns a new
+    ``(N, 3)`` array.
     """
     h = 0.5 * dt * cmd[:, 1]
     c = dt * cmd[:, 0] * np.sinc(h / np.pi)

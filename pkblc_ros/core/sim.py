@@ -68,8 +68,8 @@ class SimResult:
     ``pose (N, K, 3)`` true pose before step k, ``cmd (N, K, 2)`` commanded (saturated),
     ``saturated (N, K)``. With ``record='full'`` also ``pose_meas``, ``cmd_raw``,
     ``errors (N, K, 3)`` [e_x, e_y, e_theta] from the measured pose and ``V (N, K)`` (NaN when the
-    law defines none). ``final_pose (N, 3)`` is the pose after the last step. ``law_seconds`` is the
-    wall time spent inside ``law.step``.
+    law defines none). ``final_pose (N, 3)`` is the pose after the last step. ``law_seconds`` is
+    the wall time spent inside ``law.step``.
     """
 
     dt: float

@@ -6,9 +6,10 @@ speed and turn rate follow the paper's section III::
     theta_d = atan2(yd', xd'),  v_d = sqrt(xd'^2 + yd'^2),
     omega_d = (xd' yd'' - yd' xd'') / (xd'^2 + yd'^2 + eps),  eps = 1e-9
 
-The five analytic trajectories of STUDY_PROTOCOL.md are parameterised dataclasses; :class:`TimedPath`
-gives the same interface for timed waypoints (a stamped nav_msgs/Path, a CSV) through a C2 cubic
-spline. :class:`PathGeometry` answers the arc-length and closest-point queries of the geometric laws.
+The five analytic trajectories of STUDY_PROTOCOL.md are parameterised dataclasses;
+:class:`TimedPath` gives the same interface for timed waypoints (a stamped nav_msgs/Path, a CSV)
+through a C2 cubic spline. :class:`PathGeometry` answers the arc-length and closest-point queries
+of the geometric laws.
 """
 from __future__ import annotations
 
@@ -34,7 +35,7 @@ OMEGA_EPS = 1e-9
 
 @dataclasses.dataclass(frozen=True)
 class RefSample:
-    """The reference at time(s) t. Fields are floats or arrays of t's shape (broadcast over robots)."""
+    """The reference at time(s) t: floats, or arrays of t's shape (broadcast over robots)."""
 
     t: Any
     x: Any
@@ -290,7 +291,7 @@ class Closest:
     s: FloatArray                 # arc length of the closest point (N,)
     point: FloatArray             # (N, 2)
     heading: FloatArray           # path tangent angle there (N,)
-    cross_track: FloatArray       # signed lateral offset, + when the robot is left of the path (N,)
+    cross_track: FloatArray       # signed lateral offset, + when left of the path (N,)
     t: FloatArray                 # reference time at the closest point (N,)
 
 

@@ -89,9 +89,9 @@ def test_model_based_laws_converge_into_the_band_from_a_grid_of_initial_errors(n
     traj = make_trajectory(traj_name)
     grid = [(dx, dy, dth) for dx in (-0.5, 0.0, 0.5) for dy in (-0.5, 0.5)
             for dth in (-0.5, 0.5)]
-    pose0 = np.concatenate([initial_pose(traj, LoopParams(initial_dx=dx, initial_dy=dy,
-                                                           initial_dtheta=dth))
-                            for dx, dy, dth in grid])
+    offsets = [LoopParams(initial_dx=dx, initial_dy=dy, initial_dtheta=dth)
+               for dx, dy, dth in grid]
+    pose0 = np.concatenate([initial_pose(traj, off) for off in offsets])
     res = simulate(make_law(name), traj, pose0, record='metrics')
     m = sim_metrics(res, traj)
     settle = m['settling_time']

@@ -20,7 +20,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from pkblc_ros.core.arrays import FloatArray
-from pkblc_ros.core.params import Params
+from pkblc_ros.core.params import Params  # noqa: F401 (re-exported for annotations)
 from pkblc_ros.core.robot import RobotParams
 from pkblc_ros.core.trajectories import PathGeometry, RefSample, Trajectory
 
@@ -29,7 +29,7 @@ State = dict[str, np.ndarray]
 
 @dataclasses.dataclass(frozen=True)
 class Reference:
-    """Everything a law may legitimately look at: the sample at t and the whole timed trajectory."""
+    """Everything a law may legitimately look at: the sample at t and the whole timed path."""
 
     t: float
     sample: RefSample
@@ -51,7 +51,7 @@ class Reference:
 
 
 class Law:
-    """Base class: subclasses set ``name``, ``Params``, ``has_feedforward`` and implement ``step``."""
+    """Base class: subclasses set ``name``, ``Params``, the flags, and implement ``step``."""
 
     name: ClassVar[str] = ''
     Params: ClassVar[type[Params]]
@@ -65,7 +65,8 @@ class Law:
         if params is None or isinstance(params, Mapping):
             params = self.Params.from_mapping(params or {})
         if not isinstance(params, self.Params):
-            raise TypeError(f'{self.name} needs {self.Params.__name__}, got {type(params).__name__}')
+            raise TypeError(
+                f'{self.name} needs {self.Params.__name__}, got {type(params).__name__}')
         self.params = params
         self.robot = robot if robot is not None else RobotParams()
 

@@ -86,4 +86,5 @@ class Pkblc(Law):
         return stack_cmd(v, omega), state
 
     def lyapunov(self, errors: tuple[FloatArray, FloatArray, FloatArray]) -> FloatArray:
-        return lyapunov(errors[0], errors[1], errors[2], self.params.k_y)  # type: ignore[attr-defined]
+        k_y = self.params.k_y  # type: ignore[attr-defined]
+        return lyapunov(errors[0], errors[1], errors[2], k_y)
