@@ -13,6 +13,7 @@ search:
   min_step: 1.1
   max_evaluations: 80
   probe: 0.1
+  min_improvement: 0.001     # a move must cut the mean RMSE by 0.1 % (no drifting on flats)
 laws:                        # which gains are tuned; the rest keep their documented values
   pkblc:
     tune: [k_x0, k_x1, k_y, k_theta0, k_theta1]

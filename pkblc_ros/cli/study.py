@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import signal
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -116,12 +117,18 @@ def _tune(args: argparse.Namespace) -> int:
     return 0
 
 
+def _terminate(signum: int, frame: object) -> None:
+    raise KeyboardInterrupt   # SIGTERM: unwind, so the worker pool is shut down with us
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     os.environ.setdefault('MPLBACKEND', 'Agg')
     for name in ('OPENBLAS_NUM_THREADS', 'OMP_NUM_THREADS', 'MKL_NUM_THREADS'):
-        os.environ.setdefault(name, '1')   # before numpy loads: tiny matrices, one thread is faster
+        os.environ.setdefault(name, '1')   # before numpy loads: one thread is faster here
     parser = build_parser()
     args = parser.parse_args(argv)
+    if argv is None:   # the console script: SIGTERM unwinds like Ctrl-C
+        signal.signal(signal.SIGTERM, _terminate)
     try:
         return _run(args) if args.command == 'run' else _tune(args)
     except ConfigError as err:

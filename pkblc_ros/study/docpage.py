@@ -75,6 +75,35 @@ def _observations(result: StudyResult) -> list[str]:
     return out
 
 
+def _geometric_note(result: StudyResult) -> str:
+    rows = _rows_by_law(result)
+    geo = [g for g in GEOMETRIC if g in rows]
+    if not geo:
+        return ''
+    ours = [rows[g]['rmse_mean'] for g in geo]
+    contour = [_mean(result, g, 'cross_track_rmse') for g in geo]
+    paper = [report.PAPER_TABLE1[g][0] for g in geo]
+    return (f'Here their mean timed RMSE is {min(ours):.3f}-{max(ours):.3f} m (paper: '
+            f'{min(paper):.3f}-{max(paper):.3f} m) while their contour RMSE is '
+            f'{min(contour):.3f}-{max(contour):.3f} m.')
+
+
+def _mpc_note(result: StudyResult) -> str:
+    rows = _rows_by_law(result)
+    if 'mpc_grid' not in rows:
+        return ''
+    r = rows['mpc_grid']
+    timing = {t['law']: t['law_us_per_robot_step'] for t in report.timing_by_law(result)}
+    rank = sorted(timing, key=lambda k: -timing[k]).index('mpc_grid') + 1
+    tv = {lab: _mean(result, lab, 'omega_tv') for lab in result.config.law_labels}
+    tv_rank = sorted(tv, key=lambda k: -tv[k]).index('mpc_grid') + 1
+    return (f'Because it follows the clock, its mean RMSE here is {r["rmse_mean"]:.4f} m against '
+            f'the paper\'s {report.PAPER_TABLE1["mpc_grid"][0]:.4f} m. Its weaknesses are the '
+            f'quantised command (omega total variation rank {tv_rank} of {len(tv)}, highest '
+            f'first) and its compute cost: {timing["mpc_grid"]:.1f} us per robot-step, rank '
+            f'{rank} of {len(timing)} (most expensive first) in this run.')
+
+
 def _timing(result: StudyResult) -> str:
     rows = report.timing_by_law(result)
     body = [[report.display_name(result.config, r['law']), f'{r["law_us_per_robot_step"]:.2f}',
@@ -94,6 +123,7 @@ def render(result: StudyResult, figures: dict[str, str], bench: str) -> str:
     n_runs = len(result.table)
     obs = '\n'.join(f'- {o}' for o in _observations(result))
     comp_md = report.comparison_files(result)[0].split('\n', 2)[2]
+    geo, mpc = _geometric_note(result), _mpc_note(result)
     fig_md = '\n\n'.join(f'![{title}]({path})' for title, path in figures.items())
     return f'''# Monte Carlo study: the paper's Table 1, reproduced
 
@@ -119,7 +149,16 @@ The results folder holds `runs.csv` (per-run metrics, canonical order), `summary
 `comparisons.*` (paired bootstrap against {cfg.report.reference_law}), `fig1..3*.png`, `study.rrd`
 (Rerun), `config_used.yaml` (the resolved config; it reruns the study), `versions.json` and
 `timing.csv` (wall-clock figures, the only file that changes between two runs). Two runs of the
-same config give byte-identical metric tables, whatever `--workers` or `--scheduler`.
+same config give byte-identical metric tables, whatever `--workers`, `--scheduler` or
+`study.batch_rows` (each trial draws from its own stream keyed by (seed, trajectory, trial); the
+tests check 1 vs 2 workers, sub-batches and a Dask `LocalCluster` bit for bit). Across different
+machines, identical numpy/scipy versions are needed for the last bit (the vectorised transcendental
+functions differ between CPU instruction sets by an ulp).
+
+For a Dask cluster, install pkblc_ros on every worker and start them with
+`OPENBLAS_NUM_THREADS=1` (the local pool does this itself: the laws solve thousands of 3 x 3
+problems, where a multi-threaded BLAS is about 4x slower). Trials scale to thousands: each
+(law, trajectory) is split into sub-batches of at most `study.batch_rows` robots.
 
 ## Table 1: this study beside the paper
 
@@ -156,14 +195,12 @@ same config give byte-identical metric tables, whatever `--workers` or `--schedu
   correction lags the timed reference under `noise_slip`; this scenario dominates the RMSE spread.
 - **The geometric laws do not follow the clock.** Pure Pursuit, Adaptive Pure Pursuit and Stanley
   steer to the path and command the reference speed at the closest point (`k_s = 0`, the classic
-  laws). Their distance to the path (contour RMSE) is small, but the error to the TIMED reference
-  grows whenever they fall behind (slip, the initial offset), which is what the paper's RMSE
-  measures. The paper's large geometric-law errors are reproduced for the same reason.
+  laws). Their distance to the path (contour RMSE) stays small, but the error to the TIMED
+  reference, which is what the paper's RMSE measures, grows whenever they fall behind (wheel slip,
+  the initial offset) and is never recovered. {geo}
 - **The simplified MPC** is a grid search over constant (v, omega) candidates around the
-  feedforward with a short horizon, on the timed reference. Here it tracks the clock, so it does
-  far better than the paper's 0.31 m; its weaknesses are the grid resolution (the command is
-  quantised, visible in its omega total variation) and its cost per control step, by far the
-  largest of the eight.
+  feedforward, with a short horizon, on the TIMED reference (the paper's 'simplified' baseline,
+  named as such). {mpc}
 
 ## Figures
 

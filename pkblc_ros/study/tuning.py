@@ -9,7 +9,8 @@ over the same samples, so that no law wins by chattering.
 Search: a multiplicative coordinate search from the law's documented starting point (its Params
 defaults, or ``start`` in the tuning config). For each tuned gain in turn, the two candidates
 ``g * step`` and ``g / step`` are evaluated (in parallel); the best one is taken if it improves
-the score ``(budget excess, mean RMSE)`` (lexicographic: feasible beats infeasible). Sweeps repeat
+the score ``(budget excess, mean RMSE)`` (lexicographic: feasible beats infeasible; an RMSE gain
+must exceed ``min_improvement``, 0.1 %). Sweeps repeat
 until none improves, then ``step`` becomes ``sqrt(step)``, down to ``min_step``, within
 ``max_evaluations``. A gain at 0 is probed at ``probe`` instead. Everything is deterministic: the
 same config gives the same gains on any machine and any number of workers.
@@ -66,6 +67,9 @@ class SearchParams(Params):
     min_step: float = spec(1.1, description='stop once the step falls below this', gt=1.0)
     max_evaluations: int = spec(120, description='evaluations per law at most', gt=0)
     probe: float = spec(0.1, description='value tried for a gain that starts at 0', gt=0.0)
+    min_improvement: float = spec(1e-3, description='a move must lower the mean RMSE by at least '
+                                  'this fraction (stops drifting along flat directions)',
+                                  gt_eq=0.0, lt=1.0)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -231,11 +235,13 @@ class Evaluator:
         return [self._cache[tuple(sorted(c.as_dict().items()))] for c in candidates]
 
 
-def _better(a: Evaluation, b: Evaluation) -> bool:
-    """a strictly better than b: less budget excess, or equal excess and a lower RMSE."""
+def _better(a: Evaluation, b: Evaluation, min_improvement: float = 0.0) -> bool:
+    """a better than b: less budget excess, or the same excess and an RMSE lower by at least
+    the fraction ``min_improvement``."""
     if a.excess < b.excess - 1e-12:
         return True
-    return abs(a.excess - b.excess) <= 1e-12 and a.rmse < b.rmse * (1.0 - 1e-9)
+    return (abs(a.excess - b.excess) <= 1e-12
+            and a.rmse < b.rmse * (1.0 - max(min_improvement, 1e-12)))
 
 
 def tune_law(cfg: TuningConfig, lt: LawTuning, executor: Executor,
@@ -267,7 +273,8 @@ def tune_law(cfg: TuningConfig, lt: LawTuning, executor: Executor,
                 evals = ev.evaluate(cands)
                 pick = None
                 for c, e in zip(cands, evals):
-                    if _better(e, best) and (pick is None or _better(e, pick[1])):
+                    if (_better(e, best, sp.min_improvement)
+                            and (pick is None or _better(e, pick[1]))):
                         pick = (c, e)
                 if pick is not None:
                     moves.append({'evaluation': ev.count, 'gain': g, 'from': float(value),
@@ -363,7 +370,8 @@ def tuning_log(meta: Mapping[str, Any], cfg: TuningConfig) -> str:
         'Score = (budget excess, mean RMSE), compared lexicographically.',
         f'- Search: multiplicative coordinate search from each law\'s documented starting point '
         f'(its Params defaults unless `start` is given): for each tuned gain, try g x step and '
-        f'g / step, keep the better if it improves the score; sweep until no gain improves, then '
+        f'g / step, keep the better if it improves the score (less excess, or the mean RMSE lower '
+        f'by at least {100 * sp["min_improvement"]:g} %); sweep until no gain improves, then '
         f'step <- sqrt(step); initial step {sp["initial_step"]:g}, stop below {sp["min_step"]:g} '
         f'or after {sp["max_evaluations"]} evaluations. A gain at 0 is probed at '
         f'{sp["probe"]:g}. Deterministic.',

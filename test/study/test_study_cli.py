@@ -6,7 +6,6 @@ import json
 import os
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -26,7 +25,7 @@ def no_simulation(monkeypatch):
 
 @pytest.mark.parametrize('patch, argv, needle', [
     ({'laws': {'pkblc': {}, 'kalman': {}}}, [], "unknown law 'kalman'"),
-    ({'scenarios': {'noise': {'sigma_theta': -0.01}}}, [], 'scenario.sigma_theta with value -0.01'),
+    ({'scenarios': {'noise': {'sigma_theta': -0.01}}}, [], 'sigma_theta with value -0.01'),
     ({'study': {'trials': 0}}, [], 'study.trials with value 0'),
     ({'metrics': {'tolerence': 0.1}}, [], "metrics.tolerence (did you mean 'tolerance'?)"),
     ({}, ['--trials', '0'], 'study.trials with value 0'),
@@ -78,6 +77,15 @@ def test_run_writes_results_and_is_byte_identical(tmp_path, small_config, capsys
     for name in ('fig1_trajectories.png', 'fig2_error.png', 'fig3_rmse.png', 'study.rrd',
                  'config_used.yaml', 'versions.json', 'timing.csv'):
         assert (a / name).stat().st_size > 0, name
+    import rerun as rr
+    reader = rr.chunk.RrdReader(a / 'study.rrd')
+    assert reader.recordings() and reader.blueprints()
+    entities = {c.entity_path for c in reader.stream()}
+    for law in ('pkblc', 'pid'):
+        for leaf in ('xy/{}/path', 'xy/{}/robot', 'error/{}', 'cmd/{}/v', 'cmd/{}/omega'):
+            assert '/circle/noise_slip/' + leaf.format(law) in entities
+    assert '/circle/noise_slip/V/pkblc' in entities            # P-KBLC has a Lyapunov function
+    assert '/sine/ideal/error/tolerance' in entities and '/sine/ideal/xy/reference' in entities
     summary = json.loads((a / 'summary.json').read_text())
     assert list(summary) == ['pkblc', 'pid']
     # Table 1 recomputed independently from runs.csv, and printed by the command

@@ -1,4 +1,4 @@
-"""pkblc-study tune: the protocol's procedure, deterministic, budget-constrained, frozen in config."""
+"""pkblc-study tune: the protocol procedure, deterministic, energy-bounded, frozen in config."""
 from __future__ import annotations
 
 import math
