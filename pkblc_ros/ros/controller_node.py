@@ -169,7 +169,7 @@ class Controller(PkblcNode):
                                     history=HistoryPolicy.KEEP_LAST)
         self._odom_sub = None
         self._timer = None
-        self._last_step = 0.0
+        self._last_odom_step = 0.0
         if not self.lockstep:
             self._subscribe_odom()
             self._last_tick = time.monotonic()
@@ -246,8 +246,11 @@ class Controller(PkblcNode):
         self.odom, self.odom_ns = pose, stamp_ns
         now = time.monotonic()
         self.odom_received = now
-        if self.cfg.odom_trigger and now - self._last_tick >= 0.5 * self.period:
-            self._timer.reset()   # the next timer step is a full period after this one
+        if self.cfg.odom_trigger and now - self._last_odom_step >= 0.5 * self.period:
+            # the step runs now, and the timer is re-phased so that it only steps (from the
+            # latest odometry) when the next odometry is more than a period late
+            self._last_odom_step = now
+            self._timer.reset()
             self._step(now)
 
     def _on_timer(self) -> None:

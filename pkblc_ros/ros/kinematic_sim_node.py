@@ -36,7 +36,7 @@ from pathlib import Path as FilePath
 from typing import Any
 
 from geometry_msgs.msg import Twist, TwistStamped
-from nav_msgs.msg import Odometry
+from nav_msgs.msg import Odometry, Path
 import numpy as np
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy)
@@ -98,6 +98,9 @@ class SimNodeParams(Params):
                              read_only=True)
     initial_dtheta: float = spec(0.15, description='initial heading offset', unit='rad',
                                  read_only=True)
+    sync_to_reference: bool = spec(False, description='real time: wait for reference/path and '
+                                   'take step 0 at its first stamp (odometry stamps = that '
+                                   'origin + k dt)', read_only=True)
     odom_frame: str = spec('odom', description='frame of the odometry pose', read_only=True)
     base_frame: str = spec('base_link', description='child frame of the odometry',
                            read_only=True)
@@ -190,6 +193,12 @@ class KinematicSim(PkblcNode):
         self.loop_s = 0.0
         self._last_exec = np.zeros((1, 2))
         self._timer = None
+        self._path_origin: int | None = None
+        if cfg.sync_to_reference:
+            latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                                 durability=DurabilityPolicy.TRANSIENT_LOCAL,
+                                 history=HistoryPolicy.KEEP_LAST)
+            self.create_subscription(Path, topics.REFERENCE_PATH, self._on_path, latched)
         self.get_logger().info(
             f'ready: {cfg.mode}, trajectory {cfg.trajectory}, scenario {cfg.scenario}, seed '
             f'{cfg.seed}, trial {cfg.trial}, {self.steps} steps of {self.dt} s')
@@ -229,6 +238,11 @@ class KinematicSim(PkblcNode):
             self.clock_pub.publish(self.clock_msg)
         self.odom_pub.publish(self.odom_msg)
         self.truth_pub.publish(self.truth_msg)
+
+    def _on_path(self, msg: Path) -> None:
+        if msg.poses and self._path_origin is None:
+            st = msg.poses[0].header.stamp
+            self._path_origin = st.sec * 1_000_000_000 + st.nanosec
 
     # ---- commands -------------------------------------------------------------------------
     def _take(self, v: float, w: float, stamp_ns: int | None) -> None:
@@ -279,12 +293,12 @@ class KinematicSim(PkblcNode):
         self._wait_subscribers(executor, stop)
         if stop.is_set():
             return
-        t0 = time.monotonic()
+        self._loop_start = time.monotonic()
         if self.realtime:
             self._run_realtime(executor, stop)
         else:
             self._run_lockstep(executor, stop)
-        self.loop_s = time.monotonic() - t0
+        self.loop_s = time.monotonic() - self._loop_start
         if self.k >= self.steps:
             self._finish()
         if self.cfg.exit_on_end:
@@ -326,7 +340,25 @@ class KinematicSim(PkblcNode):
     # ---- real time ------------------------------------------------------------------------
     def _run_realtime(self, executor: SingleThreadedExecutor, stop: threading.Event) -> None:
         period = 1.0 / self.cfg.rate_hz
-        self.start_ns = self.get_clock().now().nanoseconds
+        if self.cfg.sync_to_reference:
+            while not stop.is_set() and self._path_origin is None:
+                executor.spin_once()
+            if stop.is_set():
+                return
+            origin = int(self._path_origin)
+            wait_s = (origin - self.get_clock().now().nanoseconds) * 1e-9
+            if wait_s < 0.0:
+                raise ConfigError(f'the reference started {-wait_s:.3f} s before the simulator '
+                                  'was ready; give the reference a longer delay')
+            end = time.monotonic() + wait_s
+            while time.monotonic() < end - 0.002:
+                time.sleep(min(0.05, end - time.monotonic() - 0.002))
+            while self.get_clock().now().nanoseconds < origin:
+                pass
+            self.start_ns = origin
+        else:
+            self.start_ns = self.get_clock().now().nanoseconds
+        self._loop_start = time.monotonic()
         self._publish_step(0, self.start_ns)
         self._t_prev = time.monotonic()
         self._arrivals = []
