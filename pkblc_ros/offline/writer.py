@@ -142,9 +142,10 @@ class _DirectFile:
     def flush(self) -> None:
         pass
 
-    def close(self) -> None:
+    def close(self, *, sync: bool = False) -> None:
         if self._fd >= 0:
-            os.fsync(self._fd)
+            if sync:
+                os.fsync(self._fd)
             os.close(self._fd)
             self._fd = -1
 
@@ -292,7 +293,7 @@ class BagWriter:
             {'offered_qos_profiles': dump_qos(topic.qos), 'topic_type_hash': topic.info.rihs01})
         f.counts[handle] = 0
 
-    def _finish_file(self, stats: Mapping[str, Any] | None = None) -> None:
+    def _finish_file(self, stats: Mapping[str, Any] | None = None, *, last: bool = False) -> None:
         f = self._file
         assert f is not None
         if stats is not None:
@@ -303,7 +304,7 @@ class BagWriter:
         f.mcap.add_metadata(ROSBAG2_METADATA, {'serialized_metadata': yaml.safe_dump(
             info, default_flow_style=False, sort_keys=False)})
         f.mcap.finish()
-        f.stream.close()
+        f.stream.close(sync=last)   # a split must not stall the recorder on a slow disk
         self._done.append(summary)
         self._file = None
 
@@ -380,7 +381,7 @@ class BagWriter:
         if self._closed:
             return
         self._closed = True
-        self._finish_file(stats)
+        self._finish_file(stats, last=True)
         self._write_metadata_yaml()
 
     def _check_open(self) -> None:
