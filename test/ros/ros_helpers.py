@@ -69,7 +69,8 @@ class NodeProcess:
                                      start_new_session=True)
 
     def text(self) -> str:
-        self._fh.flush()
+        if not self._fh.closed:
+            self._fh.flush()
         return self.log.read_text(errors='replace')
 
     def wait_log(self, needle: str, timeout: float = 30.0) -> bool:
