@@ -31,6 +31,7 @@ from pathlib import Path
 from typing import Any, IO
 
 import numpy as np
+import yaml
 
 from pkblc_ros.core.arrays import wrap
 from pkblc_ros.core.disturbances import SCENARIOS
@@ -106,6 +107,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument('--json', metavar='FILE', help='write both metric sets and run facts as JSON')
     p.add_argument('--log-dir', metavar='DIR', help='keep every process log in DIR')
     p.add_argument('--quiet', action='store_true', help='print only the metric table')
+    p.add_argument('--record', metavar='DIR',
+                   help='also record the run with the recorder into the bag directory DIR '
+                        "(must not exist) and print the bag's metrics beside the core's")
     return p
 
 
@@ -152,7 +156,13 @@ def _ros_value(value: Any) -> str:
     if isinstance(value, float):
         return repr(value) if math.isfinite(value) else str(value)
     if isinstance(value, str):
-        return value if value else "''"
+        if not value:
+            return "''"
+        try:   # ROS parses a -p value as YAML: quote a string that would not read back as itself
+            same = yaml.safe_load(value) == value
+        except yaml.YAMLError:
+            same = False
+        return value if same else "'" + value.replace("'", "''") + "'"
     return str(value)
 
 
@@ -391,6 +401,8 @@ def print_table(ros: dict[str, Any], core: dict[str, Any], out: IO[str]) -> None
 
 def run(args: argparse.Namespace, extras: Sequence[Extra] = ()) -> int:
     work = tempfile.mkdtemp(prefix='pkblc_bringup_')
+    if getattr(args, 'record', None):
+        extras = [*extras, _record_extra(args, work)]
     plan = make_plan(args, work, extras)
     env = ros_env(args.discovery_range)
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = env['ROS_AUTOMATIC_DISCOVERY_RANGE']
@@ -438,6 +450,8 @@ def run(args: argparse.Namespace, extras: Sequence[Extra] = ()) -> int:
     core = run_record(core_metrics(plan.cfg, int(report['steps'])), 0)
     missed = missed_periods(collector_tracking, plan.dt)
     print_table(ros, core, sys.stdout)
+    bag = _print_bag_metrics(args.record, core, plan.cfg) if getattr(args, 'record', None) \
+        else None
     facts = {'mode': plan.mode, 'law': plan.cfg.law, 'trajectory': plan.cfg.trajectory_name,
              'scenario': plan.cfg.scenario_name, 'seed': plan.cfg.seed, 'trial': plan.cfg.trial,
              'dt': plan.dt, 'steps': int(report['steps']), 'wall_s': wall,
@@ -452,12 +466,42 @@ def run(args: argparse.Namespace, extras: Sequence[Extra] = ()) -> int:
         f'{wall:.2f} s with start-up), '
         f'missed periods {missed}, exit codes {codes}')
     if args.json:
-        Path(args.json).write_text(json.dumps({'ros': ros, 'core': core, **facts}, indent=1))
+        Path(args.json).write_text(json.dumps({'ros': ros, 'core': core, **facts,
+                                               **({'bag': bag} if bag else {})}, indent=1))
     bad = {n: c for n, c in codes.items() if c != 0}
     if bad:
         print(f'pkblc-bringup: error: processes ended with {bad}', file=sys.stderr)
         return 1
     return 0
+
+
+def _record_extra(args: argparse.Namespace, work: str) -> Extra:
+    """``--record DIR``: the recorder, with the run's description as the bag's metadata."""
+    from pkblc_ros import __version__
+    if Path(args.record).exists():
+        raise ConfigError(f'--record {args.record}: exists already (a bag is never overwritten)')
+    cfg = make_plan(args, work, ()).cfg
+    meta = {**cfg.describe(), 'mode': args.mode, 'package_version': __version__}
+    return recorder_extra(args.record, meta, ready_dir=work)
+
+
+def _print_bag_metrics(bag_dir: str, core: dict[str, Any], cfg: RunConfig) -> dict[str, Any]:
+    """The recorded bag's metrics (``pkblc-bag metrics``) beside the core simulation's."""
+    from pkblc_ros.offline.metrics import bag_metrics
+    rec = bag_metrics([bag_dir], params=cfg.metrics)[0]
+    bag = rec['metrics']
+    print(f'\nbag {bag_dir}: {rec["samples"]} samples, pose from {rec["pose_source"]}')
+    print(f'{"metric":<18} {"bag":>14} {"core":>14} {"bag - core":>12}')
+    for name in METRIC_NAMES:
+        a, b = bag[name], core[name]
+        if isinstance(a, bool) or isinstance(b, bool):
+            print(f'{name:<18} {str(a):>14} {str(b):>14}')
+            continue
+        fa = 'n/a' if a is None else f'{a:.9g}'
+        fb = 'n/a' if b is None else f'{b:.9g}'
+        diff = '' if a is None or b is None else f'{a - b:.3g}'
+        print(f'{name:<18} {fa:>14} {fb:>14} {diff:>12}')
+    return bag
 
 
 def _wait_ready(procs: Processes, collector: Collector, extras: Sequence[Extra]) -> str:
