@@ -260,18 +260,26 @@ def load_run(path: str | Path, topics: BagTopics | None = None) -> BagRun:
     if cmds:
         v, w = cmds['v'], cmds['omega']
         n_track = len(next(iter(tracking.values()))) if tracking else 0
-        if tracking and len(v) == n_track:
+        by_stamp = None
+        if 'stamp_ns' in cmds and np.any(cmds['stamp_ns']):
+            # TwistStamped: the controller stamps each command with its odometry's stamp
+            last = {int(s_): i for i, s_ in enumerate(cmds['stamp_ns'])}
+            idx = np.array([last.get(int(s_), -1) for s_ in stamps], dtype=np.int64)
+            if np.all(idx >= 0):
+                by_stamp = idx
+        if by_stamp is not None:
+            cmd = np.stack((v, w), axis=1)[by_stamp]
+            if len(v) != len(stamps):
+                notes.append(f'{len(v)} commands for {len(stamps)} control steps: matched by '
+                             'their stamps')
+        elif tracking and len(v) == n_track:
             cmd = np.stack((v, w), axis=1)
         elif tracking:
-            # one command per tracking message, published in the same callback: nearest log time
+            # the controller publishes a step's command, then its tracking message: the command
+            # of a step is the last one logged before its tracking message
             c_logs = np.asarray(cmd_logs, dtype=np.int64)
             t_logs = np.asarray(track_logs, dtype=np.int64)
-            k = np.clip(np.searchsorted(c_logs, t_logs), 1, max(len(c_logs) - 1, 1))
-            if len(c_logs) > 1:
-                k = np.where(np.abs(c_logs[k - 1] - t_logs) <= np.abs(c_logs[k] - t_logs),
-                             k - 1, k)
-            else:
-                k = np.zeros(len(t_logs), dtype=np.int64)
+            k = np.maximum(np.searchsorted(c_logs, t_logs, side='right') - 1, 0)
             cmd = np.stack((v, w), axis=1)[k]
             notes.append(f'{len(v)} commands for {n_track} control steps: matched by log time')
         elif 'stamp_ns' in cmds and np.any(cmds['stamp_ns']):

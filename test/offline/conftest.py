@@ -37,3 +37,21 @@ def run_bag(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict, Any]:
                          params=WriterParams(chunk_size=16 * 1024),
                          run_description=rc.describe())
     return path, metrics, res
+
+
+@pytest.fixture(scope='session')
+def lockstep_run(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict]:
+    """One lock-step closed loop over ROS recorded by ``pkblc-bringup --record`` (6 s circle,
+    noise and slip, seed 4): (bag directory, the bring-up's JSON with ros, core and bag metrics).
+    """
+    import json
+    import subprocess
+    import sys
+    work = tmp_path_factory.mktemp('lockstep')
+    bag, out = work / 'run', work / 'bringup.json'
+    cmd = [sys.executable, '-m', 'pkblc_ros.cli.bringup', '--law', 'pkblc', '--trajectory',
+           'circle', '--scenario', 'noise_slip', '--seed', '4', '--set', 'circle.duration=6',
+           '--record', str(bag), '--json', str(out), '--log-dir', str(work / 'logs'), '--quiet']
+    res = subprocess.run(cmd, capture_output=True, text=True, timeout=240)
+    assert res.returncode == 0, res.stdout + res.stderr
+    return bag, json.loads(out.read_text())

@@ -1,0 +1,79 @@
+"""Helpers of the recorder / replay tests: a node spun in the test process, node processes."""
+from __future__ import annotations
+
+import signal
+import subprocess
+import sys
+import threading
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import rclpy
+from rclpy.clock import Clock, ClockType
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
+
+from pkblc_ros.cli.bringup import ros_args
+
+
+def wait_for(cond: Callable[[], Any], timeout: float, step: float = 0.02) -> bool:
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if cond():
+            return True
+        time.sleep(step)
+    return bool(cond())
+
+
+class Spun:
+    """A node of the test process, spun by a background thread."""
+
+    def __init__(self, name: str) -> None:
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context, signal_handler_options=SignalHandlerOptions.NO)
+        self.node = Node(name, context=self.context)
+        self.node.create_timer(0.05, lambda: None, clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._spin, daemon=True)
+        self._thread.start()
+
+    def _spin(self) -> None:
+        while not self._stop.is_set() and self.context.ok():
+            self.executor.spin_once()
+
+    def close(self) -> None:
+        self._stop.set()
+        self._thread.join(timeout=2.0)
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.context)
+
+
+class Proc:
+    """``python -m <module> --ros-args ...`` with its output in a log file."""
+
+    def __init__(self, module: str, params: dict[str, Any], log: Path) -> None:
+        self.log = log
+        self._fh = open(log, 'wb')  # noqa: SIM115 (closed in stop)
+        self.proc = subprocess.Popen([sys.executable, '-m', module, *ros_args(params)],
+                                     stdout=self._fh, stderr=subprocess.STDOUT,
+                                     start_new_session=True)
+
+    def text(self) -> str:
+        return self.log.read_text(errors='replace')
+
+    def stop(self, sig: int = signal.SIGINT, timeout: float = 15.0) -> int:
+        if self.proc.poll() is None:
+            self.proc.send_signal(sig)
+        try:
+            code = self.proc.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+            code = self.proc.wait()
+        self._fh.close()
+        return code

@@ -1,0 +1,141 @@
+"""The recorder over real DDS: complete bags on SIGINT / SIGTERM, recoverable chunks after
+SIGKILL, the latched path, per-topic counts; the lock-step acceptance run through the bring-up."""
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+import sys
+import time
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+from mcap.reader import make_reader
+from nav_msgs.msg import Odometry, Path as PathMsg
+from geometry_msgs.msg import PoseStamped
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+
+from bag_ros_helpers import Proc, Spun, wait_for  # noqa: I100 (test-local module)
+from pkblc_ros.errors import BagError
+from pkblc_ros.offline.reader import check_mcap, open_bag
+
+LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+@pytest.fixture
+def spun() -> Iterator[Spun]:
+    s = Spun('bag_test_publisher')
+    yield s
+    s.close()
+
+
+def _start_recorder(tmp_path: Path, **params: object) -> tuple[Proc, Path]:
+    bag = tmp_path / 'bag'
+    ready = tmp_path / 'ready'
+    proc = Proc('pkblc_ros.ros.recorder_node',
+                {'output': str(bag), 'ready_file': str(ready),
+                 'metadata_json': json.dumps({'law': 'pkblc', 'seed': 11}), **params},
+                tmp_path / 'recorder.log')
+    assert wait_for(lambda: ready.exists() or proc.proc.poll() is not None, 30.0), proc.text()
+    assert proc.proc.poll() is None, proc.text()
+    return proc, bag
+
+
+def _publish(spun: Spun, pub: object, n: int, start: int = 0, rate: float = 2000.0) -> None:
+    msg = Odometry()
+    msg.header.frame_id = 'odom'
+    t0 = time.monotonic()
+    for i in range(start, start + n):
+        msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(i * 20_000_000, 1_000_000_000)
+        msg.pose.pose.position.x = float(i)
+        pub.publish(msg)
+        time.sleep(max(0.0, t0 + (i - start + 1) / rate - time.monotonic()))
+
+
+def _latched_path(spun: Spun) -> object:
+    pub = spun.node.create_publisher(PathMsg, 'reference/path', LATCHED)
+    msg = PathMsg()
+    msg.header.frame_id = 'odom'
+    for i in range(3):
+        ps = PoseStamped()
+        ps.header.stamp.sec = i
+        ps.pose.position.x = float(i)
+        msg.poses.append(ps)
+    pub.publish(msg)
+    return pub
+
+
+@pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM])
+def test_signal_leaves_a_complete_bag_with_every_message(tmp_path: Path, spun: Spun,
+                                                         sig: int) -> None:
+    path_pub = _latched_path(spun)   # published before the recorder exists: latched
+    rec, bag = _start_recorder(tmp_path)
+    pub = spun.node.create_publisher(Odometry, 'odom', QoSProfile(depth=100))
+    assert wait_for(lambda: pub.get_subscription_count() >= 1, 20.0)
+    _publish(spun, pub, 400)
+    assert wait_for(lambda: path_pub.get_subscription_count() >= 1, 10.0)
+    time.sleep(0.5)
+    assert rec.stop(sig) == 0, rec.text()
+    files = sorted(bag.glob('*.mcap'))
+    assert len(files) == 1
+    check_mcap(files[0])   # summary and footer present
+    with open_bag(bag) as b:
+        topics = b.topics
+        assert topics['/odom'].count == 400 and topics['/reference/path'].count == 1
+        xs = [b.deserialize(raw, 'nav_msgs/msg/Odometry').pose.pose.position.x
+              for _, _, _, raw in b.raw(['/odom'])]
+        assert xs == [float(i) for i in range(400)]
+        assert b.run == {'law': 'pkblc', 'seed': 11, 'package_version': '0.1.0'}
+        stats = b.recording_stats
+    assert stats['/odom'] == {'received': 400, 'lost': 0, 'missed_before_start': 0,
+                              'streams': 1, 'unsequenced': 0}
+    assert 'bag closed' in rec.text() and '/odom: received 400, lost 0' in rec.text()
+
+
+def test_sigkill_leaves_finished_chunks_that_recover_restores(tmp_path: Path,
+                                                              spun: Spun) -> None:
+    rec, bag = _start_recorder(tmp_path, chunk_size=8192, flush_period_s=0.2)
+    pub = spun.node.create_publisher(Odometry, 'odom', QoSProfile(depth=100))
+    assert wait_for(lambda: pub.get_subscription_count() >= 1, 20.0)
+    _publish(spun, pub, 600)
+    time.sleep(1.0)   # several flush periods: all 600 are in finished chunks
+    _publish(spun, pub, 30, start=600, rate=20000.0)
+    rec.proc.kill()   # SIGKILL: no chance to write a summary
+    rec.stop()
+    f = next(bag.glob('*.mcap'))
+    with pytest.raises(BagError, match='truncated'):
+        check_mcap(f)
+    proc = subprocess.run([sys.executable, '-m', 'pkblc_ros.cli.bag', 'recover', str(bag)],
+                          capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stderr.startswith('WARNING:') and 'recovered' in proc.stderr
+    assert 'lost' in proc.stderr
+    check_mcap(f)
+    with f.open('rb') as fh:
+        seqs = [m.sequence for _, ch, m in make_reader(fh).iter_messages(topics=['/odom'])]
+    assert len(seqs) >= 600 and seqs == list(range(1, len(seqs) + 1))   # a gap-free prefix
+    with open_bag(bag) as b:
+        assert b.topics['/odom'].count == len(seqs)
+
+
+def test_lockstep_run_records_one_odometry_per_step_and_bag_metrics_equal_core(
+        lockstep_run: tuple[Path, dict]) -> None:
+    bag, doc = lockstep_run
+    steps = doc['steps']
+    assert steps == 300
+    assert abs(doc['bag']['rmse'] - doc['core']['rmse']) < 1e-6
+    assert abs(doc['bag']['mae'] - doc['core']['mae']) < 1e-6
+    with open_bag(bag) as b:
+        stamps = [b.deserialize(raw, 'nav_msgs/msg/Odometry').header.stamp
+                  for _, _, _, raw in b.raw(['/odom'])]
+        stats = b.recording_stats
+        run = b.run
+    keys = [(s.sec, s.nanosec) for s in stamps]
+    assert len(set(keys)) == steps   # every control step's odometry ...
+    assert stats['/odom']['lost'] == 0 and stats['/controller/tracking']['lost'] == 0
+    assert stats['/controller/tracking']['received'] == steps
+    resent = doc['resent']
+    assert len(keys) == steps + resent   # ... exactly once, unless the simulator resent it
+    assert run['law'] == 'pkblc' and run['seed'] == 4 and run['mode'] == 'lockstep'

@@ -1,0 +1,89 @@
+"""replay: a bag's bytes on their topics with their timing; a recorded lock-step run replayed into
+a controller with the same law reproduces the recorded commands."""
+from __future__ import annotations
+
+import time
+from collections.abc import Iterator
+from pathlib import Path
+
+import numpy as np
+import pytest
+from nav_msgs.msg import Odometry, Path as PathMsg
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rosgraph_msgs.msg import Clock
+from std_msgs.msg import Float64MultiArray
+
+from bag_ros_helpers import Proc, Spun, wait_for  # noqa: I100 (test-local module)
+from pkblc_ros.offline.metrics import load_run
+from pkblc_ros.offline.reader import open_bag
+from pkblc_ros.ros.conversions import tracking_fields
+
+DEEP = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+
+
+@pytest.fixture
+def spun() -> Iterator[Spun]:
+    s = Spun('replay_test_listener')
+    yield s
+    s.close()
+
+
+def test_replay_publishes_the_recorded_bytes_with_timing_filter_and_remap(
+        run_bag: tuple[Path, dict, object], spun: Spun, tmp_path: Path) -> None:
+    bag = run_bag[0]
+    with open_bag(bag) as b:
+        want = [(raw, log) for _, _, log, raw in b.raw(['/odom'])][:120]
+    span = (want[-1][1] - want[0][1]) * 1e-9
+    got: list[tuple[bytes, float]] = []
+    clocks: list[int] = []
+    spun.node.create_subscription(Odometry, '/replayed/odom',
+                                  lambda m: got.append((m, time.monotonic())), DEEP, raw=True)
+    spun.node.create_subscription(Clock, '/clock', lambda m: clocks.append(
+        m.clock.sec * 1_000_000_000 + m.clock.nanosec), DEEP)
+    latched: list[PathMsg] = []
+    spun.node.create_subscription(PathMsg, '/reference/path', latched.append, QoSProfile(
+        depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL))
+    # 0.1 s of log time per message ... the synthetic run's log spacing is 0.1 ms: slow it down
+    rate = span / 1.2   # the 120 messages take 1.2 s
+    rep = Proc('pkblc_ros.ros.replay_node',
+               {'bag': str(bag), 'topics': ['/odom', '/reference/path'],
+                'remap': ['/odom:=/replayed/odom'], 'rate': rate, 'clock': True,
+                'wait_for_subscribers': 1, 'wait_topic': '/replayed/odom'},
+               tmp_path / 'replay.log')
+    assert wait_for(lambda: len(got) >= len(want) or rep.proc.poll() is not None, 60.0), \
+        rep.text()
+    assert rep.stop() == 0, rep.text()
+    assert [g[0] for g in got[:120]] == [w[0] for w in want]   # byte for byte, in order
+    elapsed = got[119][1] - got[0][1]
+    assert 0.8 < elapsed < 3.0, elapsed   # original timing scaled by rate (1.2 s)
+    assert latched and len(latched[0].poses) > 2   # transient-local path replayed latched
+    assert want[0][1] in clocks and want[-1][1] in clocks   # /clock from the log time
+    assert all(b >= a for a, b in zip(clocks, clocks[1:]))
+
+
+def test_replayed_lockstep_run_reproduces_the_recorded_commands(
+        lockstep_run: tuple[Path, dict], spun: Spun, tmp_path: Path) -> None:
+    bag, doc = lockstep_run
+    recorded = load_run(bag)
+    rows: list[dict[str, float]] = []
+    spun.node.create_subscription(Float64MultiArray, '/controller/tracking',
+                                  lambda m: rows.append(tracking_fields(m)), DEEP)
+    ctl = Proc('pkblc_ros.ros.controller_node',
+               {'law': 'pkblc', 'mode': 'lockstep', 'dt': 0.02,
+                'enable_stamped_cmd_vel': True}, tmp_path / 'controller.log')
+    assert wait_for(lambda: spun.node.count_publishers('/controller/tracking') > 0, 30.0), \
+        ctl.text()
+    rep = Proc('pkblc_ros.ros.replay_node',
+               {'bag': str(bag), 'topics': ['/odom', '/reference/path'], 'rate': 0.5},
+               tmp_path / 'replay.log')
+    assert wait_for(lambda: rep.proc.poll() is not None, 120.0), rep.text()
+    assert rep.stop() == 0, rep.text()
+    wait_for(lambda: len(rows) >= doc['steps'], 5.0)
+    assert ctl.stop() == 0, ctl.text()
+    new = {round(r['odom_stamp'] * 1e9): (r['v'], r['omega']) for r in rows}
+    old = recorded.tracking
+    assert len(new) == doc['steps'] == len(old['odom_stamp'])
+    for stamp, v, w in zip(old['odom_stamp'], old['v'], old['omega']):
+        nv, nw = new[round(stamp * 1e9)]
+        assert nv == pytest.approx(v, abs=1e-12) and nw == pytest.approx(w, abs=1e-12)
+    np.testing.assert_allclose(recorded.cmd[:, 0], old['v'], atol=0.0)
