@@ -482,7 +482,8 @@ def _record_extra(args: argparse.Namespace, work: str) -> Extra:
         raise ConfigError(f'--record {args.record}: exists already (a bag is never overwritten)')
     cfg = make_plan(args, work, ()).cfg
     meta = {**cfg.describe(), 'mode': args.mode, 'package_version': __version__}
-    return recorder_extra(args.record, meta, ready_dir=work)
+    # the controller publishes TwistStamped here (enable_stamped_cmd_vel), so must the recorder
+    return recorder_extra(args.record, meta, ready_dir=work, params={'stamped': True})
 
 
 def _print_bag_metrics(bag_dir: str, core: dict[str, Any], cfg: RunConfig) -> dict[str, Any]:
