@@ -11,7 +11,7 @@ search:
   budget_factor: 1.5
   initial_step: 2.0
   min_step: 1.1
-  max_evaluations: 80
+  max_evaluations: 150
   probe: 0.1
   min_improvement: 0.001     # a move must cut the mean RMSE by 0.1 % (no drifting on flats)
 laws:                        # which gains are tuned; the rest keep their documented values

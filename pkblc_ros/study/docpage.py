@@ -13,6 +13,8 @@ import shutil
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 
 from pkblc_ros.study import report
 from pkblc_ros.study.figures import FIGURES
@@ -83,9 +85,13 @@ def _geometric_note(result: StudyResult) -> str:
     ours = [rows[g]['rmse_mean'] for g in geo]
     contour = [_mean(result, g, 'cross_track_rmse') for g in geo]
     paper = [report.PAPER_TABLE1[g][0] for g in geo]
+    scen = {s: np.mean([_mean(result, g, 'rmse', scenario=s) for g in geo])
+            for s in result.config.scenario_names}
     return (f'Here their mean timed RMSE is {min(ours):.3f}-{max(ours):.3f} m (paper: '
             f'{min(paper):.3f}-{max(paper):.3f} m) while their contour RMSE is '
-            f'{min(contour):.3f}-{max(contour):.3f} m.')
+            f'{min(contour):.3f}-{max(contour):.3f} m; their timed RMSE per scenario (mean of the '
+            'three): ' + ', '.join(f'{k} {v:.3f} m' for k, v in scen.items()) + ', hence '
+            'the large std.')
 
 
 def _mpc_note(result: StudyResult) -> str:
@@ -98,10 +104,25 @@ def _mpc_note(result: StudyResult) -> str:
     tv = {lab: _mean(result, lab, 'omega_tv') for lab in result.config.law_labels}
     tv_rank = sorted(tv, key=lambda k: -tv[k]).index('mpc_grid') + 1
     return (f'Because it follows the clock, its mean RMSE here is {r["rmse_mean"]:.4f} m against '
-            f'the paper\'s {report.PAPER_TABLE1["mpc_grid"][0]:.4f} m. Its weaknesses are the '
-            f'quantised command (omega total variation rank {tv_rank} of {len(tv)}, highest '
-            f'first) and its compute cost: {timing["mpc_grid"]:.1f} us per robot-step, rank '
-            f'{rank} of {len(timing)} (most expensive first) in this run.')
+            f'the paper\'s {report.PAPER_TABLE1["mpc_grid"][0]:.4f} m. The paper does not give '
+            'its MPC\'s cost or horizon, so we cannot tell why it scored like the geometric laws; '
+            'one explanation consistent with that is a cost on the path rather than on the '
+            f'clock. Its command is quantised to the '
+            f'grid (omega total variation: rank {tv_rank} of {len(tv)}, highest first) and it '
+            f'costs {timing["mpc_grid"]:.1f} us per robot-step (rank {rank} of {len(timing)}, '
+            f'most expensive first, in this run; its cost grows with n_v x n_omega x horizon).')
+
+
+def _slip_note(result: StudyResult) -> str:
+    cfg = result.config
+    if 'noise_slip' not in cfg.scenario_names:
+        return ''
+    per = {lab: _mean(result, lab, 'rmse', scenario='noise_slip') for lab in cfg.law_labels}
+    best = min(per, key=lambda k: per[k])
+    parts = ', '.join(f'{report.display_name(cfg, k)} {per[k]:.4f} m'
+                      for k in sorted(per, key=lambda k: per[k]))
+    return (f'Mean RMSE under noise_slip: {parts}; the best there is '
+            f'{report.display_name(cfg, best)}.')
 
 
 def _timing(result: StudyResult) -> str:
@@ -123,7 +144,7 @@ def render(result: StudyResult, figures: dict[str, str], bench: str) -> str:
     n_runs = len(result.table)
     obs = '\n'.join(f'- {o}' for o in _observations(result))
     comp_md = report.comparison_files(result)[0].split('\n', 2)[2]
-    geo, mpc = _geometric_note(result), _mpc_note(result)
+    geo, mpc, slip = _geometric_note(result), _mpc_note(result), _slip_note(result)
     fig_md = '\n\n'.join(f'![{title}]({path})' for title, path in figures.items())
     return f'''# Monte Carlo study: the paper's Table 1, reproduced
 
@@ -184,15 +205,15 @@ problems, where a multi-threaded BLAS is about 4x slower). Trials scale to thous
   the ordering and the ratios are what can be compared.
 - **Every law is tuned by the same procedure** (minimum RMSE on circle and figure-eight under ideal
   and noise, energy budget 1.5 x the reference's own E_u, coordinate search from the documented
-  starting point). The paper's baselines look untuned next to P-KBLC; ours are not, which narrows
-  the gaps between the model-based laws.
+  starting point; `docs/tuning_log.md`). The paper does not say how its baseline gains were chosen;
+  with one procedure for all, the model-based laws end up within millimetres of each other.
 - **The initial offset is part of every run.** The first second or two of each run is spent
   outside the band, so the in-tolerance share is bounded below 100 % even in `ideal`, and the
   acceptance rule (>= {100 * cfg.metrics.accept_fraction:g} % of samples within
   {cfg.metrics.tolerance:g} m; ours, the paper defines none) is sensitive to how fast a law
   converges.
 - **Wheel slip is a persistent velocity loss.** A law without integral action or along-track
-  correction lags the timed reference under `noise_slip`; this scenario dominates the RMSE spread.
+  correction lags the timed reference under `noise_slip`, which dominates the RMSE spread. {slip}
 - **The geometric laws do not follow the clock.** Pure Pursuit, Adaptive Pure Pursuit and Stanley
   steer to the path and command the reference speed at the closest point (`k_s = 0`, the classic
   laws). Their distance to the path (contour RMSE) stays small, but the error to the TIMED
