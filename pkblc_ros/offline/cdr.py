@@ -102,7 +102,8 @@ def twist_stamped(msgs: Sequence[bytes]) -> dict[str, FloatArray]:
     _check(4 + tw + 48, sizes)
     return {'t': sec.astype(np.float64) + nsec.astype(np.float64) * 1e-9,
             'stamp_ns': stamp_ns(sec, nsec),
-            'v': _gather(buf, base + tw, '<f8', 8), 'omega': _gather(buf, base + tw + 40, '<f8', 8)}
+            'v': _gather(buf, base + tw, '<f8', 8),
+            'omega': _gather(buf, base + tw + 40, '<f8', 8)}
 
 
 def float64_multi_array(msgs: Sequence[bytes], n: int) -> FloatArray:
@@ -126,3 +127,39 @@ def float64_multi_array(msgs: Sequence[bytes], n: int) -> FloatArray:
         raise ValueError('Float64MultiArray data length differs')
     idx = first[:, None] + np.arange(8 * n, dtype=np.int64)[None, :]
     return np.ascontiguousarray(buf[idx]).view('<f8').reshape(len(msgs), n)
+
+
+def path(msg: bytes) -> dict[str, npt.NDArray[np.generic]]:
+    """nav_msgs/Path: per pose ``stamp_ns`` (int64), ``x``, ``y`` (one message, any length)."""
+    import struct
+    if len(msg) < 4 or (msg[0], msg[1]) != _CDR_LE:
+        raise ValueError('not little-endian CDR')
+    body = memoryview(msg)[4:]
+    u32 = struct.Struct('<I').unpack_from
+    stamp = struct.Struct('<iI').unpack_from
+    xy = struct.Struct('<dd').unpack_from
+    try:
+        off = 8
+        off += 4 + u32(body, off)[0]              # header.frame_id
+        off = (off + 3) & ~3
+        n = u32(body, off)[0]
+        off += 4
+        if n > len(body) // 64 + 1:
+            raise ValueError('pose count exceeds the message')
+        ns = np.empty(n, dtype=np.int64)
+        x = np.empty(n)
+        y = np.empty(n)
+        for i in range(n):
+            off = (off + 3) & ~3
+            sec, nsec = stamp(body, off)
+            ns[i] = sec * 1_000_000_000 + nsec
+            off += 8
+            off += 4 + u32(body, off)[0]          # pose header.frame_id
+            off = (off + 7) & ~7
+            x[i], y[i] = xy(body, off)
+            off += 56                             # position (3) + orientation (4) doubles
+    except struct.error as err:
+        raise ValueError(f'Path message shorter than its layout: {err}') from err
+    if off > len(body):
+        raise ValueError('Path message shorter than its layout')
+    return {'stamp_ns': ns, 'x': x, 'y': y}

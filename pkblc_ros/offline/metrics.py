@@ -82,9 +82,9 @@ class _Streams:
         self.data: dict[str, list[bytes]] = {t: [] for t in wanted}
         self.logs: dict[str, list[int]] = {t: [] for t in wanted}
         self.types = {t: bag.topics[t].msgtype for t in wanted}
-        for topic, _, log_time, raw in bag.raw(wanted):
-            self.data[topic].append(raw)
-            self.logs[topic].append(log_time)
+        for topic, data, logs in bag.raw_by_topic(wanted):
+            self.data[topic] = data
+            self.logs[topic] = logs
         self.count = sum(len(v) for v in self.data.values())
 
     def get(self, topic: str | None) -> tuple[str, list[bytes], list[int]]:
@@ -118,15 +118,19 @@ def _reference(bag: Bag, streams: _Streams, topic: str) -> tuple[TimedPath, int]
         raise BagError(f'{bag.source}: no message on the reference topic {topic}')
     if msgtype != PATH:
         raise BagError(f'{bag.source}: {topic} is a {msgtype}, expected {PATH}')
-    msg = bag.deserialize(data[-1], msgtype)
-    if len(msg.poses) < 2:
-        raise BagError(f'{bag.source}: the reference path has {len(msg.poses)} poses (needs 2)')
-    ns = np.array([int(p.header.stamp.sec) * NS + int(p.header.stamp.nanosec)
-                   for p in msg.poses], dtype=np.int64)
+    try:
+        fields = cdr.path(data[-1])
+        ns, x, y = fields['stamp_ns'], fields['x'], fields['y']
+    except ValueError:
+        msg = bag.deserialize(data[-1], msgtype)
+        ns = np.array([int(p.header.stamp.sec) * NS + int(p.header.stamp.nanosec)
+                       for p in msg.poses], dtype=np.int64)
+        x = np.array([p.pose.position.x for p in msg.poses], dtype=np.float64)
+        y = np.array([p.pose.position.y for p in msg.poses], dtype=np.float64)
+    if len(ns) < 2:
+        raise BagError(f'{bag.source}: the reference path has {len(ns)} poses (needs 2)')
     origin = int(ns[0])
     t = (ns - origin).astype(np.float64) * 1e-9
-    x = np.array([p.pose.position.x for p in msg.poses], dtype=np.float64)
-    y = np.array([p.pose.position.y for p in msg.poses], dtype=np.float64)
     try:
         return TimedPath(t, x, y), origin
     except PkblcError as err:

@@ -24,6 +24,16 @@ from pkblc_ros.offline.writer import RUN_METADATA, STATS_METADATA
 MAGIC = b'\x89MCAP0\r\n'
 
 
+def _read_errors() -> tuple[type[BaseException], ...]:
+    import struct
+    from rosbags.highlevel import AnyReaderError
+    from rosbags.rosbag2 import ReaderError
+    return (AnyReaderError, ReaderError, OSError, ValueError, KeyError, EOFError, struct.error)
+
+
+_READ_ERRORS = _read_errors()
+
+
 def mcap_files(path: Path) -> list[Path]:
     """The MCAP files of a bag directory (metadata.yaml's order if present, else sorted)."""
     meta = path / 'metadata.yaml'
@@ -162,13 +172,30 @@ class Bag:
         try:
             for conn, log_time, data in self._reader.messages(connections=conns):
                 yield conn.topic, conn.msgtype, log_time, data
-        except Exception as err:   # rosbags raises several types for damaged chunks
+        except _READ_ERRORS as err:
             raise BagError(f'{self.source}: cannot read messages: {err}') from err
+
+    def raw_by_topic(self, topics: Iterable[str]) -> list[tuple[str, list[bytes], list[int]]]:
+        """Every message of each topic in one pass: (topic, CDR bytes, log times)."""
+        wanted = list(dict.fromkeys(topics))
+        conns = [c for t in wanted for c in self._conns.get(t, [])]
+        data: dict[str, list[bytes]] = {t: [] for t in wanted}
+        logs: dict[str, list[int]] = {t: [] for t in wanted}
+        if conns:
+            sinks = {id(c): (data[c.topic].append, logs[c.topic].append) for c in conns}
+            try:
+                for conn, log_time, raw in self._reader.messages(connections=conns):
+                    put_data, put_log = sinks[id(conn)]
+                    put_data(raw)
+                    put_log(log_time)
+            except _READ_ERRORS as err:
+                raise BagError(f'{self.source}: cannot read messages: {err}') from err
+        return [(t, data[t], logs[t]) for t in wanted]
 
     def deserialize(self, data: bytes, msgtype: str) -> Any:
         try:
             return self._reader.deserialize(data, msgtype)
-        except Exception as err:
+        except _READ_ERRORS as err:
             raise BagError(f'{self.source}: cannot decode a {msgtype} message: {err}') from err
 
     def _records(self, name: str) -> list[dict[str, str]]:

@@ -62,8 +62,8 @@ class Recovery:
 
 
 def _compression(name: str) -> CompressionType:
-    return {'zstd': CompressionType.ZSTD, 'lz4': CompressionType.LZ4}.get(name,
-                                                                         CompressionType.NONE)
+    codecs = {'zstd': CompressionType.ZSTD, 'lz4': CompressionType.LZ4}
+    return codecs.get(name, CompressionType.NONE)
 
 
 def recover_file(source: Path, output: Path) -> Recovery:

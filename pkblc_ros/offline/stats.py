@@ -2,10 +2,10 @@
 
 rclpy (Jazzy, rmw_fastrtps) hands a raw subscription callback the ``MessageInfo`` of each sample,
 whose ``publication_sequence_number`` counts the publisher's writes from 1. A gap between two
-consecutive numbers is a lost sample. MessageInfo does not name the publisher, so a number that does
-not increase starts a new stream (a second publisher, or a restarted one) and is never counted as a
-loss; a stream whose first number is above 1 started before the recorder subscribed, which is
-reported as ``missed_before_start``, apart from ``lost``.
+consecutive numbers is a lost sample. MessageInfo does not name the publisher, so a number that
+does not increase starts a new stream (a second publisher, or a restarted one) and is never
+counted as a loss; a stream whose first number is above 1 started before the recorder
+subscribed, which is reported as ``missed_before_start``, apart from ``lost``.
 """
 from __future__ import annotations
 

@@ -101,7 +101,7 @@ class Serializer:
                                frame_id='odom'),
             pose=self.Pose(position=self.Point(x=float(x), y=float(y), z=0.0),
                            orientation=self.quat(float(th))))
-            for ti, x, y, th in zip(t, np.asarray(s.x), np.asarray(s.y), np.asarray(s.theta))]
+                 for ti, x, y, th in zip(t, np.asarray(s.x), np.asarray(s.y), np.asarray(s.theta))]
         msg = self.Path(header=self.Header(stamp=self.time(start_ns), frame_id='odom'),
                         poses=poses)
         return bytes(self.store.serialize_cdr(msg, 'nav_msgs/msg/Path'))

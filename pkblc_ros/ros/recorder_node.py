@@ -67,7 +67,8 @@ class RecorderParams(Params):
                               read_only=True)
     stamped: bool = spec(False, description='cmd_vel is geometry_msgs/TwistStamped',
                          read_only=True)
-    queue_depth: int = spec(1000, description='keep-last depth of every subscription', gt=0,
+    queue_depth: int = spec(10000, description='keep-last depth of every subscription (deep: a '
+                            'burst or a pause of the writer loses nothing)', gt=0,
                             read_only=True)
     flush_period_s: float = spec(0.5, description='finish the chunk in progress at least this '
                                  'often (bounds the loss after a kill); 0 = by size only',
@@ -241,8 +242,8 @@ class Recorder(PkblcNode):
         seq = info.get('publication_sequence_number') or 0
         self.stats.topic(topic).observe(seq)
         recv = info.get('received_timestamp') or self.get_clock().now().nanoseconds
-        self.bag.write(handle, int(recv), data, publish_time=int(info.get('source_timestamp')
-                                                                    or recv), sequence=int(seq))
+        sent = info.get('source_timestamp') or recv
+        self.bag.write(handle, int(recv), data, publish_time=int(sent), sequence=int(seq))
         self._dirty = True
 
     def _drain(self, topic: str) -> None:
@@ -281,4 +282,3 @@ def main(args: Sequence[str] | None = None) -> int:
 
 if __name__ == '__main__':
     sys.exit(main())
-

@@ -55,3 +55,20 @@ def test_twist_reads_linear_x_and_angular_z() -> None:
     out = cdr.twist([SER.twist(0.25, -1.5), SER.twist(-0.1, 0.5)])
     np.testing.assert_array_equal(out['v'], [0.25, -0.1])
     np.testing.assert_array_equal(out['omega'], [-1.5, 0.5])
+
+
+@settings(max_examples=30, deadline=None)
+@given(frame, st.lists(st.tuples(frame, st.integers(0, 2**31 - 1), st.integers(0, 999_999_999),
+                                 finite, finite), min_size=0, max_size=8))
+def test_path_poses_match_rosbags(frame_id: str, poses: list) -> None:
+    stamped = [SER.PoseStamped(
+        header=SER.Header(stamp=SER.Time(sec=s, nanosec=ns), frame_id=fr),
+        pose=SER.Pose(position=SER.Point(x=x, y=y, z=0.5), orientation=SER.quat(0.3)))
+        for fr, s, ns, x, y in poses]
+    msg = SER.Path(header=SER.Header(stamp=SER.Time(sec=1, nanosec=2), frame_id=frame_id),
+                   poses=stamped)
+    raw = bytes(SER.store.serialize_cdr(msg, 'nav_msgs/msg/Path'))
+    got = cdr.path(raw)
+    assert got['stamp_ns'].tolist() == [s * 1_000_000_000 + ns for _, s, ns, _, _ in poses]
+    assert got['x'].tolist() == [p[3] for p in poses]
+    assert got['y'].tolist() == [p[4] for p in poses]
