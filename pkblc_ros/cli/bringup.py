@@ -41,6 +41,7 @@ from pkblc_ros.core.params import Params
 from pkblc_ros.core.sim import simulate
 from pkblc_ros.core.trajectories import TRAJECTORIES
 from pkblc_ros.errors import ConfigError, PkblcError
+from pkblc_ros.ros.kinematic_sim_node import WAITING_FOR_REFERENCE
 from pkblc_ros.runconfig import parse_sets, resolve_run, RunConfig
 
 MODULES = {
@@ -50,7 +51,7 @@ MODULES = {
     'recorder': 'pkblc_ros.ros.recorder_node',
 }
 DISCOVERY_RANGES = ('LOCALHOST', 'SUBNET', 'SYSTEM_DEFAULT', 'OFF')
-REALTIME_DELAY = 1.5
+REALTIME_DELAY = 2.5
 """Real time: the reference starts this long after it is published; the simulator, already
 waiting, takes step 0 at that instant (so the controller holds the path before step 0)."""
 
@@ -244,21 +245,25 @@ class Collector:
         from pkblc_ros import topics
         from pkblc_ros.ros.conversions import time_to_ns, tracking_fields
 
+        from rclpy.serialization import deserialize_message
+
         self._rclpy = rclpy
-        self._tracking_fields = tracking_fields
+        self._deserialize = lambda raw: tracking_fields(
+            deserialize_message(raw, Float64MultiArray))
+        self._raw: list[bytes] = []
         self._time_to_ns = time_to_ns
         self.context = rclpy.Context()
         rclpy.init(context=self.context, signal_handler_options=SignalHandlerOptions.NO)
         self.node = Node('bringup_collector', context=self.context)
-        self.tracking: list[dict[str, float]] = []
         self.origin_ns: int | None = None
         deep = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
                           durability=DurabilityPolicy.VOLATILE, history=HistoryPolicy.KEEP_LAST)
         latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL,
                              history=HistoryPolicy.KEEP_LAST)
-        self.node.create_subscription(Float64MultiArray, topics.TRACKING, self._on_tracking,
-                                      deep)
+        # raw: keep the bytes, decode after the run (keeps this process off the loop's CPU)
+        self.node.create_subscription(Float64MultiArray, topics.TRACKING, self._raw.append, deep,
+                                      raw=True)
         self.node.create_subscription(PathMsg, topics.REFERENCE_PATH, self._on_path, latched)
         # a steady wake-up timer lets spin_once() run without a timeout (rclpy builds a timer per
         # spin_once(timeout) call, which costs more than the message itself)
@@ -274,8 +279,13 @@ class Collector:
         while not self._stop.is_set() and self.context.ok():
             spin()
 
-    def _on_tracking(self, msg: Any) -> None:
-        self.tracking.append(self._tracking_fields(msg))
+    @property
+    def received(self) -> int:
+        return len(self._raw)
+
+    def tracking(self) -> list[dict[str, float]]:
+        """Every ``~/tracking`` message received, decoded."""
+        return [self._deserialize(raw) for raw in list(self._raw)]
 
     def _on_path(self, msg: Any) -> None:
         if msg.poses:
@@ -430,7 +440,7 @@ def run(args: argparse.Namespace, extras: Sequence[Extra] = ()) -> int:
             procs.start('kinematic_sim', MODULES['kinematic_sim'], plan.sim)
             t0 = time.monotonic()
             if not lockstep:   # real time: the sim waits for the path and starts at its origin
-                failed = _wait_node(procs, collector, 'kinematic_sim', t0 + timeout)
+                failed = _wait_log(procs, 'kinematic_sim', WAITING_FOR_REFERENCE, t0 + timeout)
                 if not failed:
                     procs.start('reference', MODULES['reference'], plan.reference)
             if not failed:
@@ -439,7 +449,7 @@ def run(args: argparse.Namespace, extras: Sequence[Extra] = ()) -> int:
             _drain(collector, steps)
     finally:
         codes = procs.stop_all()
-        collector_tracking = list(collector.tracking)
+        collector_tracking = collector.tracking()
         origin = collector.origin_ns
         collector.close()
     if failed:
@@ -520,15 +530,16 @@ def _wait_ready(procs: Processes, collector: Collector, extras: Sequence[Extra])
     return 'processes not ready within the timeout'
 
 
-def _wait_node(procs: Processes, collector: Collector, name: str, deadline: float) -> str:
-    """Wait until a node of that name is in the graph."""
+def _wait_log(procs: Processes, name: str, needle: str, deadline: float) -> str:
+    """Wait until the process logged ``needle``."""
+    log = procs.log_dir / f'{name}.log'
     while time.monotonic() < deadline:
         if procs.procs[name].poll() is not None:
             return f'{name} exited with {procs.procs[name].returncode}: {procs.tail(name, 3)}'
-        if name in collector.node.get_node_names():
+        if log.exists() and needle in log.read_text(errors='replace'):
             return ''
         time.sleep(0.05)
-    return f'{name} did not come up within the timeout'
+    return f'{name} did not get ready within the timeout'
 
 
 def _wait_sim(procs: Processes, deadline: float) -> str:
@@ -549,7 +560,7 @@ def _wait_sim(procs: Processes, deadline: float) -> str:
 
 def _drain(collector: Collector, steps: int, wait: float = 2.0) -> None:
     end = time.monotonic() + wait
-    while time.monotonic() < end and len(collector.tracking) < steps:
+    while time.monotonic() < end and collector.received < steps:
         time.sleep(0.02)
 
 

@@ -19,12 +19,15 @@
 Modes: ``realtime`` runs a timer at ``rate_hz`` from the latest odometry (law dt = 1 / rate_hz);
 ``lockstep`` computes on each odometry message immediately (law dt = ``dt``), stamps a TwistStamped
 with the odometry stamp, answers a repeated odometry with the same command, and subscribes to the
-odometry only once it holds a reference (so the simulator's wait for subscribers also waits for it).
+odometry only once it holds a reference (so the simulator's wait for subscribers also waits for
+it).
 """
 from __future__ import annotations
 
 import dataclasses
+import array
 import math
+import threading
 import time
 from collections.abc import Sequence
 from typing import Any
@@ -33,6 +36,7 @@ from geometry_msgs.msg import Twist, TwistStamped
 from nav_msgs.msg import Odometry, Path
 import numpy as np
 from rclpy.duration import Duration
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.qos_overriding_options import QoSOverridingOptions
 from std_msgs.msg import Float64MultiArray
@@ -40,6 +44,7 @@ from std_msgs.msg import Float64MultiArray
 from pkblc_ros import topics
 from pkblc_ros.core.laws import law_class, make_law
 from pkblc_ros.core.laws.base import Law, Reference
+from pkblc_ros.core.laws.pkblc import lyapunov_rate
 from pkblc_ros.core.params import Params, spec
 from pkblc_ros.core.robot import RobotParams, saturate, twist_to_wheels
 from pkblc_ros.core.tracking import body_errors
@@ -47,7 +52,7 @@ from pkblc_ros.core.trajectories import TimedPath
 from pkblc_ros.errors import ConfigError
 from pkblc_ros.ros.conversions import (ns_to_time, odometry_pose, path_to_timed_path,
                                        PathSampler, time_to_ns, tracking_message)
-from pkblc_ros.ros.node_main import main_for, PkblcNode
+from pkblc_ros.ros.node_main import main_for, PkblcNode, SubscriptionWaiter, TICK
 from pkblc_ros.ros.params import ParamsBinding
 from pkblc_ros.topics import TRACKING_FIELDS
 
@@ -157,7 +162,8 @@ class Controller(PkblcNode):
                                history=HistoryPolicy.KEEP_LAST)
         self.tracking_pub = self.create_publisher(Float64MultiArray, '~/tracking', track_qos)
         self.tracking_msg = tracking_message()
-        self._track = [_NAN] * len(TRACKING_FIELDS)
+        # an array.array('d') takes the generated setter's fast path (no per-element checks)
+        self._track = array.array('d', [_NAN] * len(TRACKING_FIELDS))
 
         latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL,
@@ -323,7 +329,6 @@ class Controller(PkblcNode):
     def _v_dot_bound(self, e_x: np.ndarray, e_th: np.ndarray, v_d: float) -> float:
         if self.law_name != 'pkblc':
             return _NAN
-        from pkblc_ros.core.laws.pkblc import lyapunov_rate
         return float(lyapunov_rate(e_x, e_th, np.asarray(v_d), self.law.params)[0])
 
     def _within_limits(self, v: float, w: float) -> bool:
@@ -363,8 +368,19 @@ class Controller(PkblcNode):
         self.cmd_pub.publish(self.cmd_msg)
         if self.wheel_pub is not None:
             wheels = twist_to_wheels(np.array([[v, w]]), self.robot)
-            self.wheel_msg.data = [float(wheels[0, 0]), float(wheels[0, 1])]
+            self.wheel_msg.data = array.array('d', (float(wheels[0, 0]), float(wheels[0, 1])))
             self.wheel_pub.publish(self.wheel_msg)
+
+    def run(self, executor: SingleThreadedExecutor, stop: threading.Event) -> None:
+        """A lean wait on the odometry (and the control timer in real time): the hot loop."""
+        while not stop.is_set() and self._odom_sub is None:   # lock-step: until the path came
+            executor.spin_once()
+        if stop.is_set():
+            return
+        timers = [self._timer] if self._timer is not None else []
+        waiter = SubscriptionWaiter(self, [self._odom_sub], executor, timers=timers)
+        while not stop.is_set():
+            waiter.wait(TICK)
 
     # ---- stop -----------------------------------------------------------------------------
     def on_stop(self) -> None:

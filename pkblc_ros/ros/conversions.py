@@ -2,8 +2,8 @@
 
 * yaw <-> quaternion (planar: rotation about z),
 * nav_msgs/Odometry -> pose ``[x, y, yaw]`` with a validity check,
-* a core trajectory -> nav_msgs/Path with every pose stamped with the time the robot should be there,
-  and a nav_msgs/Path -> core :class:`TimedPath` (times relative to the first pose's stamp),
+* a core trajectory -> nav_msgs/Path with every pose stamped with the time the robot should be
+  there, and a nav_msgs/Path -> core :class:`TimedPath` (times relative to the first pose's stamp),
 * the controller's ``~/tracking`` std_msgs/Float64MultiArray in the layout of
   :data:`pkblc_ros.topics.TRACKING_FIELDS`.
 
@@ -37,7 +37,7 @@ def yaw_to_quaternion(yaw: float) -> tuple[float, float, float, float]:
 
 
 def quaternion_to_yaw(x: float, y: float, z: float, w: float) -> float:
-    """Yaw (rotation about z) of a quaternion, in [-pi, pi]; invariant to the quaternion's scale."""
+    """Yaw (rotation about z) of a quaternion, in [-pi, pi], whatever the quaternion's scale."""
     return math.atan2(2.0 * (w * z + x * y), w * w + x * x - y * y - z * z)
 
 

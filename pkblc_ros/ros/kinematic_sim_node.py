@@ -52,10 +52,12 @@ from pkblc_ros.core.sim import initial_pose, LoopParams, n_steps
 from pkblc_ros.core.trajectories import make_trajectory, TRAJECTORIES
 from pkblc_ros.errors import ConfigError
 from pkblc_ros.ros.conversions import ns_to_time, pose_covariance_6x6, seconds_to_ns
-from pkblc_ros.ros.node_main import main_for, PkblcNode
+from pkblc_ros.ros.node_main import main_for, PkblcNode, SubscriptionWaiter, TICK
 from pkblc_ros.ros.params import ParamsBinding
 
 CMD_INPUTS = ('twist', 'twist_stamped', 'wheel_speeds')
+WAITING_FOR_REFERENCE = 'subscribers matched; waiting for reference/path to start'
+"""Logged (real time, sync_to_reference) once only the reference is missing for step 0."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -170,15 +172,13 @@ class KinematicSim(PkblcNode):
         self._arrivals: list[tuple[float, float, float]] = []   # (receipt, v, omega) this period
         self._held: tuple[float, float, float] | None = None     # the command in force
         self._cmd_event = False
-        if cfg.cmd_input == 'twist':
-            self.create_subscription(Twist, topics.CMD_VEL, self._on_twist, reliable,
-                                     qos_overriding_options=qos_opts)
-        elif cfg.cmd_input == 'twist_stamped':
-            self.create_subscription(TwistStamped, topics.CMD_VEL, self._on_twist_stamped,
-                                     reliable, qos_overriding_options=qos_opts)
-        else:
-            self.create_subscription(Float64MultiArray, topics.WHEEL_SPEEDS, self._on_wheels,
-                                     reliable, qos_overriding_options=qos_opts)
+        kind, topic, callback = {
+            'twist': (Twist, topics.CMD_VEL, self._on_twist),
+            'twist_stamped': (TwistStamped, topics.CMD_VEL, self._on_twist_stamped),
+            'wheel_speeds': (Float64MultiArray, topics.WHEEL_SPEEDS, self._on_wheels),
+        }[cfg.cmd_input]
+        self._cmd_sub = self.create_subscription(kind, topic, callback, reliable,
+                                                 qos_overriding_options=qos_opts)
 
         n = self.steps
         self.hist_pose = np.full((n, 3), np.nan)
@@ -310,7 +310,7 @@ class KinematicSim(PkblcNode):
         resend = self.cfg.resend_timeout
         stamped = self.cfg.cmd_input == 'twist_stamped'
         cmd = np.zeros((1, 2))
-        spin = executor.spin_once
+        waiter = SubscriptionWaiter(self, [self._cmd_sub], executor)
         clock = time.monotonic
         while self.k < self.steps and not stop.is_set():
             k = self.k
@@ -325,7 +325,7 @@ class KinematicSim(PkblcNode):
                     c = self._cmd
                     if c is not None and (not stamped or c[2] == stamp_ns):
                         break
-                spin()
+                waiter.wait(TICK)
                 if not self._cmd_event and clock() - sent > resend:
                     self.resent += 1
                     self._send(stamp_ns)
@@ -341,6 +341,7 @@ class KinematicSim(PkblcNode):
     def _run_realtime(self, executor: SingleThreadedExecutor, stop: threading.Event) -> None:
         period = 1.0 / self.cfg.rate_hz
         if self.cfg.sync_to_reference:
+            self.get_logger().info(WAITING_FOR_REFERENCE)
             while not stop.is_set() and self._path_origin is None:
                 executor.spin_once()
             if stop.is_set():

@@ -13,6 +13,7 @@ from __future__ import annotations
 import signal
 import sys
 import threading
+import time
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -41,7 +42,8 @@ class PkblcNode(Node):
         """Set by the node when its work is over (the process then exits)."""
         self.exit_code = 0
         # steady: a sim-time timer would not fire while /clock stands still
-        self._wake = self.create_timer(TICK, _nothing, clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self._wake = self.create_timer(TICK, _nothing,
+                                       clock=Clock(clock_type=ClockType.STEADY_TIME))
 
     def run(self, executor: SingleThreadedExecutor, stop: threading.Event) -> None:
         """Spin until stopped or done. Nodes with their own loop (lock-step sim) override it."""
@@ -51,6 +53,59 @@ class PkblcNode(Node):
 
     def on_stop(self) -> None:
         """Last words before the node is destroyed (context still valid)."""
+
+
+class SubscriptionWaiter:
+    """Wait on a few subscriptions (and timers) directly and run their callbacks: the hot loop.
+
+    ``Executor.spin_once`` rebuilds a wait set over every entity of the node (parameter services,
+    timers, ...) in Python on every call, which costs more than a lock-step round trip itself.
+    This is the pattern of ``rclpy.wait_for_message``: one persistent wait set over the given
+    subscriptions. Everything else of the node is serviced by ``executor.spin_once(0)`` between
+    waits (at least every ``service_period`` seconds).
+    """
+
+    def __init__(self, node: Node, subscriptions: Sequence[Any], executor: SingleThreadedExecutor,
+                 *, timers: Sequence[Any] = (), service_period: float = 0.02) -> None:
+        from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+        self._subs = list(subscriptions)
+        self._timers = list(timers)
+        self._ws = _rclpy.WaitSet(len(self._subs), 0, len(self._timers), 0, 0, 0,
+                                  node.context.handle)
+        self._executor = executor
+        self._service_period = service_period
+        self._serviced = time.monotonic()
+
+    def wait(self, timeout: float) -> int:
+        """Wait up to ``timeout`` s; run the due timers' and the messages' callbacks (count)."""
+        now = time.monotonic()
+        if now - self._serviced >= self._service_period:
+            self._serviced = now
+            self._executor.spin_once(timeout_sec=0.0)
+        ws = self._ws
+        ws.clear_entities()
+        for sub in self._subs:
+            ws.add_subscription(sub.handle)
+        for tmr in self._timers:
+            ws.add_timer(tmr.handle)
+        ws.wait(int(timeout * 1e9))
+        n = 0
+        if self._timers:
+            due = ws.get_ready_entities('timer')
+            for tmr in self._timers:
+                if tmr.handle.pointer in due and tmr.handle.is_timer_ready():
+                    tmr.handle.call_timer()
+                    tmr.callback()
+                    n += 1
+        ready = ws.get_ready_entities('subscription')
+        if ready:
+            for sub in self._subs:
+                if sub.handle.pointer in ready:
+                    info = sub.handle.take_message(sub.msg_type, sub.raw)
+                    if info is not None:
+                        sub.callback(info[0])
+                        n += 1
+        return n
 
 
 def main_for(factory: Callable[[], PkblcNode], args: Sequence[str] | None = None, *,

@@ -1,10 +1,11 @@
 """reference: publishes a timed trajectory as ``reference/path`` (reliable, transient-local).
 
-Every pose of the nav_msgs/Path is stamped with the time the robot should be there: ``start + t_i``,
-oriented along the reference heading. The source is any core trajectory (``trajectory`` and its
-parameters ``<trajectory>.<field>``, sampled every ``spacing`` seconds: one pose per control step
-lets the controller's C2 spline reproduce the analytic reference to ~1e-9) or a file of timed
-waypoints (``file``: CSV with columns ``t,x,y`` or YAML ``waypoints: [[t, x, y], ...]``).
+Every pose of the nav_msgs/Path is stamped with the time the robot should be there:
+``start + t_i``, oriented along the reference heading. The source is any core trajectory
+(``trajectory`` and its parameters ``<trajectory>.<field>``, sampled every ``spacing`` seconds: one
+pose per control step lets the controller's C2 spline reproduce the analytic reference to ~1e-9)
+or a file of timed waypoints (``file``: CSV with columns ``t,x,y`` or YAML
+``waypoints: [[t, x, y], ...]``).
 
 ``start``: ``now`` (the node's clock + ``delay``), ``first_odom`` (the stamp of the first odometry
 message + ``delay``) or ``zero`` (time ``delay``: sim time of a lock-step run).

@@ -1,0 +1,259 @@
+#!/usr/bin/env python3
+"""ROS benchmark: lock-step closed-loop steps/s and real-time odometry-to-command latency, beside a
+bare rclpy ping-pong between two processes measured in the same run (the ceiling).
+
+    .venv-3.11/bin/python scripts/bench_ros.py [--steps 2000] [--seconds 8] [--json FILE]
+
+* ping-pong: std_msgs/Float64 echoed by a second process (SingleThreadedExecutor.spin), the
+  pinger waits for each echo with ``spin_once()``: round trips per second.
+* lock-step: ``pkblc-bringup --mode lockstep`` (sim, reference, controller as processes, P-KBLC on
+  the figure-eight under noise and slip): steps per second of the simulator's loop.
+* latency: a ``controller`` process in real time at 50 and 200 Hz driven by this process playing
+  the robot (best-effort Odometry at the same rate); latency = arrival of the command here minus
+  the publication of the odometry it answers (matched through ``~/tracking``'s odom_stamp).
+
+Targets (issue 4): lock-step >= 1000 steps/s and >= half the ping-pong ceiling; latency median
+< 1 ms and p99 < 3 ms at 200 Hz. Figures depend on the machine's load: run it on an idle box.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import signal
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+
+def _env() -> None:
+    os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE']
+    if not os.environ.get('ROS_DOMAIN_ID'):
+        from pkblc_ros.cli.bringup import claim_domain
+        os.environ['ROS_DOMAIN_ID'] = str(claim_domain())
+
+
+def echo() -> None:
+    """The ping-pong's second process."""
+    import rclpy
+    from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+    from rclpy.node import Node
+    from std_msgs.msg import Float64
+    rclpy.init()
+    node = Node('bench_echo')
+    pub = node.create_publisher(Float64, 'bench/pong', 10)
+    node.create_subscription(Float64, 'bench/ping', pub.publish, 10)
+    ex = SingleThreadedExecutor()
+    ex.add_node(node)
+    try:
+        ex.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        rclpy.try_shutdown()
+
+
+def ping_pong(n: int) -> float:
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.node import Node
+    from std_msgs.msg import Float64
+    proc = subprocess.Popen([sys.executable, __file__, '--echo'], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    try:
+        node = Node('bench_ping', context=ctx)
+        got = [0]
+        pub = node.create_publisher(Float64, 'bench/ping', 10)
+        node.create_subscription(Float64, 'bench/pong', lambda m: got.__setitem__(0, got[0] + 1),
+                                 10)
+        ex = SingleThreadedExecutor(context=ctx)
+        ex.add_node(node)
+        end = time.monotonic() + 30.0
+        while (pub.get_subscription_count() < 1 or node.count_publishers('bench/pong') < 1) \
+                and time.monotonic() < end:
+            ex.spin_once(timeout_sec=0.05)
+        msg = Float64()
+        for _ in range(50):   # warm up (the echo's subscription may match after its publisher)
+            want = got[0] + 1
+            pub.publish(msg)
+            t = time.monotonic()
+            while got[0] < want and time.monotonic() - t < 0.5:
+                ex.spin_once(timeout_sec=0.05)
+        t0 = time.perf_counter()
+        for i in range(n):
+            want = got[0] + 1
+            msg.data = float(i)
+            pub.publish(msg)
+            while got[0] < want:
+                ex.spin_once()
+        rate = n / (time.perf_counter() - t0)
+        ex.shutdown()
+        node.destroy_node()
+    finally:
+        rclpy.try_shutdown(context=ctx)
+        proc.send_signal(signal.SIGINT)
+        try:
+            proc.wait(timeout=5)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+    return rate
+
+
+def lockstep(steps: int) -> dict:
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / 'run.json'
+        cmd = [sys.executable, '-m', 'pkblc_ros.cli.bringup', '--mode', 'lockstep', '--law',
+               'pkblc', '--trajectory', 'figure_eight', '--scenario', 'noise_slip', '--steps',
+               str(steps), '--json', str(out), '--quiet']
+        res = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+        if res.returncode != 0:
+            raise RuntimeError(res.stderr.strip().splitlines()[-1] if res.stderr else 'failed')
+        return json.loads(out.read_text())
+
+
+def latency(rate: float, seconds: float) -> dict:
+    """Odometry-to-command latency of a real-time controller process at ``rate``."""
+    import rclpy
+    from geometry_msgs.msg import TwistStamped
+    from nav_msgs.msg import Odometry, Path as PathMsg
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.node import Node
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+    from std_msgs.msg import Float64MultiArray
+
+    from pkblc_ros.core.trajectories import make_trajectory
+    from pkblc_ros.ros.conversions import ns_to_time, set_quaternion, trajectory_to_path
+    from pkblc_ros.topics import TRACKING_FIELDS
+
+    log = tempfile.NamedTemporaryFile(prefix='bench_controller_', suffix='.log', delete=False)
+    proc = subprocess.Popen(
+        [sys.executable, '-m', 'pkblc_ros.ros.controller_node', '--ros-args', '-p', 'law:=pkblc',
+         '-p', f'rate_hz:={float(rate)!r}', '-p', 'enable_stamped_cmd_vel:=true'],
+        stdout=log, stderr=subprocess.STDOUT)
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    i_stamp = TRACKING_FIELDS.index('odom_stamp')
+    try:
+        node = Node('bench_robot', context=ctx)
+        traj = make_trajectory('line', {'duration': seconds + 30.0})
+        latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        path_pub = node.create_publisher(PathMsg, 'reference/path', latched)
+        odom_pub = node.create_publisher(
+            Odometry, 'odom', QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT))
+        sent: dict[int, float] = {}
+        last_cmd = [0.0]
+        lat: list[float] = []
+        cmd_sub = node.create_subscription(
+            TwistStamped, 'cmd_vel', lambda m: last_cmd.__setitem__(0, time.perf_counter()), 10)
+
+        def on_tracking(m: Float64MultiArray) -> None:
+            # the stamp travels as float seconds (~240 ns resolution at today's epoch): match
+            # the odometry sent within 10 us of it
+            stamp = m.data[i_stamp] * 1e9
+            for ns in list(sent):
+                if abs(ns - stamp) < 10_000:
+                    lat.append(last_cmd[0] - sent.pop(ns))
+                elif ns < stamp:
+                    sent.pop(ns)   # answered by nothing (superseded)
+        track_sub = node.create_subscription(Float64MultiArray, 'controller/tracking',
+                                             on_tracking, 100)
+        ex = SingleThreadedExecutor(context=ctx)
+        ex.add_node(node)
+        end = time.monotonic() + 30.0
+        while (odom_pub.get_subscription_count() < 1
+               or node.count_publishers('controller/tracking') < 1) and time.monotonic() < end:
+            ex.spin_once(timeout_sec=0.05)
+        start_ns = node.get_clock().now().nanoseconds
+        path_pub.publish(trajectory_to_path(traj, start_ns=start_ns, spacing=0.02,
+                                            frame_id='odom'))
+        # one thread, a lean wait (no executor overhead, no GIL hand-over between threads)
+        from pkblc_ros.ros.node_main import SubscriptionWaiter
+        waiter = SubscriptionWaiter(node, [cmd_sub, track_sub], ex)
+        msg = Odometry()
+        msg.header.frame_id = 'odom'
+        period = 1.0 / rate
+        clock = time.perf_counter
+        t_measure = clock() + 1.0
+        t_end = t_measure + seconds
+        nxt = clock()
+        while clock() < t_end:
+            if clock() >= nxt:
+                now_ns = node.get_clock().now().nanoseconds
+                s = traj.sample(min((now_ns - start_ns) * 1e-9, traj.t_end))
+                ns_to_time(now_ns, msg.header.stamp)
+                msg.pose.pose.position.x = float(s.x)
+                msg.pose.pose.position.y = float(s.y) + 0.02
+                set_quaternion(msg.pose.pose.orientation, float(s.theta))
+                sent[now_ns] = clock()
+                odom_pub.publish(msg)
+                nxt += period
+                if clock() < t_measure:
+                    lat.clear()
+            waiter.wait(max(0.0, nxt - clock()))
+        n_sent = int(seconds * rate)
+        ex.shutdown()
+        node.destroy_node()
+    finally:
+        rclpy.try_shutdown(context=ctx)
+        proc.send_signal(signal.SIGINT)
+        try:
+            proc.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+        log.close()
+    if not lat:
+        raise RuntimeError(f'no command received; see {log.name}')
+    lat.sort()
+    return {'rate_hz': rate, 'samples': len(lat), 'expected': n_sent,
+            'median_ms': 1e3 * statistics.median(lat),
+            'p99_ms': 1e3 * lat[min(len(lat) - 1, int(0.99 * len(lat)))],
+            'max_ms': 1e3 * lat[-1]}
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
+    p.add_argument('--steps', type=int, default=2000, help='lock-step steps (default 2000)')
+    p.add_argument('--round-trips', type=int, default=3000, help='ping-pong round trips')
+    p.add_argument('--seconds', type=float, default=8.0, help='latency run length per rate')
+    p.add_argument('--json', metavar='FILE', help='write the figures as JSON')
+    p.add_argument('--echo', action='store_true', help=argparse.SUPPRESS)
+    args = p.parse_args(argv)
+    _env()
+    if args.echo:
+        echo()
+        return 0
+    load = os.getloadavg()[0]
+    pp1 = ping_pong(args.round_trips)
+    ls = lockstep(args.steps)
+    pp2 = ping_pong(args.round_trips)
+    lat = [latency(50.0, args.seconds), latency(200.0, args.seconds)]
+    ceiling = 0.5 * (pp1 + pp2)
+    sps = ls['steps_per_s']
+    print(f'machine: {os.cpu_count()} cores, load average {load:.2f} at the start')
+    print(f'ping-pong ceiling       {pp1:8.0f} and {pp2:8.0f} round trips/s (mean {ceiling:.0f})')
+    print(f'lock-step closed loop   {sps:8.0f} steps/s  ({ls["steps"]} steps in '
+          f'{ls["loop_s"]:.2f} s; {sps / ceiling:.2f} x ping-pong; target >= 1000 and >= 0.50 x)')
+    for r in lat:
+        print(f'real time {r["rate_hz"]:5.0f} Hz        latency median {r["median_ms"]:.3f} ms, '
+              f'p99 {r["p99_ms"]:.3f} ms, max {r["max_ms"]:.3f} ms over {r["samples"]} commands '
+              f'({r["samples"] / r["expected"]:.2f} of the odometry answered)')
+    print('targets at 200 Hz: median < 1 ms, p99 < 3 ms')
+    if args.json:
+        Path(args.json).write_text(json.dumps(
+            {'load_average': load, 'ping_pong': [pp1, pp2], 'lockstep': ls,
+             'latency': lat}, indent=1))
+    return 0
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())
