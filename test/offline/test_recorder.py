@@ -74,6 +74,7 @@ def test_signal_leaves_a_complete_bag_with_every_message(tmp_path: Path, spun: S
     rec, bag = _start_recorder(tmp_path)
     pub = spun.node.create_publisher(Odometry, 'odom', QoSProfile(depth=100))
     assert wait_for(lambda: pub.get_subscription_count() >= 1, 20.0)
+    time.sleep(0.5)   # the writer has matched the recorder; give the reader side time to match
     _publish(spun, pub, 400)
     assert wait_for(lambda: path_pub.get_subscription_count() >= 1, 10.0)
     time.sleep(0.5)
@@ -83,12 +84,13 @@ def test_signal_leaves_a_complete_bag_with_every_message(tmp_path: Path, spun: S
     check_mcap(files[0])   # summary and footer present
     with open_bag(bag) as b:
         topics = b.topics
-        assert topics['/odom'].count == 400 and topics['/reference/path'].count == 1
+        stats = b.recording_stats
+        assert topics['/odom'].count == 400, stats
+        assert topics['/reference/path'].count == 1
         xs = [b.deserialize(raw, 'nav_msgs/msg/Odometry').pose.pose.position.x
               for _, _, _, raw in b.raw(['/odom'])]
         assert xs == [float(i) for i in range(400)]
         assert b.run == {'law': 'pkblc', 'seed': 11, 'package_version': '0.1.0'}
-        stats = b.recording_stats
     assert stats['/odom'] == {'received': 400, 'lost': 0, 'missed_before_start': 0,
                               'streams': 1, 'unsequenced': 0}
     assert 'bag closed' in rec.text() and '/odom: received 400, lost 0' in rec.text()
@@ -99,6 +101,7 @@ def test_sigkill_leaves_finished_chunks_that_recover_restores(tmp_path: Path,
     rec, bag = _start_recorder(tmp_path, chunk_size=8192, flush_period_s=0.2)
     pub = spun.node.create_publisher(Odometry, 'odom', QoSProfile(depth=100))
     assert wait_for(lambda: pub.get_subscription_count() >= 1, 20.0)
+    time.sleep(0.5)
     _publish(spun, pub, 600)
     time.sleep(1.0)   # several flush periods: all 600 are in finished chunks
     _publish(spun, pub, 30, start=600, rate=20000.0)

@@ -69,8 +69,11 @@ def test_replayed_lockstep_run_reproduces_the_recorded_commands(
     spun.node.create_subscription(Float64MultiArray, '/controller/tracking',
                                   lambda m: rows.append(tracking_fields(m)), DEEP)
     ctl = Proc('pkblc_ros.ros.controller_node',
-               {'law': 'pkblc', 'mode': 'lockstep', 'dt': 0.02,
-                'enable_stamped_cmd_vel': True}, tmp_path / 'controller.log')
+               {'law': 'pkblc', 'mode': 'lockstep', 'dt': 0.02, 'enable_stamped_cmd_vel': True,
+                # reliable and deep on this loaded box: the replay must not lose a step
+                'qos_overrides./odom.subscription.reliability': 'reliable',
+                'qos_overrides./odom.subscription.depth': 1000},
+               tmp_path / 'controller.log')
     assert wait_for(lambda: spun.node.count_publishers('/controller/tracking') > 0, 30.0), \
         ctl.text()
     rep = Proc('pkblc_ros.ros.replay_node',
