@@ -75,10 +75,13 @@ class Extra:
 
 def recorder_extra(output: str, metadata: dict[str, Any], *, ready_dir: str,
                    params: dict[str, Any] | None = None) -> Extra:
-    """The recorder as an :class:`Extra` (``--record DIR``): bag ``output``, run metadata."""
+    """The recorder as an :class:`Extra` (``--record DIR``): bag ``output``, run metadata.
+
+    The bring-up's controller publishes TwistStamped, hence ``stamped``.
+    """
     ready = str(Path(ready_dir) / 'recorder.ready')
     merged = {'output': output, 'metadata_json': json.dumps(metadata, sort_keys=True),
-              'ready_file': ready, **(params or {})}
+              'ready_file': ready, 'stamped': True, **(params or {})}
     return Extra(name='recorder', module=MODULES['recorder'], params=merged, ready_file=ready,
                  odom_subscribers=1)
 
