@@ -246,7 +246,7 @@ def open_bag(path: str | os.PathLike[str]) -> Iterator[Bag]:
         try:
             reader = AnyReader([directory])
             reader.open()
-        except Exception as err:   # AnyReaderError, ReaderError, YAML, OSError ...
+        except _READ_ERRORS as err:   # AnyReaderError, ReaderError, OSError ...
             msg = str(err).splitlines()[0] if str(err) else type(err).__name__
             raise BagError(f'{source}: cannot open bag: {msg}') from err
         stack.callback(reader.close)

@@ -90,3 +90,23 @@ def test_replayed_lockstep_run_reproduces_the_recorded_commands(
         nv, nw = new[round(stamp * 1e9)]
         assert nv == pytest.approx(v, abs=1e-12) and nw == pytest.approx(w, abs=1e-12)
     np.testing.assert_allclose(recorded.cmd[:, 0], old['v'], atol=0.0)
+
+
+def test_replay_start_offset_and_loop(run_bag: tuple[Path, dict, object], spun: Spun,
+                                      tmp_path: Path) -> None:
+    bag = run_bag[0]
+    with open_bag(bag) as b:
+        odom = [(raw, log) for _, _, log, raw in b.raw(['/odom'])]
+    t0 = odom[0][1]
+    offset_ns = odom[200][1] - t0   # skip the first 200 of 300 messages
+    got: list[bytes] = []
+    spun.node.create_subscription(Odometry, '/odom', got.append, DEEP, raw=True)
+    rep = Proc('pkblc_ros.ros.replay_node',
+               {'bag': str(bag), 'topics': ['/odom'], 'start_offset_s': offset_ns * 1e-9,
+                'loop': True, 'rate': (odom[-1][1] - t0) * 1e-9 / 1.5,
+                'wait_for_subscribers': 1},
+               tmp_path / 'replay.log')
+    assert wait_for(lambda: len(got) >= 250 or rep.proc.poll() is not None, 60.0), rep.text()
+    assert rep.stop() == 0, rep.text()
+    tail = [raw for raw, _ in odom[200:]]
+    assert got[:100] == tail and got[100:200] == tail   # from the offset, then over again
