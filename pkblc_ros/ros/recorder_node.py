@@ -209,9 +209,10 @@ class Recorder(PkblcNode):
                 self.get_logger().info(f'recording {topic} ({types[0]})')
                 self._subscribe(topic, types[0])
         for topic in list(self._subs):
-            types = graph.get(topic, [])
+            infos = self.get_publishers_info_by_topic(topic)
+            types = [i.topic_type for i in infos]
             if types and self._types[topic] not in types and topic not in self._handles:
-                # the publisher's type differs from the expected one (e.g. TwistStamped
+                # the publishers' type differs from the expected one (e.g. TwistStamped
                 # cmd_vel): follow the graph, as long as nothing has been recorded yet
                 self.get_logger().warning(
                     f'{topic} is published as {types[0]}, not {self._types[topic]}: '
@@ -219,7 +220,6 @@ class Recorder(PkblcNode):
                 self._subscribe(topic, types[0], best_effort=topic in self._best_effort)
             if topic in self._best_effort:
                 continue
-            infos = self.get_publishers_info_by_topic(topic)
             if any(i.qos_profile.reliability == ReliabilityPolicy.BEST_EFFORT for i in infos):
                 self.get_logger().warning(
                     f'{topic} has a best-effort publisher: subscribing best-effort')

@@ -142,3 +142,41 @@ def test_lockstep_run_records_one_odometry_per_step_and_bag_metrics_equal_core(
     resent = doc['resent']
     assert len(keys) == steps + resent   # ... exactly once, unless the simulator resent it
     assert run['law'] == 'pkblc' and run['seed'] == 4 and run['mode'] == 'lockstep'
+
+
+def test_recorder_follows_the_graph_types_and_best_effort_publishers(tmp_path: Path,
+                                                                     spun: Spun) -> None:
+    from geometry_msgs.msg import TwistStamped
+    from std_msgs.msg import String
+    rec, bag = _start_recorder(tmp_path, topics=['odom', 'cmd_vel', '/extra'])
+    odom = spun.node.create_publisher(Odometry, 'odom', QoSProfile(
+        depth=100, reliability=ReliabilityPolicy.BEST_EFFORT))
+    cmd = spun.node.create_publisher(TwistStamped, 'cmd_vel', QoSProfile(depth=100))
+    extra = spun.node.create_publisher(String, '/extra', QoSProfile(depth=100))
+    assert wait_for(lambda: odom.get_subscription_count() >= 1
+                    and cmd.get_subscription_count() >= 1
+                    and extra.get_subscription_count() >= 1, 20.0), rec.text()
+    time.sleep(0.5)
+    for i in range(50):
+        odom.publish(Odometry())
+        c = TwistStamped()
+        c.twist.linear.x = float(i)
+        cmd.publish(c)
+        extra.publish(String(data=f'm{i}'))
+        time.sleep(0.002)
+    time.sleep(0.5)
+    assert rec.stop() == 0, rec.text()
+    text = rec.text()
+    assert 'best-effort publisher' in text
+    assert 'published as geometry_msgs/msg/TwistStamped' in text
+    with open_bag(bag) as b:
+        topics = b.topics
+        assert topics['/cmd_vel'].msgtype == 'geometry_msgs/msg/TwistStamped'
+        assert topics['/extra'].msgtype == 'std_msgs/msg/String'
+        assert topics['/cmd_vel'].count == 50 and topics['/extra'].count == 50
+        assert topics['/odom'].count == 50
+        with b.files[0].open('rb') as f:
+            ch = {c.topic: c for c in make_reader(f).get_summary().channels.values()}
+    import yaml
+    assert yaml.safe_load(ch['/odom'].metadata['offered_qos_profiles'])[0]['reliability'] == \
+        'best_effort'
