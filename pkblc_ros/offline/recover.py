@@ -7,10 +7,12 @@ damaged one, and writes a new, complete MCAP with the same schemas, channels, me
 and publish times and sequence numbers) and metadata records, plus a ``pkblc_ros.recovery``
 record saying what was done.
 
-What was lost: the chunk the writer still held in memory and any partial record. Their messages
-were never written, so their number is not in the file; what *is* known is reported: the log time
-of the last recovered message, the bytes discarded, and gaps in the publishers' sequence numbers
-(stored in each message's ``sequence`` field by the recorder) inside the recovered span.
+What was lost: the chunk the writer still held in memory and any partial record. Their number
+is not in the MCAP file; our recorder keeps a per-topic count of what it received in the bag
+directory (:class:`~pkblc_ros.offline.stats.ProgressFile`, updated per message), so for its bags
+the exact number lost per topic is reported. Also reported: the log time of the last recovered
+message, the bytes discarded, and gaps in the publishers' sequence numbers (the recorder stores
+them in each message's ``sequence`` field) inside the recovered span.
 """
 from __future__ import annotations
 
@@ -28,6 +30,7 @@ from mcap.writer import CompressionType, Writer
 
 from pkblc_ros.errors import BagError
 from pkblc_ros.offline.reader import check_mcap, MAGIC, mcap_files, metadata_from_mcap
+from pkblc_ros.offline.stats import read_progress
 from pkblc_ros.offline.writer import RUN_METADATA, write_metadata_yaml
 
 RECOVERY_METADATA = 'pkblc_ros.recovery'
@@ -46,6 +49,9 @@ class Recovery:
     sequence_gaps: dict[str, int]
     truncated: bool
     reason: str
+    lost: dict[str, int] | None = None
+    """Per topic: received by the recorder (its progress file) but not recovered; None when
+    the bag has no progress file (not written by our recorder, or closed cleanly)."""
 
     def report(self) -> str:
         gaps = sum(self.sequence_gaps.values())
@@ -54,11 +60,18 @@ class Recovery:
                     + ')') if gaps else ''
         if not self.truncated:
             return f'{self.source}: complete (has its summary and footer), nothing to recover'
-        return (f'WARNING: {self.source} was truncated ({self.reason}); recovered '
+        head = (f'WARNING: {self.source} was truncated ({self.reason}); recovered '
                 f'{self.messages} messages from {self.chunks} finished chunks into '
-                f'{self.output}; lost: the unfinished chunk ({self.discarded_bytes} bytes on '
-                f'disk, messages logged after t={self.last_log_time * 1e-9:.3f} s): their number '
-                f'was never written{gap_text}')
+                f'{self.output}; ')
+        if self.lost is not None:
+            total = sum(self.lost.values())
+            per = ', '.join(f'{t} {n}' for t, n in sorted(self.lost.items()) if n)
+            return (head + f'lost {total} messages received by the recorder after '
+                    f't={self.last_log_time * 1e-9:.3f} s (the unfinished chunk'
+                    + (f': {per}' if per else '') + f'){gap_text}')
+        return (head + f'lost: the unfinished chunk ({self.discarded_bytes} bytes on disk, '
+                f'messages logged after t={self.last_log_time * 1e-9:.3f} s): their number was '
+                f'never written{gap_text}')
 
 
 def _compression(name: str) -> CompressionType:
@@ -212,6 +225,14 @@ def recover(path: str | os.PathLike[str], *, keep_original: bool = True) -> list
         results.append(rec)
     if directory is not None and any(r.truncated for r in results):
         info = metadata_from_mcap(files)
+        received = read_progress(directory)
+        if received is not None:
+            kept = {t['topic_metadata']['name']: int(t['message_count'])
+                    for t in info['topics_with_message_count']}
+            lost = {t: max(0, n - kept.get(t, 0)) for t, n in received.items()}
+            for r in results:
+                if r.truncated:
+                    r.lost = lost
         old = directory / 'metadata.yaml'
         if old.is_file():
             import yaml

@@ -9,7 +9,12 @@ subscribed, which is reported as ``missed_before_start``, apart from ``lost``.
 """
 from __future__ import annotations
 
+import contextlib
 import dataclasses
+import json
+import os
+import struct
+from pathlib import Path
 from typing import Any
 
 
@@ -74,3 +79,62 @@ class RecordingStats:
                      if st.missed_before_start else '')
             lines.append(f'{name}: received {st.received}, lost {st.lost}{extra}')
         return '\n'.join(lines) if lines else 'no messages received'
+
+
+PROGRESS_FILE = 'recording_progress'
+"""Per-topic received counters of a running recorder (8-byte little-endian slots)."""
+PROGRESS_TOPICS = 'recording_progress.json'
+"""The topic of each slot, in slot order."""
+_U64 = struct.Struct('<Q')
+
+
+class ProgressFile:
+    """What a running recorder has received, kept on disk message by message.
+
+    One ``pwrite`` of 8 bytes per message (a counter slot per topic) reaches the kernel at once,
+    so after a SIGKILL ``pkblc-bag recover`` knows exactly how many messages the recorder had
+    received and can report how many of them were lost with the unfinished chunk. A clean close
+    removes both files (the bag's ``pkblc_ros.recording_stats`` record supersedes them).
+    """
+
+    def __init__(self, directory: Path) -> None:
+        self.directory = directory
+        self._fd = os.open(directory / PROGRESS_FILE, os.O_RDWR | os.O_CREAT | os.O_TRUNC, 0o644)
+        self._topics: list[str] = []
+
+    def slot(self, topic: str) -> int:
+        """A new counter for ``topic`` (starting at 0)."""
+        self._topics.append(topic)
+        tmp = self.directory / (PROGRESS_TOPICS + '.tmp')
+        tmp.write_text(json.dumps(self._topics), encoding='utf-8')
+        tmp.replace(self.directory / PROGRESS_TOPICS)
+        index = len(self._topics) - 1
+        self.set(index, 0)
+        return index
+
+    def set(self, slot: int, count: int) -> None:
+        os.pwrite(self._fd, _U64.pack(count), 8 * slot)
+
+    def remove(self) -> None:
+        if self._fd >= 0:
+            os.close(self._fd)
+            self._fd = -1
+        for name in (PROGRESS_FILE, PROGRESS_TOPICS):
+            with contextlib.suppress(FileNotFoundError):
+                (self.directory / name).unlink()
+
+
+def read_progress(directory: Path) -> dict[str, int] | None:
+    """The received counts a killed recorder left in ``directory``, None if there are none."""
+    try:
+        topics = json.loads((directory / PROGRESS_TOPICS).read_text(encoding='utf-8'))
+        data = (directory / PROGRESS_FILE).read_bytes()
+    except (OSError, ValueError):
+        return None
+    if not isinstance(topics, list):
+        return None
+    out = {}
+    for i, name in enumerate(topics):
+        if 8 * i + 8 <= len(data):
+            out[str(name)] = _U64.unpack_from(data, 8 * i)[0]
+    return out

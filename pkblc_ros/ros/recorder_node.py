@@ -34,7 +34,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from pkblc_ros import __version__, topics
 from pkblc_ros.core.params import Params, spec
 from pkblc_ros.errors import ConfigError
-from pkblc_ros.offline.stats import RecordingStats
+from pkblc_ros.offline.stats import ProgressFile, RecordingStats
 from pkblc_ros.offline.writer import BagWriter, WriterParams, qos_profile
 from pkblc_ros.ros.node_main import main_for, PkblcNode
 from pkblc_ros.ros.params import ParamsBinding
@@ -159,6 +159,8 @@ class Recorder(PkblcNode):
         self._pending: list[str] = []
         self._unwritable: set[str] = set()
         self.bag = BagWriter(output, self.bag_params, run_description=description)
+        self.progress = ProgressFile(self.bag.path)
+        self._slots: dict[str, int] = {}
         for name in names:
             resolved = self.resolve_topic_name(name)
             self._resolved[name] = resolved
@@ -240,7 +242,12 @@ class Recorder(PkblcNode):
                 return
             self._handles[topic] = handle
         seq = info.get('publication_sequence_number') or 0
-        self.stats.topic(topic).observe(seq)
+        st = self.stats.topic(topic)
+        st.observe(seq)
+        slot = self._slots.get(topic)
+        if slot is None:
+            slot = self._slots[topic] = self.progress.slot(topic)
+        self.progress.set(slot, st.received)
         recv = info.get('received_timestamp') or self.get_clock().now().nanoseconds
         sent = info.get('source_timestamp') or recv
         self.bag.write(handle, int(recv), data, publish_time=int(sent), sequence=int(seq))
@@ -271,6 +278,7 @@ class Recorder(PkblcNode):
     def on_stop(self) -> None:
         stats = self.stats.as_dict()
         self.bag.close(stats)
+        self.progress.remove()
         self.get_logger().info(
             f'bag closed: {self.bag.path} ({self.stats.received} messages, '
             f'{self.stats.lost} lost)\n{self.stats.summary()}')

@@ -3,6 +3,7 @@ SIGKILL, the latched path, per-topic counts; the lock-step acceptance run throug
 from __future__ import annotations
 
 import json
+import re
 import signal
 import subprocess
 import sys
@@ -19,6 +20,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from bag_ros_helpers import Proc, Spun, wait_for  # noqa: I100 (test-local module)
 from pkblc_ros.errors import BagError
 from pkblc_ros.offline.reader import check_mcap, open_bag
+from pkblc_ros.offline.stats import read_progress
 
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -94,6 +96,7 @@ def test_signal_leaves_a_complete_bag_with_every_message(tmp_path: Path, spun: S
     assert stats['/odom'] == {'received': 400, 'lost': 0, 'missed_before_start': 0,
                               'streams': 1, 'unsequenced': 0}
     assert 'bag closed' in rec.text() and '/odom: received 400, lost 0' in rec.text()
+    assert not (bag / 'recording_progress').exists()   # a clean close leaves no progress file
 
 
 def test_sigkill_leaves_finished_chunks_that_recover_restores(tmp_path: Path,
@@ -110,15 +113,20 @@ def test_sigkill_leaves_finished_chunks_that_recover_restores(tmp_path: Path,
     f = next(bag.glob('*.mcap'))
     with pytest.raises(BagError, match='truncated'):
         check_mcap(f)
+    received = read_progress(bag)
+    assert received is not None
     proc = subprocess.run([sys.executable, '-m', 'pkblc_ros.cli.bag', 'recover', str(bag)],
                           capture_output=True, text=True, timeout=60)
     assert proc.returncode == 0, proc.stderr
     assert proc.stderr.startswith('WARNING:') and 'recovered' in proc.stderr
-    assert 'lost' in proc.stderr
+    lost = int(re.search(r'lost (\d+) messages received by the recorder', proc.stderr).group(1))
     check_mcap(f)
     with f.open('rb') as fh:
         seqs = [m.sequence for _, ch, m in make_reader(fh).iter_messages(topics=['/odom'])]
     assert len(seqs) >= 600 and seqs == list(range(1, len(seqs) + 1))   # a gap-free prefix
+    # every message the recorder had received is recovered or counted lost; messages still in
+    # flight at the kill (published, never received) are neither
+    assert len(seqs) + lost == received['/odom'] and 600 <= received['/odom'] <= 630
     with open_bag(bag) as b:
         assert b.topics['/odom'].count == len(seqs)
 

@@ -1,6 +1,8 @@
 """Sequence-gap accounting of the recorder."""
 from __future__ import annotations
 
+from pathlib import Path
+
 from pkblc_ros.offline.stats import RecordingStats, TopicStats
 
 
@@ -26,3 +28,14 @@ def test_unsequenced_samples_are_counted_not_judged() -> None:
     assert rs.received == 3 and rs.lost == 0
     assert rs.as_dict()['/a']['unsequenced'] == 2
     assert '/b: received 1, lost 0' in rs.summary()
+
+
+def test_progress_file_survives_the_process_and_is_removed_on_close(tmp_path: Path) -> None:
+    from pkblc_ros.offline.stats import ProgressFile, read_progress
+    p = ProgressFile(tmp_path)
+    a, b = p.slot('/a'), p.slot('/b')
+    p.set(a, 5)
+    p.set(b, 2**40)
+    assert read_progress(tmp_path) == {'/a': 5, '/b': 2**40}
+    p.remove()
+    assert read_progress(tmp_path) is None
