@@ -41,7 +41,6 @@ from pkblc_ros.core.params import Params
 from pkblc_ros.core.sim import simulate
 from pkblc_ros.core.trajectories import TRAJECTORIES
 from pkblc_ros.errors import ConfigError, PkblcError
-from pkblc_ros.ros.kinematic_sim_node import WAITING_FOR_REFERENCE
 from pkblc_ros.runconfig import parse_sets, resolve_run, RunConfig
 
 MODULES = {
@@ -51,9 +50,6 @@ MODULES = {
     'recorder': 'pkblc_ros.ros.recorder_node',
 }
 DISCOVERY_RANGES = ('LOCALHOST', 'SUBNET', 'SYSTEM_DEFAULT', 'OFF')
-REALTIME_DELAY = 2.5
-"""Real time: the reference starts this long after it is published; the simulator, already
-waiting, takes step 0 at that instant (so the controller holds the path before step 0)."""
 
 
 @dataclasses.dataclass
@@ -214,12 +210,13 @@ def make_plan(args: argparse.Namespace, work: str, extras: Sequence[Extra]) -> P
     shape = {f'{cfg.trajectory_name}.{k}': v for k, v in traj_params.items()}
     report = str(Path(work) / 'sim_report.json')
     steps = args.steps
-    reference = {'trajectory': cfg.trajectory_name, 'start': 'zero' if lockstep else 'now',
-                 'delay': 0.0 if lockstep else REALTIME_DELAY, 'spacing': dt, **shape}
+    reference = {'trajectory': cfg.trajectory_name, 'start': 'zero' if lockstep else 'first_odom',
+                 'spacing': dt, **shape}
     controller = {'law': cfg.law, 'mode': args.mode, 'rate_hz': 1.0 / dt, 'dt': dt,
                   'enable_stamped_cmd_vel': True, **_prefixed(cfg.law, cfg.law_params),
                   **_prefixed('robot', cfg.robot)}
-    odom_subs = 1 + sum(e.odom_subscribers for e in extras)
+    # the controller (+ the reference in real time: it starts on the announced step 0)
+    odom_subs = 1 + (0 if lockstep else 1) + sum(e.odom_subscribers for e in extras)
     sim = {'mode': args.mode, 'trajectory': cfg.trajectory_name, 'scenario': cfg.scenario_name,
            'seed': cfg.seed, 'trial': cfg.trial, 'dt': dt, 'rate_hz': 1.0 / dt, 'steps': steps,
            'use_clock': lockstep, 'wait_for_subscribers': odom_subs,
@@ -432,9 +429,7 @@ def run(args: argparse.Namespace, extras: Sequence[Extra] = ()) -> int:
     failed = ''
     wall = float('nan')
     try:
-        lockstep = plan.mode == 'lockstep'
-        if lockstep:   # the latched path is there before the controller subscribes to odometry
-            procs.start('reference', MODULES['reference'], plan.reference)
+        procs.start('reference', MODULES['reference'], plan.reference)
         procs.start('controller', MODULES['controller'], plan.controller)
         for extra in extras:
             procs.start(extra.name, extra.module, extra.params)
@@ -442,12 +437,7 @@ def run(args: argparse.Namespace, extras: Sequence[Extra] = ()) -> int:
         if not failed:
             procs.start('kinematic_sim', MODULES['kinematic_sim'], plan.sim)
             t0 = time.monotonic()
-            if not lockstep:   # real time: the sim waits for the path and starts at its origin
-                failed = _wait_log(procs, 'kinematic_sim', WAITING_FOR_REFERENCE, t0 + timeout)
-                if not failed:
-                    procs.start('reference', MODULES['reference'], plan.reference)
-            if not failed:
-                failed = _wait_sim(procs, t0 + timeout)
+            failed = _wait_sim(procs, t0 + timeout)
             wall = time.monotonic() - t0
             _drain(collector, steps)
     finally:
@@ -531,18 +521,6 @@ def _wait_ready(procs: Processes, collector: Collector, extras: Sequence[Extra])
             return ''
         time.sleep(0.05)
     return 'processes not ready within the timeout'
-
-
-def _wait_log(procs: Processes, name: str, needle: str, deadline: float) -> str:
-    """Wait until the process logged ``needle``."""
-    log = procs.log_dir / f'{name}.log'
-    while time.monotonic() < deadline:
-        if procs.procs[name].poll() is not None:
-            return f'{name} exited with {procs.procs[name].returncode}: {procs.tail(name, 3)}'
-        if log.exists() and needle in log.read_text(errors='replace'):
-            return ''
-        time.sleep(0.05)
-    return f'{name} did not get ready within the timeout'
 
 
 def _wait_sim(procs: Processes, deadline: float) -> str:

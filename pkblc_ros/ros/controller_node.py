@@ -39,6 +39,7 @@ from rclpy.duration import Duration
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.qos_overriding_options import QoSOverridingOptions
+from rclpy.serialization import deserialize_message
 from std_msgs.msg import Float64MultiArray
 
 from pkblc_ros import topics
@@ -50,8 +51,9 @@ from pkblc_ros.core.robot import RobotParams, saturate, twist_to_wheels
 from pkblc_ros.core.tracking import body_errors
 from pkblc_ros.core.trajectories import TimedPath
 from pkblc_ros.errors import ConfigError
-from pkblc_ros.ros.conversions import (ns_to_time, odometry_pose, path_to_timed_path,
-                                       PathSampler, time_to_ns, tracking_message)
+from pkblc_ros.ros.conversions import (ns_to_time, odometry_from_cdr, odometry_pose,
+                                       path_to_timed_path, PathSampler, quaternion_to_yaw,
+                                       time_to_ns, tracking_message)
 from pkblc_ros.ros.node_main import main_for, PkblcNode, SubscriptionWaiter, TICK
 from pkblc_ros.ros.params import ParamsBinding
 from pkblc_ros.topics import TRACKING_FIELDS
@@ -200,9 +202,10 @@ class Controller(PkblcNode):
 
     # ---- inputs ---------------------------------------------------------------------------
     def _subscribe_odom(self) -> None:
+        # raw: the few fields needed are read from the CDR bytes (odometry_from_cdr)
         self._odom_sub = self.create_subscription(
-            Odometry, topics.ODOM, self._on_odom, self._odom_qos,
-            qos_overriding_options=QoSOverridingOptions.with_default_policies())
+            Odometry, topics.ODOM, self._on_odom_raw, self._odom_qos,
+            qos_overriding_options=QoSOverridingOptions.with_default_policies(), raw=True)
 
     def _warn(self, text: str) -> None:
         self.get_logger().warning(text, throttle_duration_sec=self.cfg.warn_period)
@@ -225,17 +228,29 @@ class Controller(PkblcNode):
         if self.lockstep and self._odom_sub is None:
             self._subscribe_odom()
 
-    def _on_odom(self, msg: Odometry) -> None:
-        pose = odometry_pose(msg)
+    def _on_odom_raw(self, raw: bytes) -> None:
+        fast = odometry_from_cdr(raw)
+        if fast is None:
+            msg = deserialize_message(raw, Odometry)
+            self._on_odom(time_to_ns(msg.header.stamp), msg.header.frame_id, odometry_pose(msg))
+            return
+        stamp_ns, frame, (x, y, _, qx, qy, qz, qw) = fast
+        pose: tuple[float, float, float] | None = None
+        if all(math.isfinite(v) for v in (x, y, qx, qy, qz, qw)) \
+                and qx * qx + qy * qy + qz * qz + qw * qw >= 1e-6:
+            pose = (x, y, quaternion_to_yaw(qx, qy, qz, qw))
+        self._on_odom(stamp_ns, frame, pose)
+
+    def _on_odom(self, stamp_ns: int, frame: str,
+                 pose: tuple[float, float, float] | None) -> None:
+        """One odometry message: its stamp, frame and pose (None = non-finite or degenerate)."""
         if pose is None:
             self.rejected += 1
             self._warn(f'odometry rejected (non-finite or degenerate pose); {self.rejected} '
                        'so far')
             return
-        stamp_ns = time_to_ns(msg.header.stamp)
-        if msg.header.frame_id and msg.header.frame_id != self.cfg.odom_frame:
-            self._warn(f'odometry is in frame {msg.header.frame_id!r}, expected '
-                       f'{self.cfg.odom_frame!r}')
+        if frame and frame != self.cfg.odom_frame:
+            self._warn(f'odometry is in frame {frame!r}, expected {self.cfg.odom_frame!r}')
         if self.lockstep:
             if stamp_ns == self._last_key:   # the simulator sent this step again
                 self._publish(self._last_cmd[0], self._last_cmd[1], stamp_ns)

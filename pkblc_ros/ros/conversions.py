@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import bisect
 import math
+import struct
 from collections.abc import Sequence
 
 from builtin_interfaces.msg import Time
@@ -228,3 +229,39 @@ class PathSampler:
         return RefSample(t=t, x=x, y=y, theta=math.atan2(dy, dx), v=math.sqrt(speed2),
                          omega=(dx * ddy - dy * ddx) / (speed2 + OMEGA_EPS),
                          dx=dx, dy=dy, ddx=ddx, ddy=ddy)
+
+
+_CDR_LE = b'\x00\x01'
+_TIME = struct.Struct('<iI')
+_UINT = struct.Struct('<I')
+_POSE = struct.Struct('<7d')
+
+
+def odometry_from_cdr(raw: bytes) -> tuple[int, str, tuple[float, ...]] | None:
+    """Stamp (ns), frame_id and pose ``(x, y, z, qx, qy, qz, qw)`` of a serialized Odometry.
+
+    Reads only what the controller needs from the plain little-endian CDR (XCDR1) encoding that
+    rmw_fastrtps uses, which saves rclpy's conversion of the whole message (two covariance arrays,
+    a dozen nested objects: about 60 us per message). Returns None for any other encoding or a
+    buffer too short; deserialize the message then.
+    """
+    if len(raw) < 24 or raw[:2] != _CDR_LE:
+        return None
+    base = 4   # alignment is relative to the end of the encapsulation header
+    sec, nsec = _TIME.unpack_from(raw, base)
+    n1 = _UINT.unpack_from(raw, base + 8)[0]
+    frame = raw[base + 12:base + 12 + max(n1 - 1, 0)]
+    pos = 12 + n1
+    pos = (pos + 3) & ~3
+    if base + pos + 4 > len(raw):
+        return None
+    n2 = _UINT.unpack_from(raw, base + pos)[0]
+    pos = (pos + 4 + n2 + 7) & ~7
+    if base + pos + _POSE.size > len(raw) or sec < 0:
+        return None
+    pose = _POSE.unpack_from(raw, base + pos)
+    try:
+        frame_id = frame.decode('utf-8')
+    except UnicodeDecodeError:
+        return None
+    return sec * NS_PER_S + nsec, frame_id, pose

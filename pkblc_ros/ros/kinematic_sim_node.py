@@ -56,8 +56,10 @@ from pkblc_ros.ros.node_main import main_for, PkblcNode, SubscriptionWaiter, TIC
 from pkblc_ros.ros.params import ParamsBinding
 
 CMD_INPUTS = ('twist', 'twist_stamped', 'wheel_speeds')
-WAITING_FOR_REFERENCE = 'subscribers matched; waiting for reference/path to start'
+WAITING_FOR_REFERENCE = 'subscribers matched; step 0 announced, waiting for reference/path'
 """Logged (real time, sync_to_reference) once only the reference is missing for step 0."""
+START_LEAD = 1.0
+"""Real time with sync_to_reference: step 0 is announced this long (s) before it is taken."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -100,9 +102,10 @@ class SimNodeParams(Params):
                              read_only=True)
     initial_dtheta: float = spec(0.15, description='initial heading offset', unit='rad',
                                  read_only=True)
-    sync_to_reference: bool = spec(False, description='real time: wait for reference/path and '
-                                   'take step 0 at its first stamp (odometry stamps = that '
-                                   'origin + k dt)', read_only=True)
+    sync_to_reference: bool = spec(False, description='real time: announce step 0 (odometry '
+                                   'stamped 1 s ahead) to a reference that starts on the first '
+                                   'odometry, wait for its path, take step 0 at its first stamp',
+                                   read_only=True)
     odom_frame: str = spec('odom', description='frame of the odometry pose', read_only=True)
     base_frame: str = spec('base_link', description='child frame of the odometry',
                            read_only=True)
@@ -341,26 +344,16 @@ class KinematicSim(PkblcNode):
     def _run_realtime(self, executor: SingleThreadedExecutor, stop: threading.Event) -> None:
         period = 1.0 / self.cfg.rate_hz
         if self.cfg.sync_to_reference:
-            self.get_logger().info(WAITING_FOR_REFERENCE)
-            while not stop.is_set() and self._path_origin is None:
-                executor.spin_once()
-            if stop.is_set():
+            origin = self._prime(executor, stop)
+            if origin is None:
                 return
-            origin = int(self._path_origin)
-            wait_s = (origin - self.get_clock().now().nanoseconds) * 1e-9
-            if wait_s < 0.0:
-                raise ConfigError(f'the reference started {-wait_s:.3f} s before the simulator '
-                                  'was ready; give the reference a longer delay')
-            end = time.monotonic() + wait_s
-            while time.monotonic() < end - 0.002:
-                time.sleep(min(0.05, end - time.monotonic() - 0.002))
-            while self.get_clock().now().nanoseconds < origin:
-                pass
             self.start_ns = origin
+            self._loop_start = time.monotonic()
+            self._send(origin)   # step 0 again, at its time (measured once, in _prime)
         else:
             self.start_ns = self.get_clock().now().nanoseconds
-        self._loop_start = time.monotonic()
-        self._publish_step(0, self.start_ns)
+            self._loop_start = time.monotonic()
+            self._publish_step(0, self.start_ns)
         self._t_prev = time.monotonic()
         self._arrivals = []
         self._timer = self.create_timer(period, self._on_tick)
@@ -368,6 +361,51 @@ class KinematicSim(PkblcNode):
             executor.spin_once()
         self.destroy_timer(self._timer)
         self._timer = None
+
+    def _prime(self, executor: SingleThreadedExecutor, stop: threading.Event) -> int | None:
+        """Agree on the time of step 0 with a reference that starts on the first odometry.
+
+        The odometry of step 0 is sent ahead, stamped ``now + START_LEAD``; the reference answers
+        with a path starting at that stamp (``start: first_odom``) and the controller holds both
+        before step 0. If the path does not come in time, step 0 is announced again, later.
+        Returns the origin (ns), or None when stopped.
+        """
+        self.get_logger().info(WAITING_FOR_REFERENCE)
+        stamp = self.get_clock().now().nanoseconds + seconds_to_ns(START_LEAD)
+        self._publish_step(0, stamp)
+        while not stop.is_set():
+            executor.spin_once()
+            now = self.get_clock().now().nanoseconds
+            origin = self._path_origin
+            if origin is not None:
+                if origin - now > seconds_to_ns(0.05):
+                    break
+                raise ConfigError(f'reference/path came {(now - origin) * 1e-9:.3f} s after '
+                                  'its own start; cannot take step 0 at its time')
+            if now > stamp - seconds_to_ns(0.2):   # no answer yet: announce step 0 again, later
+                stamp = now + seconds_to_ns(START_LEAD)
+                self.hist_stamp[0] = stamp
+                self._fill(self.odom_msg, self.hist_meas[0], stamp)
+                self._fill(self.truth_msg, self.hist_pose[0], stamp)
+                self._send(stamp)
+                self.get_logger().info('reference did not answer in time; step 0 announced '
+                                       'again')
+        else:
+            return None
+        origin = int(origin)
+        if origin != stamp:
+            self.hist_stamp[0] = origin
+            self._fill(self.odom_msg, self.hist_meas[0], origin)
+            self._fill(self.truth_msg, self.hist_pose[0], origin)
+        end = time.monotonic() + (origin - self.get_clock().now().nanoseconds) * 1e-9
+        while time.monotonic() < end - 0.002:
+            executor.spin_once()   # the wake-up timer bounds each wait to TICK
+            if stop.is_set():
+                return None
+            time.sleep(max(0.0, min(0.01, end - time.monotonic() - 0.002)))
+        while self.get_clock().now().nanoseconds < origin:
+            pass
+        return origin
 
     def _on_tick(self) -> None:
         """Integrate the period that just ended, then measure and publish the next step."""

@@ -14,9 +14,10 @@ from rclpy.parameter import Parameter
 from pkblc_ros.core.laws.pkblc import PkblcParams
 from pkblc_ros.core.trajectories import make_trajectory
 from pkblc_ros.errors import ConfigError
-from pkblc_ros.ros.conversions import (odometry_pose, path_to_timed_path, PathSampler,
-                                       quaternion_to_yaw, set_quaternion, tracking_fields,
-                                       tracking_message, trajectory_to_path, yaw_to_quaternion)
+from pkblc_ros.ros.conversions import (odometry_from_cdr, odometry_pose, path_to_timed_path,
+                                       PathSampler, quaternion_to_yaw, set_quaternion,
+                                       tracking_fields, tracking_message, trajectory_to_path,
+                                       yaw_to_quaternion)
 from pkblc_ros.ros.params import ParamsBinding
 from pkblc_ros.topics import TRACKING_FIELDS
 
@@ -116,3 +117,23 @@ def test_params_binding_start_up_violation_is_a_config_error(probe: Any) -> None
             ParamsBinding(node, PkblcParams)
     finally:
         node.destroy_node()
+
+
+def test_odometry_cdr_reader_matches_rclpy_deserialisation() -> None:
+    from rclpy.serialization import serialize_message
+    rng = np.random.default_rng(3)
+    for i in range(200):
+        msg = Odometry()
+        msg.header.frame_id = 'o' * int(rng.integers(0, 14))
+        msg.child_frame_id = 'b' * int(rng.integers(0, 14))
+        msg.header.stamp.sec = int(rng.integers(0, 2**31 - 1))
+        msg.header.stamp.nanosec = int(rng.integers(0, 10**9))
+        vals = [float(v) for v in rng.uniform(-1e3, 1e3, 7)]
+        p = msg.pose.pose
+        p.position.x, p.position.y, p.position.z = vals[:3]
+        p.orientation.x, p.orientation.y, p.orientation.z, p.orientation.w = vals[3:]
+        out = odometry_from_cdr(serialize_message(msg))
+        stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+        assert out == (stamp, msg.header.frame_id, tuple(vals)), i
+    assert odometry_from_cdr(b'\x00\x00\x00\x00' + bytes(200)) is None   # big-endian: not read
+    assert odometry_from_cdr(serialize_message(Odometry())[:30]) is None
