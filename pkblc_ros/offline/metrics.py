@@ -234,7 +234,8 @@ def load_run(path: str | Path, topics: BagTopics | None = None) -> BagRun:
         raise BagError(f'{path}: no odometry messages in the bag')
     # samples: the odometry the controller acted on
     if tracking and 'odom_stamp' in tracking:
-        stamps = np.round(tracking['odom_stamp'] * 1e9).astype(np.int64)
+        has_odom = np.isfinite(tracking['odom_stamp'])   # zero commands without odometry: NaN
+        stamps = np.round(np.where(has_odom, tracking['odom_stamp'], 0.0) * 1e9).astype(np.int64)
         if odom is not None:   # snap to the exact integer stamps of the odometry messages
             o = np.sort(odom['stamp_ns'])
             j = np.clip(np.searchsorted(o, stamps), 1, len(o) - 1) if len(o) > 1 else \
@@ -247,6 +248,7 @@ def load_run(path: str | Path, topics: BagTopics | None = None) -> BagRun:
         src = odom if odom is not None else truth
         assert src is not None
         stamps = src['stamp_ns']
+        has_odom = np.ones(len(stamps), dtype=bool)
         notes.append('no tracking topic: one sample per odometry message')
     if truth is not None:
         pose, ok = _interp_pose(truth, stamps)
@@ -256,9 +258,25 @@ def load_run(path: str | Path, topics: BagTopics | None = None) -> BagRun:
         pose, ok = _interp_pose(odom, stamps)
         source = 'odometry'
         notes.append('no ground truth in the bag: metrics use the measured odometry')
-    if not ok.all():
-        notes.append(f'{int((~ok).sum())} samples outside the pose stream were dropped')
-    keep = ok
+    if not ok[has_odom].all():
+        notes.append(f'{int((~ok & has_odom).sum())} samples outside the pose stream were '
+                     'dropped')
+    if not has_odom.all():
+        notes.append(f'{int((~has_odom).sum())} zero commands sent before any odometry were '
+                     'skipped')
+    t_all = (stamps - origin).astype(np.float64) * 1e-9
+    inside = (t_all >= reference.t_start - 1e-9) & (t_all <= reference.t_end + 1e-9)
+    if not inside[has_odom].all():
+        notes.append(f'{int((~inside & has_odom).sum())} samples outside the reference\'s time '
+                     'span were left out')
+    keep = ok & has_odom & inside
+    rows = np.flatnonzero(keep)
+    _, first = np.unique(stamps[rows], return_index=True)
+    if len(first) < len(rows):   # real time: timer steps repeat the latest odometry
+        notes.append(f'{len(rows) - len(first)} control steps on an odometry already used were '
+                     'merged (one sample per odometry; its first command)')
+        keep = np.zeros_like(keep)
+        keep[rows[np.sort(first)]] = True
     # commands
     cmd = None
     if cmds:
@@ -310,7 +328,7 @@ def load_run(path: str | Path, topics: BagTopics | None = None) -> BagRun:
     else:
         notes.append('no commands in the bag: energy and omega_tv are not available')
     saturated = tracking['saturated'] if tracking and 'saturated' in tracking else None
-    t = (stamps - origin).astype(np.float64) * 1e-9
+    t = t_all
     trk = {k2: v2[keep] for k2, v2 in tracking.items()} if tracking else {}
     if len(trk) and len(next(iter(trk.values()))) != int(keep.sum()):
         trk = {}

@@ -188,3 +188,23 @@ def test_recorder_follows_the_graph_types_and_best_effort_publishers(tmp_path: P
     import yaml
     assert yaml.safe_load(ch['/odom'].metadata['offered_qos_profiles'])[0]['reliability'] == \
         'best_effort'
+
+
+def test_realtime_run_bag_has_one_sample_per_step_and_the_runs_position_metrics(
+        tmp_path: Path) -> None:
+    """Real time: timer steps repeat odometry and zero commands precede it; the bag still gives
+    one sample per simulator step, with the position metrics of the bring-up's own (simulator
+    report) computation."""
+    bag, out = tmp_path / 'rt', tmp_path / 'rt.json'
+    cmd = [sys.executable, '-m', 'pkblc_ros.cli.bringup', '--mode', 'realtime', '--trajectory',
+           'line', '--scenario', 'noise', '--seed', '2', '--set', 'line.duration=4',
+           '--record', str(bag), '--json', str(out), '--log-dir', str(tmp_path / 'logs'),
+           '--quiet']
+    res = subprocess.run(cmd, capture_output=True, text=True, timeout=240)
+    assert res.returncode == 0, res.stdout + res.stderr
+    doc = json.loads(out.read_text())
+    from pkblc_ros.offline.metrics import bag_metrics
+    rec = bag_metrics([bag])[0]
+    assert rec['samples'] == doc['steps'] == 200
+    for name in ('rmse', 'mae', 'max_error', 'in_tolerance_pct', 'heading_rmse'):
+        assert rec['metrics'][name] == pytest.approx(doc['ros'][name], rel=1e-6, abs=1e-9), name
