@@ -107,9 +107,11 @@ def run_study(config: Path, out: Path, workers: int, extra: list[str]) -> dict:
         d['law_seconds'] += float(t['law_seconds'])
         d['wall_seconds'] += float(t['wall_seconds'])
         d['robot_steps'] += int(t['rows']) * int(t['steps'])
+    busy = sum(float(t['wall_seconds']) for t in timing) / workers
     return {'runs': runs, 'command_seconds': wall, 'study_seconds': study_s,
             'peak_rss_bytes': peak, 'robot_steps': robot_steps,
-            'throughput': robot_steps / study_s, 'per_law': per_law,
+            'throughput': robot_steps / study_s, 'busy_throughput': robot_steps / busy,
+            'per_law': per_law,
             'batches': [(int(t['rows']), int(t['steps'])) for t in timing]}
 
 
@@ -156,6 +158,7 @@ def main() -> int:
             res['bare_seconds'] = bare(res['batches'], args.workers)
             res['bare_throughput'] = res['robot_steps'] / res['bare_seconds']
             res['ratio_bare_over_study'] = res['bare_throughput'] / res['throughput']
+            res['ratio_bare_over_busy'] = res['bare_throughput'] / res['busy_throughput']
             del res['batches']
             results[name] = res
             print(f'{name:10s} {res["runs"]:6d} runs: command {res["command_seconds"]:7.2f} s, '
@@ -175,8 +178,8 @@ def main() -> int:
              'over the same batches (rows x steps) on the same number of processes, measured in '
              'the same run.', '',
              '| case | runs | command (s) | study (s) | peak RSS (GiB) | robot-steps/s | bare '
-             'robot-steps/s | bare / study |', '| --- | ---: | ---: | ---: | ---: | ---: | ---: '
-             '| ---: |']
+             'robot-steps/s | bare / study | bare / study without pool start-up |',
+             '| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |']
     for name in ('paper', 'large', 'pkblc_only'):
         if name not in results:
             continue
@@ -184,10 +187,14 @@ def main() -> int:
         lines.append(f'| {name} | {r["runs"]} | {r["command_seconds"]:.2f} | '
                      f'{r["study_seconds"]:.2f} | {r["peak_rss_bytes"] / GIB:.2f} | '
                      f'{r["throughput"]:,.0f} | {r["bare_throughput"]:,.0f} | '
-                     f'{r["ratio_bare_over_study"]:.2f} |')
-    lines += ['', 'Targets: paper study < 10 s, 12 000 runs < 2 min, peak memory < 4 GiB, '
+                     f'{r["ratio_bare_over_study"]:.2f} | {r["ratio_bare_over_busy"]:.2f} |')
+    lines += ['', '"Without pool start-up" divides by the batches\' own wall time (sum over '
+              'batches / workers), i.e. it leaves out starting and importing the worker '
+              'processes. Targets: paper study < 10 s, 12 000 runs < 2 min, peak memory < 4 GiB, '
               'throughput within 2x of the bare ceiling. Per-law compute time, paper study:', '']
     lines += _law_table(results['paper'])
+    if 'large' in results:
+        lines += ['', 'Per-law compute time, 12 000 runs:', ''] + _law_table(results['large'])
     text = '\n'.join(lines) + '\n'
     print(text)
     if args.json:

@@ -173,8 +173,8 @@ The results folder holds `runs.csv` (per-run metrics, canonical order), `summary
 same config give byte-identical metric tables, whatever `--workers`, `--scheduler` or
 `study.batch_rows` (each trial draws from its own stream keyed by (seed, trajectory, trial); the
 tests check 1 vs 2 workers, sub-batches and a Dask `LocalCluster` bit for bit). Across different
-machines, identical numpy/scipy versions are needed for the last bit (the vectorised transcendental
-functions differ between CPU instruction sets by an ulp).
+machines, expect the last bit only with the same numpy/scipy build and CPU instruction set (the
+vectorised transcendental functions may round differently elsewhere).
 
 For a Dask cluster, install pkblc_ros on every worker and start them with
 `OPENBLAS_NUM_THREADS=1` (the local pool does this itself: the laws solve thousands of 3 x 3
