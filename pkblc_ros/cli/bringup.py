@@ -82,8 +82,16 @@ def recorder_extra(output: str, metadata: dict[str, Any], *, ready_dir: str,
                  odom_subscribers=1)
 
 
+class _Parser(argparse.ArgumentParser):
+    """Usage errors as one line on stderr and exit status 2."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        print(f'{self.prog}: error: {message}', file=sys.stderr)
+        raise SystemExit(2)
+
+
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
+    p = _Parser(
         prog='pkblc-bringup',
         description='Run sim + reference + controller as ROS processes and compare the run with '
                     'the core simulation of the same seed.')
