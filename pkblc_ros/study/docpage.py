@@ -212,8 +212,10 @@ problems, where a multi-threaded BLAS is about 4x slower). Trials scale to thous
   acceptance rule (>= {100 * cfg.metrics.accept_fraction:g} % of samples within
   {cfg.metrics.tolerance:g} m; ours, the paper defines none) is sensitive to how fast a law
   converges.
-- **Wheel slip is a persistent velocity loss.** A law without integral action or along-track
-  correction lags the timed reference under `noise_slip`, which dominates the RMSE spread. {slip}
+- **Wheel slip is a persistent velocity loss.** Under `noise_slip` a law with error feedback but no
+  integral action keeps a steady lag that grows with the loss, a law with integral action removes
+  most of it, and the laws that ignore the along-track error (the geometric ones) fall ever
+  further behind; this scenario dominates the RMSE spread. {slip}
 - **The geometric laws do not follow the clock.** Pure Pursuit, Adaptive Pure Pursuit and Stanley
   steer to the path and command the reference speed at the closest point (`k_s = 0`, the classic
   laws). Their distance to the path (contour RMSE) stays small, but the error to the TIMED
