@@ -54,7 +54,7 @@ def test_row_equals_a_single_core_run(small_config):
 def test_sub_batching_does_not_change_results(small_config):
     cfg = load_config(small_config).with_overrides(trials=3)
     whole = run_study(cfg, workers=1, progress=False, keep=False)
-    for rows in (1, 4):
+    for rows in (1, 5):   # 5: a batch that spans two scenarios (ideal + noise)
         small = dataclasses.replace(cfg, study=cfg.study.replace(batch_rows=rows))
         units = plan(small, keep=False)
         assert max(len(u.rows) for u in units) <= rows
