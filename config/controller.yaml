@@ -33,19 +33,20 @@ controller:
       wheel_speed_max: 25.0  # limit on each |wheel speed| [rad/s] (> 0.0)
     pkblc:
       # longitudinal gain at zero error, k_x(0); v += k_x e_x (sec. IV eq. 1, 4.2) [1/s] (> 0.0)
-      k_x0: 1.5
+      k_x0: 4.242640687119286
       # slope of the scheduled longitudinal gain, k_x = k_x0 + k_x1 |e_x| (sec. 4.2); 0 = nominal
       # law [1/(m s)] (>= 0.0)
       k_x1: 1.0
       k_y: 25.0  # lateral gain (constant, sec. 4.2: gamma_y); omega += v_d k_y e_y [1/m^2] (> 0.0)
-      k_theta0: 8.0  # heading gain at zero error; omega += v_d k_theta sin(e_theta) [1/m] (> 0.0)
+      # heading gain at zero error; omega += v_d k_theta sin(e_theta) [1/m] (> 0.0)
+      k_theta0: 4.756828460010884
       # slope of the scheduled heading gain, k_theta = k_theta0 + k_theta1 |e_theta| (sec. 4.2); 0
       # = nominal law [1/(m rad)] (>= 0.0)
       k_theta1: 2.0
     lqr:
-      q_x: 20.0  # state weight Q[0, 0] on the longitudinal error e_x [1/m^2] (> 0.0)
-      q_y: 50.0  # state weight Q[1, 1] on the lateral error e_y [1/m^2] (> 0.0)
-      q_theta: 0.5  # state weight Q[2, 2] on the heading error e_theta [1/rad^2] (> 0.0)
+      q_x: 23.78414230005442  # state weight Q[0, 0] on the longitudinal error e_x [1/m^2] (> 0.0)
+      q_y: 84.08964152537145  # state weight Q[1, 1] on the lateral error e_y [1/m^2] (> 0.0)
+      q_theta: 0.125  # state weight Q[2, 2] on the heading error e_theta [1/rad^2] (> 0.0)
       r_v: 1.0  # input weight R[0, 0] on u1 = v_d cos e_theta - v [s^2/m^2] (> 0.0)
       r_omega: 1.0  # input weight R[1, 1] on u2 = omega_d - omega [s^2/rad^2] (> 0.0)
       # floor on v_d in the linearisation, v_lin = max(v_d, v_floor), so (A, B) stays controllable
@@ -60,13 +61,14 @@ controller:
       p_2: 0.2  # switching gain on s_2 (omega += p_2 sat(s_2 / phi_2)) [rad/s] (>= 0.0)
       phi_2: 0.1  # boundary-layer width of s_2 [rad] (> 0.0)
     pid:
-      k_px: 1.5  # proportional gain on e_x (v += k_px e_x) [1/s] (>= 0.0)
-      k_ix: 0.3  # integral gain on e_x (v += k_ix I_x) [1/s^2] (>= 0.0)
+      k_px: 4.242640687119286  # proportional gain on e_x (v += k_px e_x) [1/s] (>= 0.0)
+      k_ix: 0.15  # integral gain on e_x (v += k_ix I_x) [1/s^2] (>= 0.0)
       k_dx: 0.0  # derivative gain on e_x (v += k_dx D_x) [1] (>= 0.0)
-      k_py: 6.0  # proportional gain on e_y (omega += k_py e_y) [rad/(m s)] (>= 0.0)
-      k_iy: 0.5  # integral gain on e_y (omega += k_iy I_y) [rad/(m s^2)] (>= 0.0)
-      k_ptheta: 2.5  # proportional gain on e_theta (omega += k_ptheta e_theta) [1/s] (>= 0.0)
-      k_dtheta: 0.05  # derivative gain on e_theta (omega += k_dtheta D_theta) [1] (>= 0.0)
+      k_py: 8.485281374238571  # proportional gain on e_y (omega += k_py e_y) [rad/(m s)] (>= 0.0)
+      k_iy: 0.03125  # integral gain on e_y (omega += k_iy I_y) [rad/(m s^2)] (>= 0.0)
+      # proportional gain on e_theta (omega += k_ptheta e_theta) [1/s] (>= 0.0)
+      k_ptheta: 1.7677669529663689
+      k_dtheta: 0.00625  # derivative gain on e_theta (omega += k_dtheta D_theta) [1] (>= 0.0)
       i_max: 0.5  # clamp on each integrator |I| [m s] (> 0.0)
       # time constant of the derivative low-pass filter; 0 = raw difference [s] (>= 0.0)
       tau_d: 0.1
@@ -77,7 +79,8 @@ controller:
       # first-step closest point: "clock" = window search around the reference point at t,
       # "global" = nearest point of the whole path (one of 'clock', 'global')
       initial_search: clock
-      lookahead: 0.3  # lookahead distance L_d along the path from the closest point [m] (> 0.0)
+      # lookahead distance L_d along the path from the closest point [m] (> 0.0)
+      lookahead: 0.4242640687119285
     adaptive_pure_pursuit:
       # along-track timing gain, v = v_c + k_s (s_clock - s_c); 0 = the classic law, which keeps
       # no time [1/s] (>= 0.0)
@@ -85,10 +88,10 @@ controller:
       # first-step closest point: "clock" = window search around the reference point at t,
       # "global" = nearest point of the whole path (one of 'clock', 'global')
       initial_search: clock
-      lookahead_0: 0.15  # lookahead at zero speed L_0 (L_d = L_0 + k_v |v|, clipped) [m] (>= 0.0)
+      lookahead_0: 0.3  # lookahead at zero speed L_0 (L_d = L_0 + k_v |v|, clipped) [m] (>= 0.0)
       k_v: 0.5  # lookahead per unit speed (L_d = L_0 + k_v |v|) [s] (>= 0.0)
       lookahead_min: 0.15  # lower clip L_min of the lookahead [m] (> 0.0)
-      lookahead_max: 1.0  # upper clip L_max of the lookahead [m] (> 0.0)
+      lookahead_max: 0.5  # upper clip L_max of the lookahead [m] (> 0.0)
     stanley:
       # along-track timing gain, v = v_c + k_s (s_clock - s_c); 0 = the classic law, which keeps
       # no time [1/s] (>= 0.0)
@@ -99,16 +102,17 @@ controller:
       k_e: 1.0  # cross-track gain k in arctan(k e / (k_soft + v)) [1/s] (>= 0.0)
       # softening speed k_soft in arctan(k e / (k_soft + v)) (keeps the term bounded at low speed)
       # [m/s] (> 0.0)
-      k_soft: 0.1
-      k_delta: 3.0  # heading-rate gain, omega += k_delta delta [1/s] (> 0.0)
+      k_soft: 0.11892071150027211
+      k_delta: 0.75  # heading-rate gain, omega += k_delta delta [1/s] (> 0.0)
       # weight of the path-curvature feedforward omega += k_ff v kappa_c (1 = Hoffmann
       # steady-state yaw, 0 = none) [1] (>= 0.0)
       k_ff: 1.0
     mpc_grid:
       n_v: 11  # number of speed candidates (odd: the centre is v_d) (>= 1)
       n_omega: 21  # number of turn-rate candidates (odd: the centre is omega_d) (>= 1)
-      v_span: 0.4  # half-width of the speed grid around v_d [m/s] (> 0.0)
-      omega_span: 2.0  # half-width of the turn-rate grid around omega_d [rad/s] (> 0.0)
+      v_span: 0.47568284600108846  # half-width of the speed grid around v_d [m/s] (> 0.0)
+      # half-width of the turn-rate grid around omega_d [rad/s] (> 0.0)
+      omega_span: 2.8284271247461903
       # grid spacing exponent g(u) = sign(u)|u|^p (1 = uniform, > 1 = denser near the feedforward)
       # [1] (>= 1.0)
       grid_power: 2.0
@@ -117,6 +121,6 @@ controller:
       # [1/m^2] (> 0.0)
       w_pos: 1.0
       # weight of the heading error 2 (1 - cos e_theta), summed over the horizon [1] (>= 0.0)
-      w_theta: 0.02
+      w_theta: 0.01681792830507429
       w_v: 0.002  # effort weight on (v - v_d)^2 [s^2/m^2] (>= 0.0)
       w_omega: 0.002  # effort weight on (omega - omega_d)^2 [s^2/rad^2] (>= 0.0)

@@ -1,6 +1,7 @@
 # The protocol's tuning procedure (pkblc_ros/study/tuning.py): `pkblc-study tune config/tuning.yaml`.
 # Minimum mean RMSE on the training subset, subject to mean E_u <= 1.5 x E_ref per training
-# (trajectory, scenario); multiplicative coordinate search from each law's documented defaults.
+# (trajectory, scenario); multiplicative coordinate search from each law's documented starting
+# gains (`start` below, with the remaining Params defaults). Its output is the Params defaults.
 study: study_paper.yaml      # robot, loop, trajectories, scenarios, metrics (its gains are not used)
 train:
   trajectories: circle,figure_eight
@@ -17,20 +18,27 @@ search:
 laws:                        # which gains are tuned; the rest keep their documented values
   pkblc:
     tune: [k_x0, k_x1, k_y, k_theta0, k_theta1]
+    start: {k_x0: 1.5, k_theta0: 8.0}
   lqr:                       # r_v fixes the scale of the quadratic cost; v_floor is structural
     tune: [q_x, q_y, q_theta, r_omega]
+    start: {q_x: 20.0, q_y: 50.0, q_theta: 0.5}
   sliding_mode:              # boundary layers phi_1, phi_2 fixed (they set the chattering)
     tune: [k_0, q_1, p_1, q_2, p_2]
   pid:                       # i_max, tau_d structural; k_dx stays 0 (the kinematic PID)
     tune: [k_px, k_ix, k_py, k_iy, k_ptheta, k_dtheta]
+    start: {k_px: 1.5, k_ix: 0.3, k_py: 6.0, k_iy: 0.5, k_ptheta: 2.5, k_dtheta: 0.05}
   pure_pursuit:              # k_s stays 0: the classic law keeps no time
     tune: [lookahead]
+    start: {lookahead: 0.3}
   adaptive_pure_pursuit:
     tune: [lookahead_0, k_v, lookahead_max]
+    start: {lookahead_0: 0.15, lookahead_max: 1.0}
   stanley:
     tune: [k_e, k_soft, k_delta]
+    start: {k_soft: 0.1, k_delta: 3.0}
   mpc_grid:                  # w_pos fixes the cost scale; grid sizes and horizon structural
     tune: [v_span, omega_span, w_theta, w_v, w_omega]
+    start: {v_span: 0.4, omega_span: 2.0, w_theta: 0.02}
 output:
   gains: tuned_gains.yaml
   log: ../docs/tuning_log.md

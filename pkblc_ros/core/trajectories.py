@@ -350,7 +350,7 @@ class PathGeometry:
                        t=self.t[idx] + u * (self.t[idx + 1] - self.t[idx]))
 
     def closest(self, xy: FloatArray, hint: npt.NDArray[np.intp] | None = None, *,
-                back: float = 0.3, ahead: float = 1.0) -> Closest:
+                back: float = 0.1, ahead: float = 0.25) -> Closest:
         """Closest point for each robot ``xy (N, 2)``.
 
         With ``hint`` (segment indices from the previous step) the search is limited to the window

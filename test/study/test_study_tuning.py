@@ -22,7 +22,8 @@ def _tuning(tmp_path, small_data, **search):
         'train': {'trajectories': 'circle,figure_eight', 'scenarios': 'ideal,noise',
                   'trials': 2, 'seed': 1},
         'search': {'max_evaluations': 7, **search},
-        'laws': {'pkblc': {'tune': ['k_x0', 'k_theta0']}},
+        'laws': {'pkblc': {'tune': ['k_x0', 'k_theta0'],
+                           'start': {'k_x0': 1.5, 'k_theta0': 8.0}}},
         'output': {'gains': 'gains.yaml', 'log': 'log.md'},
     }
     return write_config(tmp_path, data, 'tuning.yaml')

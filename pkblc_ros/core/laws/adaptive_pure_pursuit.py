@@ -31,13 +31,13 @@ class AdaptivePurePursuitParams(PathFollowerParams):
 
     PREFIX = 'adaptive_pure_pursuit'
 
-    lookahead_0: float = spec(0.15, description='lookahead at zero speed L_0 '
+    lookahead_0: float = spec(0.3, description='lookahead at zero speed L_0 '
                               '(L_d = L_0 + k_v |v|, clipped)', unit='m', gt_eq=0.0)
     k_v: float = spec(0.5, description='lookahead per unit speed (L_d = L_0 + k_v |v|)',
                       unit='s', gt_eq=0.0)
     lookahead_min: float = spec(0.15, description='lower clip L_min of the lookahead',
                                 unit='m', gt=0.0)
-    lookahead_max: float = spec(1.0, description='upper clip L_max of the lookahead', unit='m',
+    lookahead_max: float = spec(0.5, description='upper clip L_max of the lookahead', unit='m',
                                 gt=0.0)
 
     def _check(self) -> list[str]:

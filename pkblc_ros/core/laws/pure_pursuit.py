@@ -39,7 +39,7 @@ class PurePursuitParams(PathFollowerParams):
 
     PREFIX = 'pure_pursuit'
 
-    lookahead: float = spec(0.3, description='lookahead distance L_d along the path from the '
+    lookahead: float = spec(0.4242640687119285, description='lookahead distance L_d along the path from the '
                             'closest point', unit='m', gt=0.0)
 
 
