@@ -19,8 +19,8 @@ setup(
     zip_safe=True,
     maintainer='pkblc_ros maintainers',
     maintainer_email='maintainers@pkblc-ros.invalid',
-    description='P-KBLC and baseline trajectory-tracking laws for differential-drive robots, with ROS 2 '
-                'nodes, a Monte Carlo study and MCAP tooling.',
+    description='P-KBLC and baseline trajectory-tracking laws for differential-drive robots, '
+                'with ROS 2 nodes, a Monte Carlo study and MCAP tooling.',
     license='Apache-2.0',
     python_requires='>=3.10',
     entry_points={

@@ -63,10 +63,12 @@ class LqrParams(Params):
 
     PREFIX = 'lqr'
 
-    q_x: float = spec(23.78414230005442, description='state weight Q[0, 0] on the longitudinal error e_x',
-                      unit='1/m^2', gt=0.0)
-    q_y: float = spec(84.08964152537145, description='state weight Q[1, 1] on the lateral error e_y',
-                      unit='1/m^2', gt=0.0)
+    q_x: float = spec(
+        23.78414230005442, description='state weight Q[0, 0] on the longitudinal error e_x',
+        unit='1/m^2', gt=0.0)
+    q_y: float = spec(
+        84.08964152537145, description='state weight Q[1, 1] on the lateral error e_y',
+        unit='1/m^2', gt=0.0)
     q_theta: float = spec(0.125, description='state weight Q[2, 2] on the heading error e_theta',
                           unit='1/rad^2', gt=0.0)
     r_v: float = spec(1.0, description='input weight R[0, 0] on u1 = v_d cos e_theta - v',

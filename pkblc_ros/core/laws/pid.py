@@ -42,14 +42,16 @@ class PidParams(Params):
 
     PREFIX = 'pid'
 
-    k_px: float = spec(4.242640687119286, description='proportional gain on e_x (v += k_px e_x)', unit='1/s',
-                       gt_eq=0.0)
+    k_px: float = spec(
+        4.242640687119286, description='proportional gain on e_x (v += k_px e_x)', unit='1/s',
+        gt_eq=0.0)
     k_ix: float = spec(0.15, description='integral gain on e_x (v += k_ix I_x)', unit='1/s^2',
                        gt_eq=0.0)
     k_dx: float = spec(0.0, description='derivative gain on e_x (v += k_dx D_x)', unit='1',
                        gt_eq=0.0)
-    k_py: float = spec(8.485281374238571, description='proportional gain on e_y (omega += k_py e_y)',
-                       unit='rad/(m s)', gt_eq=0.0)
+    k_py: float = spec(
+        8.485281374238571, description='proportional gain on e_y (omega += k_py e_y)',
+        unit='rad/(m s)', gt_eq=0.0)
     k_iy: float = spec(0.03125, description='integral gain on e_y (omega += k_iy I_y)',
                        unit='rad/(m s^2)', gt_eq=0.0)
     k_ptheta: float = spec(1.7677669529663689, description='proportional gain on e_theta '

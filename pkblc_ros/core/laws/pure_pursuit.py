@@ -39,8 +39,10 @@ class PurePursuitParams(PathFollowerParams):
 
     PREFIX = 'pure_pursuit'
 
-    lookahead: float = spec(0.4242640687119285, description='lookahead distance L_d along the path from the '
-                            'closest point', unit='m', gt=0.0)
+    lookahead: float = spec(
+        0.4242640687119285,
+        description='lookahead distance L_d along the path from the closest point', unit='m',
+        gt=0.0)
 
 
 def pursuit_curvature(pose: FloatArray, goal: FloatArray, lookahead: FloatArray) -> FloatArray:

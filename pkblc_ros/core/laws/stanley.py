@@ -50,8 +50,11 @@ class StanleyParams(PathFollowerParams):
 
     k_e: float = spec(1.0, description='cross-track gain k in arctan(k e / (k_soft + v))',
                       unit='1/s', gt_eq=0.0)
-    k_soft: float = spec(0.11892071150027211, description='softening speed k_soft in arctan(k e / (k_soft + v)) '
-                         '(keeps the term bounded at low speed)', unit='m/s', gt=0.0)
+    k_soft: float = spec(
+        0.11892071150027211,
+        description='softening speed k_soft in arctan(k e / (k_soft + v)) (keeps the term '
+                    'bounded at low speed)',
+        unit='m/s', gt=0.0)
     k_delta: float = spec(0.75, description='heading-rate gain, omega += k_delta delta',
                           unit='1/s', gt=0.0)
     k_ff: float = spec(1.0, description='weight of the path-curvature feedforward '

@@ -1,0 +1,27 @@
+"""README.md's Table 1 is the one the study command wrote into docs/study.md (no hand edits)."""
+from __future__ import annotations
+
+import pathlib
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+
+
+def _table_after(text: str, heading: str) -> list[str]:
+    lines = text.splitlines()
+    start = lines.index(heading)
+    rows = []
+    for line in lines[start + 1:]:
+        if line.startswith('|'):
+            rows.append(line)
+        elif rows:
+            break
+    return rows
+
+
+def test_readme_table_1_is_the_generated_one():
+    study = _table_after((ROOT / 'docs' / 'study.md').read_text(),
+                         '## Table 1: this study beside the paper')
+    readme = (ROOT / 'README.md').read_text()
+    block = readme.split('<!-- table1:begin -->')[1].split('<!-- table1:end -->')[0]
+    rows = [line for line in block.splitlines() if line.startswith('|')]
+    assert len(study) == 10 and rows == study
