@@ -72,14 +72,14 @@ def test_lqr_closed_loop_of_the_linearised_model_is_stable_along_every_reference
 
 def test_lqr_solves_once_per_reference_not_per_robot(monkeypatch):
     calls = []
-    real = lqr_mod.solve_discrete_are
+    real = lqr_mod.solve_dare
 
-    def counting(*args, **kwargs):
-        calls.append(1)
-        return real(*args, **kwargs)
+    def counting(a_d, *args, **kwargs):
+        calls.append(len(a_d))
+        return real(a_d, *args, **kwargs)
 
-    monkeypatch.setattr(lqr_mod, 'solve_discrete_are', counting)
-    lqr_mod._gain_cached.cache_clear()
+    monkeypatch.setattr(lqr_mod, 'solve_dare', counting)
+    lqr_mod._CACHE.clear()
     law = make_law('lqr')
     traj = make_trajectory('figure_eight')
     rng = np.random.default_rng(3)
@@ -87,10 +87,30 @@ def test_lqr_solves_once_per_reference_not_per_robot(monkeypatch):
     times = [1.0, 1.02, 1.04]
     for t in times:
         law.step(t, pose, Reference.of(traj, t), {}, DT)
-    assert len(calls) == len(times)
-    for t in times:   # a second trial on the same reference reuses every gain
-        law.step(t, pose[:5], Reference.of(traj, t), {}, DT)
-    assert len(calls) == len(times)
+    # one batched solve of the whole sampled reference (2001 samples, fewer distinct (v_d,
+    # omega_d) pairs), none per robot or step
+    assert len(calls) == 1 and 1000 < calls[0] <= 2001
+    for t in times:   # a second trial (another law instance) on the same reference reuses it
+        make_law('lqr').step(t, pose[:5], Reference.of(traj, t), {}, DT)
+    assert len(calls) == 1
+    off_grid = 1.0123
+    law.step(off_grid, pose, Reference.of(traj, off_grid), {}, DT)
+    assert calls[1:] == [1]
+
+
+def test_batched_riccati_solutions_are_bitwise_those_of_single_solves_and_match_scipy():
+    from scipy.linalg import solve_discrete_are
+    p = LqrParams()
+    q, r = np.array([p.q_x, p.q_y, p.q_theta]), np.array([p.r_v, p.r_omega])
+    refs = [(0.3, 0.0), (0.5, 1.2), (0.05, -2.0), (1.0, 0.3)]
+    mats = [discretize(*error_model(v, w), DT) for v, w in refs]
+    a_d = np.stack([a for a, _ in mats])
+    b_d = np.stack([b for _, b in mats])
+    batch = lqr_mod.solve_dare(a_d, b_d, q, r)
+    for i, (a, b) in enumerate(mats):
+        assert np.array_equal(lqr_mod.solve_dare(a[None], b[None], q, r)[0], batch[i])
+        ref = solve_discrete_are(a, b, np.diag(q), np.diag(r))
+        np.testing.assert_allclose(batch[i], ref, rtol=1e-10, atol=1e-12)
 
 
 def test_lqr_law_is_feedforward_plus_gain_times_error_with_the_documented_signs():

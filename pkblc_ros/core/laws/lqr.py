@@ -21,7 +21,8 @@ augmented matrix)::
 
     expm([[A, B], [0, 0]] dt) = [[A_d, B_d], [0, I]]
 
-Discrete algebraic Riccati equation (scipy.linalg.solve_discrete_are) with
+Discrete algebraic Riccati equation (:func:`solve_dare`, batched structure-preserving doubling;
+it agrees with scipy.linalg.solve_discrete_are to ~1e-13) with
 ``Q = diag(q_x, q_y, q_theta)``, ``R = diag(r_v, r_omega)``::
 
     P = A_d' P A_d - A_d' P B_d (R + B_d' P B_d)^-1 B_d' P A_d + Q
@@ -35,7 +36,9 @@ so that (signs: ``v = v_d cos e_theta - u1``, ``omega = omega_d - u2``)::
 Zero error gives exactly (v_d, omega_d) (feedforward). The gain depends only on
 (v_d, omega_d, dt) and the weights, which every robot of a batch shares (the reference is common);
 it is computed once per distinct key and kept in an LRU cache, so a batch, and every later trial on
-the same reference, reuses it: no Riccati solve per robot per step.
+the same reference, reuses it: no Riccati solve per robot per step. On the first step on a
+trajectory the law solves the gains of the whole sampled reference (t_start + k dt) in one batch;
+a design is bitwise the same whichever batch computed it, so results never depend on the order.
 
 Controllability: with v_d = 0 and omega_d = 0 the lateral error is not controllable (the pair
 (A, B) loses rank), so the linearisation uses ``v_lin = max(v_d, v_floor)``; the feedforward still
@@ -43,11 +46,12 @@ uses the true v_d. With ``v_lin > 0`` the pair is controllable for every omega_d
 """
 from __future__ import annotations
 
+import collections
 import dataclasses
-import functools
+from typing import Any
 
 import numpy as np
-from scipy.linalg import expm, solve_discrete_are
+from scipy.linalg import expm
 
 from pkblc_ros.core.arrays import FloatArray
 from pkblc_ros.core.laws.base import Law, Reference, State, stack_cmd
@@ -97,27 +101,101 @@ def discretize(a: FloatArray, b: FloatArray, dt: float) -> tuple[FloatArray, Flo
     return phi[:n, :n], phi[:n, n:]
 
 
-@functools.lru_cache(maxsize=_CACHE_SIZE)
-def _gain_cached(v_lin: float, omega_d: float, dt: float, q: tuple[float, float, float],
-                 r: tuple[float, float]) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
-    a_d, b_d = discretize(*error_model(v_lin, omega_d), dt)
-    q_m, r_m = np.diag(q), np.diag(r)
-    p = solve_discrete_are(a_d, b_d, q_m, r_m)
-    k = np.linalg.solve(r_m + b_d.T @ p @ b_d, b_d.T @ p @ a_d)
-    for arr in (k, p, a_d, b_d):
-        arr.setflags(write=False)
-    return k, p, a_d, b_d
+def _mm(a: FloatArray, b: FloatArray) -> FloatArray:
+    """Stacked matrix product by broadcasting (fixed summation order: bitwise the same result for
+    a matrix whatever the batch it is in, unlike BLAS)."""
+    return (a[..., :, :, None] * b[..., None, :, :]).sum(axis=-2)
 
 
-def lqr_design(v_d: float, omega_d: float, dt: float,
-               params: LqrParams) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+def solve_dare(a_d: FloatArray, b_d: FloatArray, q: FloatArray, r: FloatArray, *,
+               tol: float = 1e-14, max_iter: int = 100) -> FloatArray:
+    """Stabilising solutions P (M, n, n) of M discrete algebraic Riccati equations at once.
+
+    ``P = A' P A - A' P B (R + B' P B)^-1 B' P A + Q`` for each ``A = a_d[m]`` (M, n, n),
+    ``B = b_d[m]`` (M, n, k) and diagonal ``Q = diag(q)``, ``R = diag(r)``. Structure-preserving
+    doubling (Chu, Fan, Lin, Linear Algebra Appl. 396, 2005)::
+
+        A_0 = A,  G_0 = B R^-1 B',  H_0 = Q,   W_i = I + G_i H_i
+        A_i+1 = A_i W_i^-1 A_i,  G_i+1 = G_i + A_i W_i^-1 G_i A_i',
+        H_i+1 = H_i + A_i' H_i W_i^-1 A_i
+
+    H_i converges quadratically to P; each equation stops on its own (max |H_i+1 - H_i| <= tol
+    max |H_i+1|), so a matrix gets bitwise the same P alone or in any batch.
+
+    Raises
+    ------
+    ArithmeticError
+        If an equation has not converged after ``max_iter`` doublings (no stabilising solution).
+    """
+    m, n = a_d.shape[0], a_d.shape[-1]
+    ak = np.array(a_d, dtype=np.float64)
+    gk = _mm(b_d / r, np.swapaxes(b_d, -1, -2))
+    hk = np.broadcast_to(np.diag(q), ak.shape).copy()
+    eye = np.eye(n)
+    out = np.empty_like(ak)
+    active = np.arange(m)
+    for _ in range(max_iter):
+        a, g, h = ak[active], gk[active], hk[active]
+        w = eye + _mm(g, h)
+        wa = np.linalg.solve(w, a)
+        wg = np.linalg.solve(w, g)
+        at = np.swapaxes(a, -1, -2)
+        h_new = h + _mm(_mm(at, h), wa)
+        done = (np.abs(h_new - h).max(axis=(-1, -2))
+                <= tol * np.abs(h_new).max(axis=(-1, -2)))
+        out[active[done]] = h_new[done]
+        keep = ~done
+        active = active[keep]
+        if active.size == 0:
+            return out
+        ak[active] = _mm(a[keep], wa[keep])
+        gk[active] = g[keep] + _mm(_mm(a[keep], wg[keep]), at[keep])
+        hk[active] = h_new[keep]
+    raise ArithmeticError(f'DARE: no convergence after {max_iter} doublings for {active.size} '
+                          'reference(s); is (A, B) stabilisable?')
+
+
+Design = tuple[FloatArray, FloatArray, FloatArray, FloatArray]
+_CACHE: collections.OrderedDict[tuple[float, float, float, tuple[float, ...], tuple[float, ...]],
+                                Design] = collections.OrderedDict()
+
+
+def _designs(keys: list[tuple[float, float]], dt: float, q: tuple[float, float, float],
+             r: tuple[float, float]) -> list[Design]:
+    """(K, P, A_d, B_d) of every (v_lin, omega_d) key: cached, the missing ones in one batch."""
+    full = [(v, w, dt, q, r) for v, w in keys]
+    missing = list(dict.fromkeys(k for k in full if k not in _CACHE))
+    if missing:
+        pairs = [discretize(*error_model(v, w), dt) for v, w, *_ in missing]
+        a_d = np.stack([a for a, _ in pairs])
+        b_d = np.stack([b for _, b in pairs])
+        q_v, r_v = np.array(q), np.array(r)
+        p = solve_dare(a_d, b_d, q_v, r_v)
+        btp = _mm(np.swapaxes(b_d, -1, -2), p)
+        k = np.linalg.solve(np.diag(r_v) + _mm(btp, b_d), _mm(btp, a_d))
+        for i, key in enumerate(missing):
+            design = (k[i].copy(), p[i].copy(), pairs[i][0], pairs[i][1])
+            for arr in design:
+                arr.setflags(write=False)
+            _CACHE[key] = design
+        while len(_CACHE) > _CACHE_SIZE:
+            _CACHE.popitem(last=False)
+    return [_CACHE[key] for key in full]
+
+
+def lqr_design(v_d: float, omega_d: float, dt: float, params: LqrParams) -> Design:
     """(K (2, 3), P (3, 3), A_d, B_d) for the reference (v_d, omega_d) and period dt (cached).
 
     The returned arrays are read-only and shared through the cache.
     """
-    v_lin = max(float(v_d), params.v_floor)
-    return _gain_cached(v_lin, float(omega_d), float(dt), (params.q_x, params.q_y, params.q_theta),
-                        (params.r_v, params.r_omega))
+    return lqr_designs([v_d], [omega_d], dt, params)[0]
+
+
+def lqr_designs(v_d: Any, omega_d: Any, dt: float, params: LqrParams) -> list[Design]:
+    """Designs for many references at once (the missing ones solved in one batch)."""
+    keys = [(max(float(v), params.v_floor), float(w)) for v, w in zip(v_d, omega_d)]
+    return _designs(keys, float(dt), (params.q_x, params.q_y, params.q_theta),
+                    (params.r_v, params.r_omega))
 
 
 class Lqr(Law):
@@ -127,6 +205,23 @@ class Lqr(Law):
     Params = LqrParams
     has_feedforward = True
     model_based = True
+    _scheduled: tuple[int, float] | None = None
+
+    def _schedule(self, trajectory: Any, dt: float) -> None:
+        """Solve the gains of the whole sampled reference t_start + k dt in one batch (once per
+        trajectory and period): the simulator and a lock-step controller then only hit the
+        cache. Results are bitwise those of one-by-one designs (see solve_dare)."""
+        key = (id(trajectory), float(dt))
+        if self._scheduled == key:
+            return
+        self._scheduled = key
+        from pkblc_ros.core.sim import n_steps, reference_table
+        steps = n_steps(trajectory, dt) + 1
+        if not 1 < steps <= _CACHE_SIZE // 2:
+            return
+        table = reference_table(trajectory, dt, steps)
+        lqr_designs(np.asarray(table.v).tolist(), np.asarray(table.omega).tolist(), dt,
+                    self.params)  # type: ignore[arg-type]
 
     def _gains(self, v_d: np.ndarray, omega_d: np.ndarray, dt: float, n: int) -> FloatArray:
         """Gain entries for every robot, (6, N) or (6,) when the reference is shared."""
@@ -135,10 +230,8 @@ class Lqr(Law):
             return lqr_design(float(v_d), float(omega_d), dt, p)[0].reshape(6)
         vv = np.broadcast_to(v_d, (n,))
         ww = np.broadcast_to(omega_d, (n,))
-        out = np.empty((6, n))
-        for i in range(n):   # per-robot references: one cached design per distinct pair
-            out[:, i] = lqr_design(float(vv[i]), float(ww[i]), dt, p)[0].reshape(6)
-        return out
+        designs = lqr_designs(vv.tolist(), ww.tolist(), dt, p)  # per-robot references
+        return np.stack([d[0].reshape(6) for d in designs], axis=1)
 
     def step(self, t: float, pose: FloatArray, ref: Reference, state: State,
              dt: float) -> tuple[FloatArray, State]:
@@ -146,6 +239,7 @@ class Lqr(Law):
         v_d = np.asarray(r.v, dtype=np.float64)
         omega_d = np.asarray(r.omega, dtype=np.float64)
         e_x, e_y, e_th = body_errors(pose, r)
+        self._schedule(ref.trajectory, dt)
         k = self._gains(v_d, omega_d, dt, pose.shape[0])
         v = v_d * np.cos(e_th) + (k[0] * e_x + k[1] * e_y + k[2] * e_th)
         omega = omega_d + (k[3] * e_x + k[4] * e_y + k[5] * e_th)
