@@ -156,6 +156,18 @@ class WheelSlip:
         return keep
 
 
+class DisturbanceSource(Protocol):
+    """What the simulator needs of a batch's disturbances (``Disturbances`` or a composition of
+    several, e.g. the study's batches that span scenarios)."""
+
+    @property
+    def n(self) -> int: ...
+
+    def measure(self, k: int, pose: FloatArray) -> FloatArray: ...
+
+    def actuate(self, k: int, cmd: FloatArray) -> FloatArray: ...
+
+
 class Disturbances:
     """The disturbance pipeline of a batch of trials (one robot per trial)."""
 

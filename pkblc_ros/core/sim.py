@@ -21,7 +21,7 @@ from typing import Literal
 import numpy as np
 
 from pkblc_ros.core.arrays import BoolArray, FloatArray, as_batch
-from pkblc_ros.core.disturbances import Disturbances
+from pkblc_ros.core.disturbances import DisturbanceSource
 from pkblc_ros.core.laws.base import Law, Reference
 from pkblc_ros.core.params import Params, spec
 from pkblc_ros.core.robot import RobotParams, integrate_arc, saturate
@@ -113,7 +113,7 @@ def reference_table(trajectory: Trajectory, dt: float, k: int) -> RefSample:
 
 
 def simulate(law: Law, trajectory: Trajectory, pose0: FloatArray, *,
-             disturbances: Disturbances | None = None, robot: RobotParams | None = None,
+             disturbances: DisturbanceSource | None = None, robot: RobotParams | None = None,
              dt: float = 0.02, steps: int | None = None, record: Record = 'metrics') -> SimResult:
     """Run the closed loop of ``law`` on ``trajectory`` for the robots ``pose0 (N, 3)``."""
     pose = as_batch(pose0, 3, 'pose0').copy()
