@@ -192,28 +192,28 @@ tuning:
         r_v: 1.0
         r_omega: 1.0
         v_floor: 0.05
-      start_rmse: 0.022386870931758854
+      start_rmse: 0.022386870931758923
       start_excess: 0.0
       start_combos:
       - trajectory: circle
         scenario: ideal
-        rmse: 0.023145706390158328
-        energy: 5.451082155510845
+        rmse: 0.023145706390158415
+        energy: 5.4510821555108375
         budget: 7.402203270817019
       - trajectory: circle
         scenario: noise
-        rmse: 0.02372833104943906
-        energy: 6.599998271048289
+        rmse: 0.02372833104943914
+        energy: 6.5999982710482765
         budget: 7.402203270817019
       - trajectory: figure_eight
         scenario: ideal
-        rmse: 0.021046906248546327
-        energy: 7.577621602072588
+        rmse: 0.02104690624854638
+        energy: 7.577621602072586
         budget: 10.594300799934794
       - trajectory: figure_eight
         scenario: noise
-        rmse: 0.021626540038891705
-        energy: 8.759344567966874
+        rmse: 0.021626540038891758
+        energy: 8.759344567966876
         budget: 10.594300799934794
       final:
         q_x: 23.78414230005442
@@ -222,28 +222,28 @@ tuning:
         r_v: 1.0
         r_omega: 1.0
         v_floor: 0.05
-      final_rmse: 0.020572980254924
+      final_rmse: 0.020572980254924208
       final_excess: 0.0
       final_combos:
       - trajectory: circle
         scenario: ideal
-        rmse: 0.02118252229517658
-        energy: 5.652052255868389
+        rmse: 0.02118252229517715
+        energy: 5.652052255868331
         budget: 7.402203270817019
       - trajectory: circle
         scenario: noise
-        rmse: 0.021883187399115753
-        energy: 7.3926915477684885
+        rmse: 0.021883187399116308
+        energy: 7.39269154776823
         budget: 7.402203270817019
       - trajectory: figure_eight
         scenario: ideal
-        rmse: 0.019237349084419708
-        energy: 7.735150077799597
+        rmse: 0.019237349084419552
+        energy: 7.735150077799613
         budget: 10.594300799934794
       - trajectory: figure_eight
         scenario: noise
-        rmse: 0.019988862240983958
-        energy: 9.528098392306564
+        rmse: 0.019988862240983826
+        energy: 9.52809839230658
         budget: 10.594300799934794
       evaluations: 48
       stopped: min_step
@@ -253,35 +253,35 @@ tuning:
         from: 0.5
         to: 0.25
         step: 2.0
-        rmse: 0.022298458126980197
+        rmse: 0.022298458126980072
         excess: 0.0
       - evaluation: 14
         gain: q_theta
         from: 0.25
         to: 0.125
         step: 2.0
-        rmse: 0.022254960807593545
+        rmse: 0.022254960807593434
         excess: 0.0
       - evaluation: 25
         gain: q_y
         from: 50.0
         to: 70.71067811865476
         step: 1.4142135623730951
-        rmse: 0.02112180651542494
+        rmse: 0.021121806515424828
         excess: 0.0
       - evaluation: 36
         gain: q_y
         from: 70.71067811865476
         to: 84.08964152537145
         step: 1.189207115002721
-        rmse: 0.02059627683730063
+        rmse: 0.020596276837301034
         excess: 0.0
       - evaluation: 42
         gain: q_x
         from: 20.0
         to: 23.78414230005442
         step: 1.189207115002721
-        rmse: 0.020572980254924
+        rmse: 0.020572980254924208
         excess: 0.0
     sliding_mode:
       law: sliding_mode
@@ -533,7 +533,7 @@ tuning:
         k_s: 0.0
         initial_search: clock
         lookahead: 0.3
-      start_rmse: 0.08328667233076184
+      start_rmse: 0.08328860059463147
       start_excess: 0.0
       start_combos:
       - trajectory: circle
@@ -553,14 +553,14 @@ tuning:
         budget: 10.594300799934794
       - trajectory: figure_eight
         scenario: noise
-        rmse: 0.06747653883307961
-        energy: 8.471742983251325
+        rmse: 0.0674842518885582
+        energy: 8.471529157496787
         budget: 10.594300799934794
       final:
         k_s: 0.0
         initial_search: clock
         lookahead: 0.4242640687119285
-      final_rmse: 0.06858023199431973
+      final_rmse: 0.06858036653015845
       final_excess: 0.0
       final_combos:
       - trajectory: circle
@@ -580,8 +580,8 @@ tuning:
         budget: 10.594300799934794
       - trajectory: figure_eight
         scenario: noise
-        rmse: 0.05172258472499868
-        energy: 7.524319507769278
+        rmse: 0.051723122868353615
+        energy: 7.5242596978275245
         budget: 10.594300799934794
       evaluations: 8
       stopped: min_step
@@ -591,7 +591,7 @@ tuning:
         from: 0.3
         to: 0.4242640687119285
         step: 1.4142135623730951
-        rmse: 0.06858023199431973
+        rmse: 0.06858036653015845
         excess: 0.0
     adaptive_pure_pursuit:
       law: adaptive_pure_pursuit
@@ -606,7 +606,7 @@ tuning:
         k_v: 0.5
         lookahead_min: 0.15
         lookahead_max: 1.0
-      start_rmse: 0.08376289233863501
+      start_rmse: 0.0837652122438265
       start_excess: 0.0
       start_combos:
       - trajectory: circle
@@ -626,8 +626,8 @@ tuning:
         budget: 10.594300799934794
       - trajectory: figure_eight
         scenario: noise
-        rmse: 0.0692119344480368
-        energy: 8.17021670216339
+        rmse: 0.0692212140688028
+        energy: 8.169958040340799
         budget: 10.594300799934794
       final:
         k_s: 0.0
@@ -636,7 +636,7 @@ tuning:
         k_v: 0.5
         lookahead_min: 0.15
         lookahead_max: 0.5
-      final_rmse: 0.0682914029190331
+      final_rmse: 0.06829126776376544
       final_excess: 0.0
       final_combos:
       - trajectory: circle
@@ -656,8 +656,8 @@ tuning:
         budget: 10.594300799934794
       - trajectory: figure_eight
         scenario: noise
-        rmse: 0.05441345414541951
-        energy: 7.3416279401449405
+        rmse: 0.05441291352434885
+        energy: 7.3415674723401505
         budget: 10.594300799934794
       evaluations: 24
       stopped: min_step
@@ -667,14 +667,14 @@ tuning:
         from: 0.15
         to: 0.3
         step: 2.0
-        rmse: 0.06844681056984035
+        rmse: 0.06844674649547441
         excess: 0.0
       - evaluation: 7
         gain: lookahead_max
         from: 1.0
         to: 0.5
         step: 2.0
-        rmse: 0.0682914029190331
+        rmse: 0.06829126776376544
         excess: 0.0
     stanley:
       law: stanley
@@ -689,7 +689,7 @@ tuning:
         k_soft: 0.1
         k_delta: 3.0
         k_ff: 1.0
-      start_rmse: 0.08713833114454836
+      start_rmse: 0.08712678757682121
       start_excess: 0.0
       start_combos:
       - trajectory: circle
@@ -709,8 +709,8 @@ tuning:
         budget: 10.594300799934794
       - trajectory: figure_eight
         scenario: noise
-        rmse: 0.08462603224674031
-        energy: 8.697427457155769
+        rmse: 0.08457985797583177
+        energy: 8.696532624667142
         budget: 10.594300799934794
       final:
         k_s: 0.0
@@ -719,7 +719,7 @@ tuning:
         k_soft: 0.11892071150027211
         k_delta: 0.75
         k_ff: 1.0
-      final_rmse: 0.08116728774467043
+      final_rmse: 0.08115435306100983
       final_excess: 0.0
       final_combos:
       - trajectory: circle
@@ -739,8 +739,8 @@ tuning:
         budget: 10.594300799934794
       - trajectory: figure_eight
         scenario: noise
-        rmse: 0.08291635386319368
-        energy: 7.145849119276185
+        rmse: 0.08286461512855131
+        energy: 7.14583259190264
         budget: 10.594300799934794
       evaluations: 35
       stopped: min_step
@@ -750,35 +750,35 @@ tuning:
         from: 0.1
         to: 0.2
         step: 2.0
-        rmse: 0.08519672473926196
+        rmse: 0.08518247503443192
         excess: 0.0
       - evaluation: 7
         gain: k_delta
         from: 3.0
         to: 1.5
         step: 2.0
-        rmse: 0.08310869997848341
+        rmse: 0.08309277971194305
         excess: 0.0
       - evaluation: 12
         gain: k_delta
         from: 1.5
         to: 0.75
         step: 2.0
-        rmse: 0.08214450033357555
+        rmse: 0.08213430607614242
         excess: 0.0
       - evaluation: 16
         gain: k_soft
         from: 0.2
         to: 0.1
         step: 2.0
-        rmse: 0.08129104294758824
+        rmse: 0.08127856153674667
         excess: 0.0
       - evaluation: 30
         gain: k_soft
         from: 0.1
         to: 0.11892071150027211
         step: 1.189207115002721
-        rmse: 0.08116728774467043
+        rmse: 0.08115435306100983
         excess: 0.0
     mpc_grid:
       law: mpc_grid
