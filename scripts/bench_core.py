@@ -118,9 +118,11 @@ def main(argv: list[str] | None = None) -> int:
         r_n = (sim_rate(name, n_big, steps if name != 'mpc_grid' else 100, 'noise_slip')
                if big else 0.0)
         tag = '' if n_big == 10_000 else ' (N=1k)'
-        print(f'{name:<22} {cost:>14.1f} {r1:>14,.0f} {r100:>12,.0f} {r_i:>12,.0f} '
-              f'{ceil_ideal / r_i if r_i else float("nan"):>6.2f} {r_n:>12,.0f} '
-              f'{ceil_noisy / r_n if r_n else float("nan"):>6.2f}{tag}')
+
+        def cell(rate: float, ceiling: float) -> str:
+            return (f'{rate:>12,.0f} {ceiling / rate:>6.2f}' if rate else f'{"-":>12} {"-":>6}')
+        print(f'{name:<22} {cost:>14.1f} {r1:>14,.0f} {r100:>12,.0f} {cell(r_i, ceil_ideal)} '
+              f'{cell(r_n, ceil_noisy)}{tag}')
     if 'mpc_grid' in laws:
         per = step_cost_us('mpc_grid', n=1000, repeats=40)
         print(f'\nmpc_grid batched (N = 1000): {per:.1f} us per robot-step (target < 60)')
