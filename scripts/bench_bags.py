@@ -15,7 +15,6 @@ Targets (issue 5): record >= 5 000 msgs/s without loss; metrics >= 100 000 msgs/
 from __future__ import annotations
 
 import argparse
-import fcntl
 import json
 import os
 import signal
@@ -27,19 +26,6 @@ from pathlib import Path
 
 
 QUEUE_DEPTH = 1000
-
-
-def _claim_domain() -> int:
-    for dom in range(1, 101):
-        f = open(f'/tmp/pkblc_ros_domain_{dom}.lock', 'w')  # noqa: SIM115 (held for the run)
-        try:
-            fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError:
-            f.close()
-            continue
-        globals()['_LOCK'] = f
-        return dom
-    raise SystemExit('no free ROS domain id')
 
 
 def odometry_bytes(n: int) -> list[bytes]:
@@ -155,7 +141,8 @@ def main() -> int:
         QUEUE_DEPTH = RecorderParams().queue_depth
     os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
     if not os.environ.get('ROS_DOMAIN_ID'):
-        os.environ['ROS_DOMAIN_ID'] = str(_claim_domain())
+        from pkblc_ros.dds import claim_domain
+        os.environ['ROS_DOMAIN_ID'] = str(claim_domain())
     env = dict(os.environ)
     import rclpy
     rclpy.init()

@@ -36,7 +36,7 @@ def _env() -> None:
     os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE']
     if not os.environ.get('ROS_DOMAIN_ID'):
-        from pkblc_ros.cli.bringup import claim_domain
+        from pkblc_ros.dds import claim_domain
         os.environ['ROS_DOMAIN_ID'] = str(claim_domain())
 
 

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import fcntl
 import json
 import math
 import os
@@ -40,6 +39,7 @@ from pkblc_ros.core.metrics import METRIC_NAMES, run_record, sim_metrics, tracki
 from pkblc_ros.core.params import Params
 from pkblc_ros.core.sim import simulate
 from pkblc_ros.core.trajectories import TRAJECTORIES
+from pkblc_ros.dds import claim_domain  # noqa: F401 (re-exported)
 from pkblc_ros.errors import ConfigError, PkblcError
 from pkblc_ros.runconfig import parse_sets, resolve_run, RunConfig
 
@@ -122,26 +122,6 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 # ---- environment ------------------------------------------------------------------------------
-_DOMAIN_LOCK: IO[str] | None = None
-
-
-def claim_domain() -> int:
-    """A ROS domain id (1..100) that no other run on this machine holds (lock file)."""
-    global _DOMAIN_LOCK
-    start = (os.getpid() + time.time_ns() // 1000) % 100
-    for i in range(100):
-        dom = (start + i) % 100 + 1
-        f = open(f'/tmp/pkblc_ros_domain_{dom}.lock', 'w')  # noqa: SIM115 (held for the run)
-        try:
-            fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError:
-            f.close()
-            continue
-        _DOMAIN_LOCK = f
-        return dom
-    raise ConfigError('no free ROS domain id in 1..100; set ROS_DOMAIN_ID')
-
-
 def ros_env(discovery_range: str) -> dict[str, str]:
     """The environment of every process of the run (also applied to this process)."""
     if discovery_range not in DISCOVERY_RANGES:

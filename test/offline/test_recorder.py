@@ -17,7 +17,7 @@ from nav_msgs.msg import Odometry, Path as PathMsg
 from geometry_msgs.msg import PoseStamped
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
-from bag_ros_helpers import Proc, Spun, wait_for  # noqa: I100 (test-local module)
+from ros_helpers import NodeProcess as Proc, Probe as Spun, wait_for  # noqa: I100
 from pkblc_ros.errors import BagError
 from pkblc_ros.offline.reader import check_mcap, open_bag
 from pkblc_ros.offline.stats import read_progress

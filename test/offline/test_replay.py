@@ -13,7 +13,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Float64MultiArray
 
-from bag_ros_helpers import Proc, Spun, wait_for  # noqa: I100 (test-local module)
+from ros_helpers import NodeProcess as Proc, Probe as Spun, wait_for  # noqa: I100
 from pkblc_ros.offline.metrics import load_run
 from pkblc_ros.offline.reader import open_bag
 from pkblc_ros.ros.conversions import tracking_fields

@@ -1,4 +1,8 @@
-"""Helpers of the recorder / replay tests: a node spun in the test process, node processes."""
+"""Helpers of the ROS and bag tests: a probe node spinning in the test process, node processes.
+
+Every NodeProcess is registered; test/conftest.py stops any left running after a test (a failed
+assertion must not leave a node alive on the machine).
+"""
 from __future__ import annotations
 
 import signal
@@ -19,7 +23,8 @@ from rclpy.signals import SignalHandlerOptions
 from pkblc_ros.cli.bringup import ros_args
 
 
-def wait_for(cond: Callable[[], Any], timeout: float, step: float = 0.02) -> bool:
+def wait_for(cond: Callable[[], Any], timeout: float, step: float = 0.01) -> bool:
+    """Poll ``cond`` until it is truthy or ``timeout`` seconds pass."""
     end = time.monotonic() + timeout
     while time.monotonic() < end:
         if cond():
@@ -28,8 +33,8 @@ def wait_for(cond: Callable[[], Any], timeout: float, step: float = 0.02) -> boo
     return bool(cond())
 
 
-class Spun:
-    """A node of the test process, spun by a background thread."""
+class Probe:
+    """A node in the test process, spun by a background thread."""
 
     def __init__(self, name: str) -> None:
         self.context = rclpy.Context()
@@ -54,18 +59,29 @@ class Spun:
         rclpy.try_shutdown(context=self.context)
 
 
-class Proc:
-    """``python -m <module> --ros-args ...`` with its output in a log file."""
+RUNNING: list[NodeProcess] = []
 
-    def __init__(self, module: str, params: dict[str, Any], log: Path) -> None:
+
+class NodeProcess:
+    """A node started as ``python -m <module> --ros-args ...`` with its output in a log file."""
+
+    def __init__(self, module: str, params: dict[str, Any], log: Path,
+                 extra: tuple[str, ...] = ()) -> None:
         self.log = log
         self._fh = open(log, 'wb')  # noqa: SIM115 (closed in stop)
-        self.proc = subprocess.Popen([sys.executable, '-m', module, *ros_args(params)],
-                                     stdout=self._fh, stderr=subprocess.STDOUT,
+        cmd = [sys.executable, '-m', module, *ros_args(params), *extra]
+        self.proc = subprocess.Popen(cmd, stdout=self._fh, stderr=subprocess.STDOUT,
                                      start_new_session=True)
+        RUNNING.append(self)
 
     def text(self) -> str:
+        if not self._fh.closed:
+            self._fh.flush()
         return self.log.read_text(errors='replace')
+
+    def wait_log(self, needle: str, timeout: float = 30.0) -> bool:
+        return wait_for(lambda: needle in self.text() or self.proc.poll() is not None, timeout,
+                        0.05) and needle in self.text()
 
     def stop(self, sig: int = signal.SIGINT, timeout: float = 15.0) -> int:
         if self.proc.poll() is None:
@@ -77,3 +93,13 @@ class Proc:
             code = self.proc.wait()
         self._fh.close()
         return code
+
+
+def run_bringup(args: list[str], json_path: Path, timeout: float = 180.0) -> dict[str, Any]:
+    """Run ``pkblc-bringup`` as a process; return its JSON (asserting a clean exit)."""
+    import json
+    cmd = [sys.executable, '-m', 'pkblc_ros.cli.bringup', *args, '--json', str(json_path),
+           '--log-dir', str(json_path.parent / (json_path.stem + '_logs'))]
+    res = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+    assert res.returncode == 0, res.stdout + res.stderr
+    return json.loads(json_path.read_text())
