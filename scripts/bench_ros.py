@@ -32,9 +32,17 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 
+def _stop(proc: subprocess.Popen, timeout: float) -> None:
+    """SIGINT the echo process; kill it if it does not exit within timeout seconds."""
+    proc.send_signal(signal.SIGINT)
+    try:
+        proc.wait(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+
+
 def _env() -> None:
     os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
-    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE']
     if not os.environ.get('ROS_DOMAIN_ID'):
         from pkblc_ros.dds import claim_domain
         os.environ['ROS_DOMAIN_ID'] = str(claim_domain())
@@ -100,11 +108,7 @@ def ping_pong(n: int) -> float:
         node.destroy_node()
     finally:
         rclpy.try_shutdown(context=ctx)
-        proc.send_signal(signal.SIGINT)
-        try:
-            proc.wait(timeout=5)
-        except subprocess.TimeoutExpired:
-            proc.kill()
+        _stop(proc, 5.0)
     return rate
 
 
@@ -205,11 +209,7 @@ def latency(rate: float, seconds: float) -> dict:
         node.destroy_node()
     finally:
         rclpy.try_shutdown(context=ctx)
-        proc.send_signal(signal.SIGINT)
-        try:
-            proc.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            proc.kill()
+        _stop(proc, 10.0)
         log.close()
     if not lat:
         raise RuntimeError(f'no command received; see {log.name}')
