@@ -10,6 +10,7 @@ test checks every field against rosbags' deserialiser.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -45,10 +46,15 @@ def _check(ends: npt.NDArray[np.int64], sizes: npt.NDArray[np.int64]) -> None:
         raise ValueError('message shorter than its layout')
 
 
-def _stamp(buf: npt.NDArray[np.uint8], base: npt.NDArray[np.int64]) -> FloatArray:
-    sec = _gather(buf, base, '<i4', 4).astype(np.float64)
-    nsec = _gather(buf, base + 4, '<u4', 4).astype(np.float64)
-    return sec + nsec * 1e-9
+def _header(buf: npt.NDArray[np.uint8], base: npt.NDArray[np.int64]
+            ) -> tuple[dict[str, Any], npt.NDArray[np.int64]]:
+    """std_msgs/Header at ``base``: ``{'t', 'stamp_ns'}`` and the offset just past frame_id."""
+    sec = _gather(buf, base, '<i4', 4).astype(np.int64)
+    nsec = _gather(buf, base + 4, '<u4', 4).astype(np.int64)
+    frame_len = _gather(buf, base + 8, '<u4', 4).astype(np.int64)
+    stamp = {'t': sec.astype(np.float64) + nsec.astype(np.float64) * 1e-9,
+             'stamp_ns': stamp_ns(sec, nsec)}
+    return stamp, 12 + frame_len
 
 
 def stamp_ns(sec: npt.ArrayLike, nanosec: npt.ArrayLike) -> npt.NDArray[np.int64]:
@@ -60,10 +66,8 @@ def odometry(msgs: Sequence[bytes]) -> dict[str, FloatArray]:
     ``v``, ``omega`` (twist.linear.x, twist.angular.z)."""
     buf, starts, sizes = _pack(msgs)
     base = starts + 4
-    sec = _gather(buf, base, '<i4', 4).astype(np.int64)
-    nsec = _gather(buf, base + 4, '<u4', 4).astype(np.int64)
-    frame_len = _gather(buf, base + 8, '<u4', 4).astype(np.int64)
-    child = _align(12 + frame_len, 4)
+    stamp, frame_end = _header(buf, base)
+    child = _align(frame_end, 4)
     child_len = _gather(buf, base + child, '<u4', 4).astype(np.int64)
     pose = _align(child + 4 + child_len, 8)
     _check(4 + pose + 344 + 48 + 288, sizes)
@@ -74,8 +78,7 @@ def odometry(msgs: Sequence[bytes]) -> dict[str, FloatArray]:
     qw = _gather(buf, p + 48, '<f8', 8)
     tw = p + 344
     return {
-        't': sec.astype(np.float64) + nsec.astype(np.float64) * 1e-9,
-        'stamp_ns': stamp_ns(sec, nsec),
+        **stamp,
         'x': _gather(buf, p, '<f8', 8), 'y': _gather(buf, p + 8, '<f8', 8),
         'qz': qz, 'qw': qw,
         'theta': np.arctan2(2.0 * (qw * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz)),
@@ -95,13 +98,10 @@ def twist_stamped(msgs: Sequence[bytes]) -> dict[str, FloatArray]:
     """geometry_msgs/TwistStamped: ``t``, ``stamp_ns``, ``v``, ``omega``."""
     buf, starts, sizes = _pack(msgs)
     base = starts + 4
-    sec = _gather(buf, base, '<i4', 4).astype(np.int64)
-    nsec = _gather(buf, base + 4, '<u4', 4).astype(np.int64)
-    frame_len = _gather(buf, base + 8, '<u4', 4).astype(np.int64)
-    tw = _align(12 + frame_len, 8)
+    stamp, frame_end = _header(buf, base)
+    tw = _align(frame_end, 8)
     _check(4 + tw + 48, sizes)
-    return {'t': sec.astype(np.float64) + nsec.astype(np.float64) * 1e-9,
-            'stamp_ns': stamp_ns(sec, nsec),
+    return {**stamp,
             'v': _gather(buf, base + tw, '<f8', 8),
             'omega': _gather(buf, base + tw + 40, '<f8', 8)}
 

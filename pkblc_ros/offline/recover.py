@@ -96,6 +96,16 @@ def recover_file(source: Path, output: Path) -> Recovery:
     reason = 'no footer'
     compression = 'zstd'
     complete = False
+
+    def keep(r: Any) -> None:
+        """Schemas and channels by id; messages and metadata in file order."""
+        if isinstance(r, Schema):
+            schemas[r.id] = r
+        elif isinstance(r, Channel):
+            channels[r.id] = r
+        elif isinstance(r, (Message, Metadata)):
+            items.append(r)
+
     with source.open('rb') as f:
         reader = StreamReader(f, emit_chunks=True, record_size_limit=size)
         it = iter(reader.records)
@@ -117,22 +127,11 @@ def recover_file(source: Path, output: Path) -> Recovery:
                 chunks += 1
                 compression = rec.compression or 'none'
                 for r in inner:
-                    if isinstance(r, Schema):
-                        schemas[r.id] = r
-                    elif isinstance(r, Channel):
-                        channels[r.id] = r
-                    elif isinstance(r, Message):
-                        items.append(r)
+                    keep(r)
             elif isinstance(rec, Header):
                 header = rec
-            elif isinstance(rec, Schema):
-                schemas[rec.id] = rec
-            elif isinstance(rec, Channel):
-                channels[rec.id] = rec
-            elif isinstance(rec, Message):
-                items.append(rec)
-            elif isinstance(rec, Metadata):
-                items.append(rec)
+            else:
+                keep(rec)
             good_end = f.tell()
     if header is None:
         raise BagError(f'{source} has no complete MCAP header: nothing to recover')

@@ -11,6 +11,7 @@ from pkblc_ros.core.laws.pkblc import lyapunov, lyapunov_rate, PkblcParams
 from pkblc_ros.core.sim import initial_pose, LoopParams, simulate
 from pkblc_ros.core.tracking import body_errors
 from pkblc_ros.core.trajectories import make_trajectory, TRAJECTORIES
+from pkblc_ros.errors import ConfigError
 
 NOMINAL = {'k_x1': 0.0, 'k_theta1': 0.0}
 SCHEDULED: dict[str, float] = {}
@@ -106,5 +107,5 @@ def test_noise_and_slip_break_the_nominal_decrease_as_expected():
     ('k_theta1', -0.5, 'greater than or equal to 0.0'), ('k_x0', float('nan'), 'finite'),
 ])
 def test_bad_gains_name_the_field_value_and_rule(field, value, rule):
-    with pytest.raises(Exception, match=rf'pkblc\.{field} with value .* must be {rule}'):
+    with pytest.raises(ConfigError, match=rf'pkblc\.{field} with value .* must be {rule}'):
         PkblcParams(**{field: value})
