@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Benchmark of the Monte Carlo study: wall time, peak memory, throughput beside a bare numpy loop.
+"""Benchmark of the Monte Carlo study: wall time, peak memory, throughput beside numpy ceilings.
 
 Measures, on this machine, in one run:
 
@@ -8,11 +8,18 @@ Measures, on this machine, in one run:
 
 each as the real command (``pkblc-study run ... --workers W``, figures and Rerun included), with
 the peak memory of the whole process tree (psutil, sampled every 50 ms) and the study's own
-robot-step throughput. Beside it, the core benchmark's hand-written numpy loop of the unicycle +
-P-KBLC (``scripts/bench_core.py: bare_loop``) runs the SAME batches (rows x steps of every work
-unit) on the same number of worker processes: the ratio bare / study says how far the framework and
-the law mix are from that ceiling. Per-law compute time comes from the study's ``timing.csv``.
-Figures, never assertions (targets: paper study < 10 s, 12 000 runs < 2 min, peak < 4 GiB).
+robot-step throughput. Beside it, in the same run and on the same number of worker processes, the
+core benchmark's bare numpy ceilings (``scripts/bench_core.py: BARE``, one hand-written loop per
+law, proven to be the core law by test/unit/test_bench_bare.py) run the SAME batches: every work
+unit's (law, trajectory, rows, steps) from the study's ``timing.csv``, with noise and slip. The
+ceiling's time is the sum of the loops' own timed seconds over the workers (no pool, no set-up:
+the most favourable figure for the ceiling). Two ratios ceiling / study:
+
+* same law mix (the target, <= 2): each batch on its own law's bare loop;
+* P-KBLC only (the old figure, kept for honesty): every batch on the bare unicycle + P-KBLC.
+
+Per-law compute time comes from ``timing.csv``. Figures, never assertions (targets: paper study
+< 10 s, 12 000 runs < 2 min, peak < 4 GiB, same-law-mix ratio <= 2).
 
     python scripts/bench_study.py [--workers 2] [--skip-large] [--docs docs/study.md]
 """
@@ -44,9 +51,15 @@ def _bench_core():
     return module
 
 
-def bare_batch(rows: int, steps: int) -> float:
-    """Seconds of the bare numpy loop for one batch (runs in a worker)."""
-    rate = _bench_core().bare_loop(rows, steps, True)
+_BENCH_CORE = None
+
+
+def bare_batch(law: str, trajectory: str, rows: int, steps: int) -> float:
+    """Seconds of the timed loop of ``law``'s bare ceiling for one batch (runs in a worker)."""
+    global _BENCH_CORE
+    if _BENCH_CORE is None:
+        _BENCH_CORE = _bench_core()
+    rate = _BENCH_CORE.BARE[law](rows, steps, True, trajectory)[0]
     return rows * steps / rate
 
 
@@ -112,27 +125,38 @@ def run_study(config: Path, out: Path, workers: int, extra: list[str]) -> dict:
             'peak_rss_bytes': peak, 'robot_steps': robot_steps,
             'throughput': robot_steps / study_s, 'busy_throughput': robot_steps / busy,
             'per_law': per_law,
-            'batches': [(int(t['rows']), int(t['steps'])) for t in timing]}
+            'batches': [(t['law'], t['trajectory'], int(t['rows']), int(t['steps']))
+                        for t in timing]}
 
 
-def bare(batches: list[tuple[int, int]], workers: int) -> float:
-    """Wall seconds of the bare loop over the same batches on ``workers`` processes."""
+def bare(batches: list[tuple[str, str, int, int]], workers: int) -> list[float]:
+    """Timed-loop seconds of every batch's bare ceiling, run on ``workers`` processes at once
+    (largest batches first, as the study schedules them)."""
+    from pkblc_ros.study.runner import COST_HINT
+    order = sorted(range(len(batches)), key=lambda i: -batches[i][2] ** 0.5 * batches[i][3]
+                   * COST_HINT.get(batches[i][0], 1.0))
     ctx = multiprocessing.get_context('forkserver')
     with cf.ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
-        list(pool.map(bare_batch, [1], [10]))   # start the workers before timing
-        t0 = time.perf_counter()
-        list(pool.map(bare_batch, [r for r, _ in batches], [s for _, s in batches]))
-        return time.perf_counter() - t0
+        list(pool.map(bare_batch, ['pkblc'] * workers, ['line'] * workers, [1] * workers,
+                      [10] * workers))   # start the workers before timing
+        futures = {pool.submit(bare_batch, *batches[i]): i for i in order}
+        seconds = [0.0] * len(batches)
+        for fut in cf.as_completed(futures):
+            seconds[futures[fut]] = fut.result()
+    return seconds
 
 
 def _law_table(res: dict) -> list[str]:
     lines = ['| law | law time (s) | batch wall (s) | law time per robot-step (us) | share of '
-             'law time |', '| --- | ---: | ---: | ---: | ---: |']
+             'law time | bare per robot-step (us) | batch wall / bare |',
+             '| --- | ---: | ---: | ---: | ---: | ---: | ---: |']
     total = sum(d['law_seconds'] for d in res['per_law'].values())
     for law, d in sorted(res['per_law'].items(), key=lambda kv: -kv[1]['law_seconds']):
         lines.append(f'| {law} | {d["law_seconds"]:.2f} | {d["wall_seconds"]:.2f} | '
                      f'{1e6 * d["law_seconds"] / d["robot_steps"]:.2f} | '
-                     f'{100 * d["law_seconds"] / total:.1f} % |')
+                     f'{100 * d["law_seconds"] / total:.1f} % | '
+                     f'{1e6 * d["bare_seconds"] / d["robot_steps"]:.2f} | '
+                     f'{d["wall_seconds"] / d["bare_seconds"]:.2f} |')
     return lines
 
 
@@ -155,18 +179,25 @@ def main() -> int:
         cases.append(('pkblc_only', ['--laws', 'pkblc', '--no-figures', '--no-rerun']))
         for name, extra in cases:
             res = run_study(Path(args.config), Path(tmp) / name, args.workers, extra + [])
-            res['bare_seconds'] = bare(res['batches'], args.workers)
-            res['bare_throughput'] = res['robot_steps'] / res['bare_seconds']
-            res['ratio_bare_over_study'] = res['bare_throughput'] / res['throughput']
-            res['ratio_bare_over_busy'] = res['bare_throughput'] / res['busy_throughput']
-            del res['batches']
+            batches = res.pop('batches')
+            mix = bare(batches, args.workers)
+            only = bare([('pkblc',) + b[1:] for b in batches], args.workers)
+            for (law, *_), sec in zip(batches, mix):
+                d = res['per_law'][law]
+                d['bare_seconds'] = d.get('bare_seconds', 0.0) + sec
+            for key, secs in (('mix', mix), ('pkblc', only)):
+                ceiling = res['robot_steps'] / (sum(secs) / args.workers)
+                res[f'bare_{key}_throughput'] = ceiling
+                res[f'ratio_{key}'] = ceiling / res['throughput']
+                res[f'ratio_{key}_busy'] = ceiling / res['busy_throughput']
             results[name] = res
             print(f'{name:10s} {res["runs"]:6d} runs: command {res["command_seconds"]:7.2f} s, '
                   f'study {res["study_seconds"]:7.2f} s, peak RSS '
                   f'{res["peak_rss_bytes"] / GIB:.2f} GiB, {res["throughput"]:,.0f} '
-                  f'robot-steps/s, '
-                  f'bare {res["bare_throughput"]:,.0f} robot-steps/s, bare/study '
-                  f'{res["ratio_bare_over_study"]:.2f}x', flush=True)
+                  f'robot-steps/s; same-law-mix bare {res["bare_mix_throughput"]:,.0f} '
+                  f'({res["ratio_mix"]:.2f}x, {res["ratio_mix_busy"]:.2f}x without pool '
+                  f'start-up); P-KBLC-only bare {res["bare_pkblc_throughput"]:,.0f} '
+                  f'({res["ratio_pkblc"]:.2f}x)', flush=True)
     results['load_average_after'] = os.getloadavg()
     lines = ['## Benchmark', '',
              f'`python scripts/bench_study.py` on this machine ({results["cpus"]} CPUs, '
@@ -174,24 +205,35 @@ def main() -> int:
              f'{results["load_average_before"][0]:.2f}, after '
              f'{results["load_average_after"][0]:.2f}: other jobs shared the cores). Command '
              '= the whole `pkblc-study run` (start-up, pool, report, figures, Rerun); study = the '
-             'runs alone. Bare = the core benchmark\'s hand-written numpy unicycle + P-KBLC loop '
-             'over the same batches (rows x steps) on the same number of processes, measured in '
-             'the same run.', '',
-             '| case | runs | command (s) | study (s) | peak RSS (GiB) | robot-steps/s | bare '
-             'robot-steps/s | bare / study | bare / study without pool start-up |',
-             '| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |']
+             'runs alone. Ceiling = the core benchmark\'s bare numpy loops '
+             '(`scripts/bench_core.py: BARE`, one hand-written loop per law, proven to be the '
+             'core law by `test/unit/test_bench_bare.py`) over the same batches (law, '
+             'trajectory, rows x steps, with noise and slip) on the same number of processes, '
+             'measured in the same run; its time is the loops\' own seconds summed over the '
+             'workers. **Same law mix** runs every batch on its own law\'s loop (the target); '
+             '**P-KBLC only** runs every batch on the bare unicycle + P-KBLC (the old, '
+             'flattering ceiling, kept for comparison).', '',
+             '| case | runs | command (s) | study (s) | peak RSS (GiB) | robot-steps/s | '
+             'same-law-mix ceiling | ceiling / study | without pool start-up | P-KBLC-only '
+             'ceiling | ceiling / study | without pool start-up |',
+             '| --- ' + '| ---: ' * 11 + '|']
     for name in ('paper', 'large', 'pkblc_only'):
         if name not in results:
             continue
         r = results[name]
         lines.append(f'| {name} | {r["runs"]} | {r["command_seconds"]:.2f} | '
                      f'{r["study_seconds"]:.2f} | {r["peak_rss_bytes"] / GIB:.2f} | '
-                     f'{r["throughput"]:,.0f} | {r["bare_throughput"]:,.0f} | '
-                     f'{r["ratio_bare_over_study"]:.2f} | {r["ratio_bare_over_busy"]:.2f} |')
-    lines += ['', '"Without pool start-up" divides by the batches\' own wall time (sum over '
-              'batches / workers), i.e. it leaves out starting and importing the worker '
-              'processes. Targets: paper study < 10 s, 12 000 runs < 2 min, peak memory < 4 GiB, '
-              'throughput within 2x of the bare ceiling. Per-law compute time, paper study:', '']
+                     f'{r["throughput"]:,.0f} | {r["bare_mix_throughput"]:,.0f} | '
+                     f'{r["ratio_mix"]:.2f} | {r["ratio_mix_busy"]:.2f} | '
+                     f'{r["bare_pkblc_throughput"]:,.0f} | {r["ratio_pkblc"]:.2f} | '
+                     f'{r["ratio_pkblc_busy"]:.2f} |')
+    lines += ['', 'Throughputs in robot-steps/s. "Without pool start-up" divides by the '
+              'batches\' own wall time (sum over batches / workers), i.e. it leaves out starting '
+              'and importing the worker processes. Targets: paper study < 10 s, 12 000 runs '
+              '< 2 min, peak memory < 4 GiB, throughput within 2x of the same-law-mix ceiling. '
+              'Per-law compute time, paper study (batch wall: the whole work unit, with '
+              'disturbances, histories and metrics; bare: that law\'s ceiling on the same '
+              'batches):', '']
     lines += _law_table(results['paper'])
     if 'large' in results:
         lines += ['', 'Per-law compute time, 12 000 runs:', ''] + _law_table(results['large'])
