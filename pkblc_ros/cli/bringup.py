@@ -23,7 +23,6 @@ import signal
 import subprocess
 import sys
 import tempfile
-import threading
 import time
 from collections.abc import Sequence
 from pathlib import Path
@@ -201,8 +200,9 @@ def make_plan(args: argparse.Namespace, work: str, extras: Sequence[Extra]) -> P
     reference = {'trajectory': cfg.trajectory_name, 'start': 'zero' if lockstep else 'first_odom',
                  'spacing': dt, **shape}
     controller = {'law': cfg.law, 'mode': args.mode, 'rate_hz': 1.0 / dt, 'dt': dt,
-                  'enable_stamped_cmd_vel': True, **_prefixed(cfg.law, cfg.law_params),
-                  **_prefixed('robot', cfg.robot)}
+                  'enable_stamped_cmd_vel': True,
+                  'report_path': str(Path(work) / 'controller_report.json'),
+                  **_prefixed(cfg.law, cfg.law_params), **_prefixed('robot', cfg.robot)}
     # the controller (+ the reference in real time: it starts on the announced step 0)
     odom_subs = 1 + (0 if lockstep else 1) + sum(e.odom_subscribers for e in extras)
     sim = {'mode': args.mode, 'trajectory': cfg.trajectory_name, 'scenario': cfg.scenario_name,
@@ -218,78 +218,59 @@ def make_plan(args: argparse.Namespace, work: str, extras: Sequence[Extra]) -> P
 
 
 class Collector:
-    """A node in the bring-up process: the controller's ``~/tracking`` and the reference origin."""
+    """A node in the bring-up process: it watches the graph and keeps the reference's origin.
+
+    Nothing here runs during the loop (no executor, no thread): on two cores every wake-up of a
+    fourth process costs the closed loop. The controller's ``~/tracking`` rows come from its
+    ``report_path`` file at the end of the run, not over DDS; the latched ``reference/path``
+    waits in the reader's history and is taken once, after the run (:meth:`origin`).
+    """
 
     def __init__(self) -> None:
         import rclpy
-        from rclpy.clock import Clock, ClockType
-        from rclpy.executors import SingleThreadedExecutor
         from rclpy.node import Node
         from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
         from rclpy.signals import SignalHandlerOptions
         from nav_msgs.msg import Path as PathMsg
-        from std_msgs.msg import Float64MultiArray
 
         from pkblc_ros import topics
-        from pkblc_ros.ros.conversions import time_to_ns, tracking_fields
-
-        from rclpy.serialization import deserialize_message
 
         self._rclpy = rclpy
-        self._deserialize = lambda raw: tracking_fields(
-            deserialize_message(raw, Float64MultiArray))
-        self._raw: list[bytes] = []
-        self._time_to_ns = time_to_ns
         self.context = rclpy.Context()
         rclpy.init(context=self.context, signal_handler_options=SignalHandlerOptions.NO)
         self.node = Node('bringup_collector', context=self.context)
-        self.origin_ns: int | None = None
-        deep = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
-                          durability=DurabilityPolicy.VOLATILE, history=HistoryPolicy.KEEP_LAST)
         latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL,
                              history=HistoryPolicy.KEEP_LAST)
-        # raw: keep the bytes, decode after the run (keeps this process off the loop's CPU)
-        self.node.create_subscription(Float64MultiArray, topics.TRACKING, self._raw.append, deep,
-                                      raw=True)
-        self.node.create_subscription(PathMsg, topics.REFERENCE_PATH, self._on_path, latched)
-        # a steady wake-up timer lets spin_once() run without a timeout (rclpy builds a timer per
-        # spin_once(timeout) call, which costs more than the message itself)
-        self.node.create_timer(0.1, lambda: None, clock=Clock(clock_type=ClockType.STEADY_TIME))
-        self.executor = SingleThreadedExecutor(context=self.context)
-        self.executor.add_node(self.node)
-        self._stop = threading.Event()
-        self._thread = threading.Thread(target=self._spin, daemon=True)
-        self._thread.start()
+        self._path = self.node.create_subscription(PathMsg, topics.REFERENCE_PATH,
+                                                   lambda msg: None, latched)
+        self._origin_ns: int | None = None
 
-    def _spin(self) -> None:
-        spin = self.executor.spin_once
-        while not self._stop.is_set() and self.context.ok():
-            spin()
+    def origin(self) -> int | None:
+        """Stamp (ns) of the first pose of the latest reference path, None if none came."""
+        from pkblc_ros.ros.conversions import time_to_ns
+        while True:
+            got = self._path.handle.take_message(self._path.msg_type, self._path.raw)
+            if got is None:
+                return self._origin_ns
+            if got[0].poses:
+                self._origin_ns = time_to_ns(got[0].poses[0].header.stamp)
 
-    @property
-    def received(self) -> int:
-        return len(self._raw)
-
-    def tracking(self) -> list[dict[str, float]]:
-        """Every ``~/tracking`` message received, decoded."""
-        return [self._deserialize(raw) for raw in list(self._raw)]
-
-    def _on_path(self, msg: Any) -> None:
-        if msg.poses:
-            self.origin_ns = self._time_to_ns(msg.poses[0].header.stamp)
-
-    def tracking_subscribed(self) -> bool:
-        """True once the controller's tracking publisher has matched us."""
+    def controller_ready(self) -> bool:
+        """True once the controller's ``~/tracking`` publisher is in the graph (it is up)."""
         from pkblc_ros import topics
         return self.node.count_publishers(topics.TRACKING) > 0
 
     def close(self) -> None:
-        self._stop.set()
-        self._thread.join(timeout=2.0)
-        self.executor.shutdown()
         self.node.destroy_node()
         self._rclpy.try_shutdown(context=self.context)
+
+
+def controller_tracking(report_path: str) -> list[dict[str, float]]:
+    """The controller's ``~/tracking`` rows from its report file (``report_path``)."""
+    report = json.loads(Path(report_path).read_text())
+    names = report['fields']
+    return [dict(zip(names, row)) for row in report['rows']]
 
 
 class Processes:
@@ -427,14 +408,18 @@ def run(args: argparse.Namespace, extras: Sequence[Extra] = ()) -> int:
             t0 = time.monotonic()
             failed = _wait_sim(procs, t0 + timeout)
             wall = time.monotonic() - t0
-            _drain(collector, steps)
     finally:
         codes = procs.stop_all()
-        collector_tracking = collector.tracking()
-        origin = collector.origin_ns
+        origin = collector.origin()
         collector.close()
     if failed:
         print(f'pkblc-bringup: error: {failed}', file=sys.stderr)
+        return 1
+    try:
+        collector_tracking = controller_tracking(plan.controller['report_path'])
+    except (OSError, ValueError, KeyError) as err:
+        print(f'pkblc-bringup: error: no controller report ({err}); exit codes {codes}',
+              file=sys.stderr)
         return 1
     report = json.loads(Path(plan.report).read_text())
     ros = run_record(ros_metrics(report, plan.cfg, collector_tracking, origin), 0)
@@ -446,7 +431,7 @@ def run(args: argparse.Namespace, extras: Sequence[Extra] = ()) -> int:
     facts = {'mode': plan.mode, 'law': plan.cfg.law, 'trajectory': plan.cfg.trajectory_name,
              'scenario': plan.cfg.scenario_name, 'seed': plan.cfg.seed, 'trial': plan.cfg.trial,
              'dt': plan.dt, 'steps': int(report['steps']), 'wall_s': wall,
-             'loop_s': report['loop_s'],
+             'loop_s': report['loop_s'], 'sim_wait_s': report.get('wait_s'),
              'steps_per_s': int(report['steps']) / report['loop_s'] if report['loop_s'] > 0
              else None,
              'missed_periods': missed, 'sim_missed': report['missed'],
@@ -505,7 +490,7 @@ def _wait_ready(procs: Processes, collector: Collector, extras: Sequence[Extra])
             name = dead[0]
             return f'{name} exited with {procs.procs[name].returncode}: {procs.tail(name, 3)}'
         ready = all(not e.ready_file or Path(e.ready_file).exists() for e in extras)
-        if ready and collector.tracking_subscribed():
+        if ready and collector.controller_ready():
             return ''
         time.sleep(0.05)
     return 'processes not ready within the timeout'
@@ -525,12 +510,6 @@ def _wait_sim(procs: Processes, deadline: float) -> str:
             return f'{name} exited with {procs.procs[name].returncode}: {procs.tail(name, 3)}'
         time.sleep(0.02)
     return 'the run did not finish within the timeout'
-
-
-def _drain(collector: Collector, steps: int, wait: float = 2.0) -> None:
-    end = time.monotonic() + wait
-    while time.monotonic() < end and collector.received < steps:
-        time.sleep(0.02)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -23,6 +23,7 @@ from ros_helpers import wait_for  # noqa: I100 (test-local module)
 from pkblc_ros.core.laws import LAW_NAMES
 from pkblc_ros.core.trajectories import make_trajectory
 from pkblc_ros.ros.conversions import ns_to_time, set_quaternion, trajectory_to_path
+from pkblc_ros.topics import TRACKING_FIELDS
 
 CONTROLLER = 'pkblc_ros.ros.controller_node'
 RATE = 50.0
@@ -201,3 +202,31 @@ def test_sigterm_sends_a_last_zero_command_and_exits_zero(rig: Any) -> None:
     assert robot.cmds and _zero(robot.cmds[-1])
     assert robot.wheels and robot.wheels[-1] == [0.0, 0.0]
     assert 'stopped with a zero command' in ctl.text()
+
+
+def test_report_file_holds_every_tracking_row_it_published(probe: Any, start_node: Any,
+                                                           tmp_path: Any) -> None:
+    import json
+
+    import numpy as np
+
+    robot = Robot(probe)
+    live: list[list[float]] = []
+    deep = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+    probe.node.create_subscription(Float64MultiArray, 'controller/tracking',
+                                   lambda m: live.append(list(m.data)), deep)
+    report = tmp_path / 'controller_report.json'
+    try:
+        ctl = start_node(CONTROLLER, {**PARAMS, 'report_path': str(report)})
+        assert wait_for(lambda: sum(not _zero(c) for c in robot.cmds) > 25, 20.0), ctl.text()
+        assert ctl.stop() == 0, ctl.text()
+    finally:
+        robot.close()
+    data = json.loads(report.read_text())
+    rows = data['rows']
+    assert data['fields'] == list(TRACKING_FIELDS)
+    assert len(rows) == data['commands'] + data['zero_commands']
+    assert data['commands'] > 25
+    # the probe matched a little after the controller started publishing: a suffix of the rows
+    assert wait_for(lambda: len(live) > 25, 2.0)
+    assert np.array_equal(np.array(rows[-len(live):]), np.array(live), equal_nan=True)
