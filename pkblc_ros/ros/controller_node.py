@@ -24,12 +24,14 @@ it).
 """
 from __future__ import annotations
 
-import dataclasses
 import array
+import dataclasses
+import json
 import math
 import threading
 import time
 from collections.abc import Sequence
+from pathlib import Path as FilePath
 from typing import Any
 
 from geometry_msgs.msg import Twist, TwistStamped
@@ -56,6 +58,7 @@ from pkblc_ros.ros.conversions import (ns_to_time, odometry_from_cdr, odometry_p
                                        time_to_ns, tracking_message)
 from pkblc_ros.ros.node_main import main_for, PkblcNode, SubscriptionWaiter, TICK
 from pkblc_ros.ros.params import ParamsBinding
+from pkblc_ros.ros.raw import try_template
 from pkblc_ros.topics import TRACKING_FIELDS
 
 _NAN = float('nan')
@@ -97,6 +100,10 @@ class ControllerNodeParams(Params):
                               read_only=True)
     warn_period: float = spec(2.0, description='minimum time between repeated warnings',
                               unit='s', gt=0.0)
+    report_path: str = spec('', description='at exit, write every ~/tracking row of the run '
+                            'and the counters to this JSON file (empty = none; for finite runs: '
+                            'the rows are kept in memory, 120 bytes a command)',
+                            read_only=True)
 
 
 class Controller(PkblcNode):
@@ -142,23 +149,28 @@ class Controller(PkblcNode):
                               durability=DurabilityPolicy.VOLATILE,
                               history=HistoryPolicy.KEEP_LAST)
         qos_opts = QoSOverridingOptions.with_default_policies()
+        # every message of the hot path is serialized once and patched per publish (ros.raw)
         if cfg.enable_stamped_cmd_vel:
             self.cmd_msg: Twist | TwistStamped = TwistStamped()
             self.cmd_msg.header.frame_id = cfg.base_frame
             self._twist = self.cmd_msg.twist
             self.cmd_pub = self.create_publisher(TwistStamped, topics.CMD_VEL, reliable,
                                                  qos_overriding_options=qos_opts)
+            self._cmd_raw = try_template(self.cmd_msg, ('twist.linear.x', 'twist.angular.z'),
+                                         ('header.stamp',))
         else:
             self.cmd_msg = Twist()
             self._twist = self.cmd_msg
             self.cmd_pub = self.create_publisher(Twist, topics.CMD_VEL, reliable,
                                                  qos_overriding_options=qos_opts)
+            self._cmd_raw = try_template(self.cmd_msg, ('linear.x', 'angular.z'))
         self.wheel_pub = None
         if cfg.publish_wheel_speeds:
             self.wheel_msg = Float64MultiArray()
             self.wheel_msg.data = [0.0, 0.0]
             self.wheel_pub = self.create_publisher(Float64MultiArray, topics.WHEEL_SPEEDS,
                                                    reliable, qos_overriding_options=qos_opts)
+            self._wheel_raw = try_template(self.wheel_msg, ('data[0]', 'data[1]'))
         track_qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
                                durability=DurabilityPolicy.VOLATILE,
                                history=HistoryPolicy.KEEP_LAST)
@@ -166,6 +178,11 @@ class Controller(PkblcNode):
         self.tracking_msg = tracking_message()
         # an array.array('d') takes the generated setter's fast path (no per-element checks)
         self._track = array.array('d', [_NAN] * len(TRACKING_FIELDS))
+        self.tracking_msg.data = self._track
+        self._report_rows: array.array[float] | None = (
+            array.array('d') if cfg.report_path else None)
+        self._tracking_raw = try_template(
+            self.tracking_msg, [f'data[{i}]' for i in range(len(TRACKING_FIELDS))])
 
         latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL,
@@ -322,6 +339,8 @@ class Controller(PkblcNode):
         self._publish(v, w, cmd_ns)
         self._last_cmd = (v, w)
         self.commands += 1
+        if self._report_rows is None and not self.tracking_pub.get_subscription_count():
+            return   # nobody listens (a bag recorder or a monitor would be counted)
         e_x, e_y, e_th = body_errors(p, sample)
         lyap = self.law.lyapunov((e_x, e_y, e_th))
         tr = self._track
@@ -338,8 +357,18 @@ class Controller(PkblcNode):
         tr[_IDX['omega_raw']] = float(raw[0, 1])
         tr[_IDX['v']] = v
         tr[_IDX['omega']] = w
-        self.tracking_msg.data = tr
-        self.tracking_pub.publish(self.tracking_msg)
+        self._publish_tracking()
+
+    def _publish_tracking(self) -> None:
+        if self._report_rows is not None:
+            self._report_rows.extend(self._track)
+        if not self.tracking_pub.get_subscription_count():
+            return
+        if self._tracking_raw is None:
+            self.tracking_msg.data = self._track
+            self.tracking_pub.publish(self.tracking_msg)
+        else:
+            self.tracking_pub.publish(self._tracking_raw.bytes(self._track))
 
     def _v_dot_bound(self, e_x: np.ndarray, e_th: np.ndarray, v_d: float) -> float:
         if self.law_name != 'pkblc':
@@ -364,6 +393,8 @@ class Controller(PkblcNode):
         self._publish(0.0, 0.0, cmd_ns)
         self._last_cmd = (0.0, 0.0)
         self.zero_commands += 1
+        if self._report_rows is None and not self.tracking_pub.get_subscription_count():
+            return
         tr = self._track
         for i in range(len(tr)):
             tr[i] = _NAN
@@ -372,19 +403,26 @@ class Controller(PkblcNode):
         tr[_IDX['saturated']] = 0.0
         tr[_IDX['v']] = 0.0
         tr[_IDX['omega']] = 0.0
-        self.tracking_msg.data = tr
-        self.tracking_pub.publish(self.tracking_msg)
+        self._publish_tracking()
 
     def _publish(self, v: float, w: float, stamp_ns: int) -> None:
-        self._twist.linear.x = v
-        self._twist.angular.z = w
-        if isinstance(self.cmd_msg, TwistStamped):
-            ns_to_time(max(stamp_ns, 0), self.cmd_msg.header.stamp)
-        self.cmd_pub.publish(self.cmd_msg)
+        stamp_ns = max(stamp_ns, 0)
+        if self._cmd_raw is not None:
+            self.cmd_pub.publish(self._cmd_raw.bytes((v, w), (stamp_ns,)))
+        else:
+            self._twist.linear.x = v
+            self._twist.angular.z = w
+            if isinstance(self.cmd_msg, TwistStamped):
+                ns_to_time(stamp_ns, self.cmd_msg.header.stamp)
+            self.cmd_pub.publish(self.cmd_msg)
         if self.wheel_pub is not None:
             wheels = twist_to_wheels(np.array([[v, w]]), self.robot)
-            self.wheel_msg.data = array.array('d', (float(wheels[0, 0]), float(wheels[0, 1])))
-            self.wheel_pub.publish(self.wheel_msg)
+            left, right = float(wheels[0, 0]), float(wheels[0, 1])
+            if self._wheel_raw is not None:
+                self.wheel_pub.publish(self._wheel_raw.bytes((left, right)))
+            else:
+                self.wheel_msg.data = array.array('d', (left, right))
+                self.wheel_pub.publish(self.wheel_msg)
 
     def run(self, executor: SingleThreadedExecutor, stop: threading.Event) -> None:
         """A lean wait on the odometry (and the control timer in real time): the hot loop."""
@@ -410,6 +448,26 @@ class Controller(PkblcNode):
         self.get_logger().info(
             f'stopped with a zero command: {self.commands} commands, {self.zero_commands} zero, '
             f'{self.missed} missed periods, {self.rejected} odometry rejected')
+        if self._report_rows is not None:
+            self._write_report(self.cfg.report_path)
+
+    def _write_report(self, path: str) -> None:
+        """The run's ~/tracking rows (the zero command at exit is not one) and counters, as
+        JSON, written atomically (a temporary file renamed)."""
+        n = len(TRACKING_FIELDS)
+        rows = self._report_rows
+        report = {'law': self.law_name, 'fields': list(TRACKING_FIELDS),
+                  'rows': [rows[i:i + n].tolist() for i in range(0, len(rows), n)],
+                  'commands': self.commands, 'zero_commands': self.zero_commands,
+                  'missed': self.missed, 'rejected': self.rejected,
+                  'out_of_order': self.out_of_order}
+        out = FilePath(path)
+        tmp = out.with_name(out.name + '.tmp')
+        try:
+            tmp.write_text(json.dumps(report))
+            tmp.replace(out)
+        except OSError as err:
+            self.get_logger().error(f'report not written to {path}: {err}')
 
 
 def main(args: Sequence[str] | None = None) -> int:

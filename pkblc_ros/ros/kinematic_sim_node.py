@@ -54,7 +54,11 @@ from pkblc_ros.errors import ConfigError
 from pkblc_ros.ros.conversions import ns_to_time, pose_covariance_6x6, seconds_to_ns
 from pkblc_ros.ros.node_main import main_for, PkblcNode, SubscriptionWaiter, TICK
 from pkblc_ros.ros.params import ParamsBinding
+from pkblc_ros.ros.raw import RawTemplate, try_template
 
+ODOM_FIELDS = ('pose.pose.position.x', 'pose.pose.position.y', 'pose.pose.orientation.z',
+               'pose.pose.orientation.w', 'twist.twist.linear.x', 'twist.twist.angular.z')
+"""The fields of an odometry message that change from step to step."""
 CMD_INPUTS = ('twist', 'twist_stamped', 'wheel_speeds')
 WAITING_FOR_REFERENCE = 'subscribers matched; step 0 announced, waiting for reference/path'
 """Logged (real time, sync_to_reference) once only the reference is missing for step 0."""
@@ -168,6 +172,9 @@ class KinematicSim(PkblcNode):
                           if cfg.use_clock else None)
         self.odom_msg = self._odometry(cov)
         self.truth_msg = self._odometry([0.0] * 36)
+        # serialized once; per step only the stamp, pose and twist are written (see ros.raw)
+        self._odom_raw = try_template(self.odom_msg, ODOM_FIELDS, ('header.stamp',))
+        self._truth_raw = try_template(self.truth_msg, ODOM_FIELDS, ('header.stamp',))
         self.clock_msg = Clock()
 
         # latest command: (v, omega, stamp_ns or None, monotonic receipt time)
@@ -194,6 +201,7 @@ class KinematicSim(PkblcNode):
         self.late = 0
         self.start_ns = 0
         self.loop_s = 0.0
+        self.wait_s = 0.0   # lock-step: time spent waiting for commands (the rest is this node's)
         self._last_exec = np.zeros((1, 2))
         self._timer = None
         self._path_origin: int | None = None
@@ -231,16 +239,30 @@ class KinematicSim(PkblcNode):
         self.hist_pose[k] = self.pose[0]
         self.hist_meas[k] = meas[0]
         self.hist_stamp[k] = stamp_ns
-        self._fill(self.odom_msg, meas[0], stamp_ns)
-        self._fill(self.truth_msg, self.pose[0], stamp_ns)
         self._send(stamp_ns)
 
     def _send(self, stamp_ns: int) -> None:
-        if self.clock_pub is not None:
+        """Publish the odometry (and ground truth, clock) of the step recorded at ``stamp_ns``."""
+        k = self.k
+        if self.clock_pub is not None and self.clock_pub.get_subscription_count():
             ns_to_time(stamp_ns, self.clock_msg.clock)
             self.clock_pub.publish(self.clock_msg)
-        self.odom_pub.publish(self.odom_msg)
-        self.truth_pub.publish(self.truth_msg)
+        self._publish_odom(self.odom_pub, self.odom_msg, self._odom_raw, self.hist_meas[k],
+                           stamp_ns)
+        if self.truth_pub.get_subscription_count():
+            self._publish_odom(self.truth_pub, self.truth_msg, self._truth_raw,
+                               self.hist_pose[k], stamp_ns)
+
+    def _publish_odom(self, pub: Any, msg: Odometry, raw: RawTemplate | None, pose: np.ndarray,
+                      stamp_ns: int) -> None:
+        if raw is None:
+            self._fill(msg, pose, stamp_ns)
+            pub.publish(msg)
+            return
+        h = 0.5 * float(pose[2])
+        exe = self._last_exec
+        pub.publish(raw.bytes((float(pose[0]), float(pose[1]), math.sin(h), math.cos(h),
+                               float(exe[0, 0]), float(exe[0, 1])), (stamp_ns,)))
 
     def _on_path(self, msg: Path) -> None:
         if msg.poses and self._path_origin is None:
@@ -322,6 +344,7 @@ class KinematicSim(PkblcNode):
             self._cmd_event = False
             self._publish_step(k, stamp_ns)
             sent = clock()
+            t_wait = sent
             while not stop.is_set():
                 if self._cmd_event:
                     self._cmd_event = False
@@ -335,6 +358,7 @@ class KinematicSim(PkblcNode):
                     sent = clock()
             else:
                 return
+            self.wait_s += clock() - t_wait
             cmd[0, 0] = c[0]
             cmd[0, 1] = c[1]
             self.hist_cmd[k] = self._apply(k, cmd, dt)[0]
@@ -385,8 +409,6 @@ class KinematicSim(PkblcNode):
             if now > stamp - seconds_to_ns(0.2):   # no answer yet: announce step 0 again, later
                 stamp = now + seconds_to_ns(START_LEAD)
                 self.hist_stamp[0] = stamp
-                self._fill(self.odom_msg, self.hist_meas[0], stamp)
-                self._fill(self.truth_msg, self.hist_pose[0], stamp)
                 self._send(stamp)
                 self.get_logger().info('reference did not answer in time; step 0 announced '
                                        'again')
@@ -395,8 +417,6 @@ class KinematicSim(PkblcNode):
         origin = int(origin)
         if origin != stamp:
             self.hist_stamp[0] = origin
-            self._fill(self.odom_msg, self.hist_meas[0], origin)
-            self._fill(self.truth_msg, self.hist_pose[0], origin)
         end = time.monotonic() + (origin - self.get_clock().now().nanoseconds) * 1e-9
         while time.monotonic() < end - 0.002:
             executor.spin_once()   # the wake-up timer bounds each wait to TICK
@@ -458,7 +478,7 @@ class KinematicSim(PkblcNode):
             'mode': cfg.mode, 'trajectory': cfg.trajectory, 'scenario': cfg.scenario,
             'seed': cfg.seed, 'trial': cfg.trial, 'dt': self.dt, 'steps': self.steps,
             'start_ns': self.start_ns, 'resent': self.resent, 'missed': self.missed,
-            'late': self.late, 'loop_s': self.loop_s,
+            'late': self.late, 'loop_s': self.loop_s, 'wait_s': self.wait_s,
             't': (np.arange(self.steps) * self.dt).tolist(),
             'stamp_ns': self.hist_stamp.tolist(),
             'pose': self.hist_pose.tolist(), 'pose_meas': self.hist_meas.tolist(),
