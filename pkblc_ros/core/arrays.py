@@ -10,11 +10,28 @@ FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
 
 _TWO_PI = 2.0 * np.pi
+_EPS = float(np.finfo(np.float64).eps)
 
 
 def wrap(a: npt.ArrayLike) -> FloatArray:
     """Wrap angles to [-pi, pi): ``(a + pi) mod 2pi - pi`` (the only wrapping in the package)."""
     return np.mod(np.asarray(a, dtype=np.float64) + np.pi, _TWO_PI) - np.pi
+
+
+def clip(a: npt.ArrayLike, lo: npt.ArrayLike, hi: npt.ArrayLike) -> np.ndarray:
+    """``min(max(a, lo), hi)``: the value of ``np.clip(a, lo, hi)`` bit for bit (NaN stays NaN),
+    as two ufunc calls, without np.clip's Python-level dispatch (several microseconds per call,
+    which dominates on the study's small batches)."""
+    return np.minimum(np.maximum(a, lo), hi)
+
+
+def sinc(x: FloatArray) -> FloatArray:
+    """The normalised sinc, sin(pi x) / (pi x) (1 at x = 0): ``np.sinc(x)`` bit for bit for
+    float64 arrays, without its Python-level overhead. numpy evaluates ``y = pi x``,
+    ``y = where(y, y, eps)``, ``sin(y) / y``; any tiny eps gives exactly 1 at 0."""
+    y = np.pi * x
+    y = np.where(y, y, _EPS)
+    return np.sin(y) / y
 
 
 def as_batch(value: npt.ArrayLike, cols: int, name: str) -> FloatArray:

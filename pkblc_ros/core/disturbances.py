@@ -147,7 +147,8 @@ class WheelSlip:
         sc = self.scenario
         out = self._normals.at(k) * sc.slip_jitter
         out += self.mean
-        return np.clip(out, 0.0, sc.slip_max, out=out)
+        np.maximum(out, 0.0, out=out)
+        return np.minimum(out, sc.slip_max, out=out)      # = np.clip(out, 0, slip_max)
 
     def actuate(self, k: int, cmd: FloatArray) -> FloatArray:
         keep = self.factors(k)

@@ -15,7 +15,7 @@ import dataclasses
 
 import numpy as np
 
-from pkblc_ros.core.arrays import BoolArray, FloatArray
+from pkblc_ros.core.arrays import BoolArray, clip, FloatArray, sinc
 from pkblc_ros.core.params import Params, spec
 
 
@@ -56,26 +56,33 @@ def saturate(cmd: FloatArray, robot: RobotParams) -> tuple[FloatArray, BoolArray
     ``saturated[i]`` is True when any clip acted on robot i. A command that no clip touches passes
     through bit for bit (the wheel round trip is only evaluated where a wheel limit acts).
     Non-finite inputs become a zero command, flagged as saturated, so nothing non-finite reaches
-    the actuators.
+    the actuators (checked once for the whole batch; the per-robot mask only when one is found).
     """
-    finite = np.isfinite(cmd).all(axis=1)
-    raw = np.where(finite[:, None], cmd, 0.0)
-    v = np.clip(raw[:, 0], -robot.v_max, robot.v_max)
-    w = np.clip(raw[:, 1], -robot.omega_max, robot.omega_max)
+    raw = cmd
+    finite = None
+    if not np.isfinite(cmd).all():
+        finite = np.isfinite(cmd).all(axis=1)
+        raw = np.where(finite[:, None], cmd, 0.0)
+    v = clip(raw[:, 0], -robot.v_max, robot.v_max)
+    w = clip(raw[:, 1], -robot.omega_max, robot.omega_max)
     lw = robot.wheel_separation * w
     two_r = 2.0 * robot.wheel_radius
     wmax = robot.wheel_speed_max
     w_right = (2.0 * v + lw) / two_r
     w_left = (2.0 * v - lw) / two_r
     wheel_hit = (np.abs(w_right) > wmax) | (np.abs(w_left) > wmax)
-    out = np.stack((v, w), axis=1)
+    out = np.empty((len(v), 2))
+    out[:, 0] = v
+    out[:, 1] = w
     if wheel_hit.any():
-        w_right = np.clip(w_right, -wmax, wmax)
-        w_left = np.clip(w_left, -wmax, wmax)
+        w_right = clip(w_right, -wmax, wmax)
+        w_left = clip(w_left, -wmax, wmax)
         r = robot.wheel_radius
         out[wheel_hit, 0] = (r * (w_right + w_left) * 0.5)[wheel_hit]
         out[wheel_hit, 1] = (r * (w_right - w_left) / robot.wheel_separation)[wheel_hit]
-    saturated = (v != raw[:, 0]) | (w != raw[:, 1]) | wheel_hit | ~finite
+    saturated = (v != raw[:, 0]) | (w != raw[:, 1]) | wheel_hit
+    if finite is not None:
+        saturated |= ~finite
     return out, saturated
 
 
@@ -87,7 +94,7 @@ def integrate_arc(pose: FloatArray, cmd: FloatArray, dt: float) -> FloatArray:
     ``(N, 3)`` array.
     """
     h = 0.5 * dt * cmd[:, 1]
-    c = dt * cmd[:, 0] * np.sinc(h / np.pi)
+    c = dt * cmd[:, 0] * sinc(h / np.pi)
     mid = pose[:, 2] + h
     out = np.empty_like(pose)
     out[:, 0] = pose[:, 0] + c * np.cos(mid)

@@ -22,10 +22,11 @@ from typing import Any, ClassVar
 
 import numpy as np
 import numpy.typing as npt
+from numpy.lib.stride_tricks import sliding_window_view
 from scipy.interpolate import CubicSpline
 from scipy.spatial import cKDTree
 
-from pkblc_ros.core.arrays import FloatArray
+from pkblc_ros.core.arrays import clip, FloatArray
 from pkblc_ros.core.params import Params, spec
 from pkblc_ros.errors import ConfigError, ShapeError
 
@@ -94,6 +95,14 @@ class Trajectory:
         """The reference (pose, v_d, omega_d and derivatives) at time(s) t."""
         tt = np.asarray(t, dtype=np.float64)
         return sample_from_derivatives(tt, *self.derivatives(tt))
+
+    def speed_and_turn_rate(self, t: npt.ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """(v_d, omega_d) at time(s) t: the ``v`` and ``omega`` of :meth:`sample`, bit for bit,
+        without the rest of the sample (the geometric laws' reference speed at the closest
+        point)."""
+        _, _, dx, dy, ddx, ddy = self.derivatives(np.asarray(t, dtype=np.float64))
+        speed2 = dx * dx + dy * dy
+        return np.sqrt(speed2), (dx * ddy - dy * ddx) / (speed2 + OMEGA_EPS)
 
     def positions(self, t: npt.ArrayLike) -> FloatArray:
         tt = np.asarray(t, dtype=np.float64)
@@ -315,6 +324,14 @@ class PathGeometry:
         self.seg_heading = np.arctan2(seg[:, 1], seg[:, 0])
         self.length = float(self.s[-1])
         self.spacing = self.length / max(len(self.seg), 1)
+        # per-segment values the queries would otherwise recompute for every candidate (each is
+        # the same elementwise expression, so the same bits)
+        self._den = np.maximum(self.seg_len ** 2, 1e-24)
+        self._len_floor = np.maximum(self.seg_len, 1e-24)
+        self._seg_dt = self.t[1:] - self.t[:-1]
+        self._cos_heading = np.cos(self.seg_heading)
+        self._sin_heading = np.sin(self.seg_heading)
+        self._windows: dict[tuple[int, int], FloatArray] = {}
 
     @classmethod
     def from_trajectory(cls, traj: Trajectory, spacing: float = 0.005) -> PathGeometry:
@@ -341,13 +358,31 @@ class PathGeometry:
         return u, px * px + py * py
 
     def _result(self, xy: FloatArray, idx: npt.NDArray[np.intp], u: FloatArray) -> Closest:
-        point = self.points[idx] + u[:, None] * self.seg[idx]
-        heading = self.seg_heading[idx]
-        rel = xy - point
-        cross = np.cos(heading) * rel[:, 1] - np.sin(heading) * rel[:, 0]
+        ax = self.points[idx, 0] + u * self.seg[idx, 0]
+        ay = self.points[idx, 1] + u * self.seg[idx, 1]
+        point = np.empty((len(idx), 2))
+        point[:, 0] = ax
+        point[:, 1] = ay
+        cross = (self._cos_heading[idx] * (xy[:, 1] - ay)
+                 - self._sin_heading[idx] * (xy[:, 0] - ax))
         return Closest(index=idx, s=self.s[idx] + u * self.seg_len[idx], point=point,
-                       heading=heading, cross_track=cross,
-                       t=self.t[idx] + u * (self.t[idx + 1] - self.t[idx]))
+                       heading=self.seg_heading[idx], cross_track=cross,
+                       t=self.t[idx] + u * self._seg_dt[idx])
+
+    def _window_table(self, nb: int, na: int) -> FloatArray:
+        """(5, M, W) view: for hint segment h, row h holds (a_x, a_y, d_x, d_y, den) of segments
+        clip(h - nb .. h + na, 0, nseg - 1), W = nb + na + 1 (edge-padded, so one gather reads a
+        robot's whole window; the same candidates, in the same order, as clipping the indices)."""
+        key = (nb, na)
+        table = self._windows.get(key)
+        if table is None:
+            nseg = len(self.seg)
+            cols = np.stack((self.points[:-1, 0], self.points[:-1, 1], self.seg[:, 0],
+                             self.seg[:, 1], self._den))
+            padded = cols[:, np.clip(np.arange(-nb, nseg + na), 0, nseg - 1)]
+            table = sliding_window_view(padded, nb + na + 1, axis=1)
+            self._windows[key] = table
+        return table
 
     def closest(self, xy: FloatArray, hint: npt.NDArray[np.intp] | None = None, *,
                 back: float = 0.1, ahead: float = 0.25) -> Closest:
@@ -355,9 +390,13 @@ class PathGeometry:
 
         With ``hint`` (segment indices from the previous step) the search is limited to the window
         ``[s_hint - back, s_hint + ahead]`` metres, which keeps progress along a self-crossing path
-        (the figure-eight) on the right branch; without it the search is global.
+        (the figure-eight) on the right branch; without it the search is global. Per candidate
+        segment (start a, direction d): ``u = clip((p - a) . d / max(|d|^2, 1e-24), 0, 1)`` and
+        the squared distance ``|a + u d - p|^2``; the first candidate within 1e-18 of the
+        minimum wins (ties go to the earliest segment). Hints are clipped to the path's segments.
         """
         nseg = len(self.seg)
+        rows = np.arange(len(xy))
         if hint is None:
             # global: the segments around the 8 nearest vertices; ties (a closed path's start and
             # end) go to the earliest point along the path
@@ -367,15 +406,21 @@ class PathGeometry:
             cand = np.concatenate((np.clip(vert - 1, 0, nseg - 1), np.clip(vert, 0, nseg - 1)),
                                   axis=1)
             cand.sort(axis=1)
-        else:
-            nb = int(math.ceil(back / max(self.spacing, 1e-9)))
-            na = int(math.ceil(ahead / max(self.spacing, 1e-9)))
-            offsets = np.arange(-nb, na + 1)
-            cand = np.clip(np.asarray(hint)[:, None] + offsets[None, :], 0, nseg - 1)
-        u, d2 = self._project(xy[:, None, :], cand)
+            u, d2 = self._project(xy[:, None, :], cand)
+            j = np.argmax(d2 <= d2.min(axis=1, keepdims=True) + 1e-18, axis=1)
+            return self._result(xy, cand[rows, j], u[rows, j])
+        nb = int(math.ceil(back / max(self.spacing, 1e-9)))
+        na = int(math.ceil(ahead / max(self.spacing, 1e-9)))
+        h = clip(np.asarray(hint), 0, nseg - 1)
+        a_x, a_y, d_x, d_y, den = self._window_table(nb, na)[:, h]
+        px, py = xy[:, 0:1], xy[:, 1:2]
+        u = clip(((px - a_x) * d_x + (py - a_y) * d_y) / den, 0.0, 1.0)
+        ex = a_x + u * d_x - px
+        ey = a_y + u * d_y - py
+        d2 = ex * ex + ey * ey
         j = np.argmax(d2 <= d2.min(axis=1, keepdims=True) + 1e-18, axis=1)
-        rows = np.arange(len(xy))
-        return self._result(xy, cand[rows, j], u[rows, j])
+        idx = clip(h + (j - nb), 0, nseg - 1)
+        return self._result(xy, idx, u[rows, j])
 
     def distance(self, xy: FloatArray) -> FloatArray:
         """Unsigned distance from points ``(..., 2)`` to the path as a set (the contour error)."""
@@ -388,11 +433,13 @@ class PathGeometry:
 
     def at_arclength(self, s: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Point (N, 2), tangent heading (N,) and reference time (N,) at arc length s (clamped)."""
-        sc = np.clip(s, 0.0, self.length)
-        idx = np.clip(np.searchsorted(self.s, sc, side='right') - 1, 0, len(self.seg) - 1)
-        u = (sc - self.s[idx]) / np.maximum(self.seg_len[idx], 1e-24)
-        point = self.points[idx] + u[:, None] * self.seg[idx]
-        t = self.t[idx] + u * (self.t[idx + 1] - self.t[idx])
+        sc = clip(s, 0.0, self.length)
+        idx = clip(np.searchsorted(self.s, sc, side='right') - 1, 0, len(self.seg) - 1)
+        u = (sc - self.s[idx]) / self._len_floor[idx]
+        point = np.empty((len(idx), 2))
+        point[:, 0] = self.points[idx, 0] + u * self.seg[idx, 0]
+        point[:, 1] = self.points[idx, 1] + u * self.seg[idx, 1]
+        t = self.t[idx] + u * self._seg_dt[idx]
         return point, self.seg_heading[idx], t
 
 

@@ -109,16 +109,14 @@ class PathFollower(Law):
         """Closest point, reference speed there, commanded speed; and the new state."""
         geometry = ref.geometry
         cl = self.closest(t, pose, geometry, state['segment'])
-        at_c = ref.at(cl.t)
-        v_ref = np.asarray(at_c.v, dtype=np.float64)
+        v_ref, omega_ref = ref.trajectory.speed_and_turn_rate(cl.t)
         k_s = self.params.k_s  # type: ignore[attr-defined]
         if k_s > 0.0:
             s_clock = np.interp(t, geometry.t, geometry.s)
             v = v_ref + k_s * (s_clock - cl.s)
         else:
             v = v_ref
-        prog = Progress(closest=cl, v=v, v_ref=v_ref,
-                        omega_ref=np.asarray(at_c.omega, dtype=np.float64))
+        prog = Progress(closest=cl, v=v, v_ref=v_ref, omega_ref=omega_ref)
         return prog, {'segment': np.asarray(cl.index, dtype=np.intp).copy()}
 
     @staticmethod

@@ -19,7 +19,7 @@ import dataclasses
 
 import numpy as np
 
-from pkblc_ros.core.arrays import FloatArray
+from pkblc_ros.core.arrays import clip, FloatArray
 from pkblc_ros.core.laws._geometric import PathFollowerParams
 from pkblc_ros.core.laws.pure_pursuit import PurePursuit
 from pkblc_ros.core.params import spec
@@ -55,4 +55,4 @@ class AdaptivePurePursuit(PurePursuit):
 
     def lookahead_distance(self, v: FloatArray) -> FloatArray:
         p: AdaptivePurePursuitParams = self.params  # type: ignore[assignment]
-        return np.clip(p.lookahead_0 + p.k_v * np.abs(v), p.lookahead_min, p.lookahead_max)
+        return clip(p.lookahead_0 + p.k_v * np.abs(v), p.lookahead_min, p.lookahead_max)

@@ -48,6 +48,7 @@ from __future__ import annotations
 
 import collections
 import dataclasses
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
@@ -56,6 +57,7 @@ from scipy.linalg import expm
 from pkblc_ros.core.arrays import FloatArray
 from pkblc_ros.core.laws.base import Law, Reference, State, stack_cmd
 from pkblc_ros.core.params import Params, spec
+from pkblc_ros.core.robot import RobotParams
 from pkblc_ros.core.tracking import body_errors
 
 _CACHE_SIZE = 65536
@@ -207,6 +209,11 @@ class Lqr(Law):
     model_based = True
     _scheduled: tuple[int, float] | None = None
 
+    def __init__(self, params: Params | Mapping[str, Any] | None = None,
+                 robot: RobotParams | None = None) -> None:
+        super().__init__(params, robot)
+        self._flat: dict[tuple[float, float, float], FloatArray] = {}
+
     def _schedule(self, trajectory: Any, dt: float) -> None:
         """Solve the gains of the whole sampled reference t_start + k dt in one batch (once per
         trajectory and period): the simulator and a lock-step controller then only hit the
@@ -227,7 +234,14 @@ class Lqr(Law):
         """Gain entries for every robot, (6, N) or (6,) when the reference is shared."""
         p: LqrParams = self.params  # type: ignore[assignment]
         if v_d.ndim == 0 and omega_d.ndim == 0:
-            return lqr_design(float(v_d), float(omega_d), dt, p)[0].reshape(6)
+            key = (float(v_d), float(omega_d), float(dt))
+            gains = self._flat.get(key)
+            if gains is None:      # the cached design, flattened once (the same array values)
+                if len(self._flat) >= _CACHE_SIZE:
+                    self._flat.clear()
+                gains = lqr_design(key[0], key[1], key[2], p)[0].reshape(6)
+                self._flat[key] = gains
+            return gains
         vv = np.broadcast_to(v_d, (n,))
         ww = np.broadcast_to(omega_d, (n,))
         designs = lqr_designs(vv.tolist(), ww.tolist(), dt, p)  # per-robot references

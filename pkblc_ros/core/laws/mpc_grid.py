@@ -46,7 +46,7 @@ from typing import Any
 
 import numpy as np
 
-from pkblc_ros.core.arrays import FloatArray
+from pkblc_ros.core.arrays import FloatArray, sinc
 from pkblc_ros.core.laws.base import Law, Reference, State, stack_cmd
 from pkblc_ros.core.params import Params, spec
 from pkblc_ros.core.robot import RobotParams
@@ -133,8 +133,8 @@ class MpcGrid(Law):
         tau = dt * np.arange(1, p.horizon + 1, dtype=np.float64)
         a = tau[:, None, None] * w_c[None, :, :]            # (H, 1|N, W)
         tau3 = tau[:, None, None]
-        s_tab = tau3 * np.sinc(a / np.pi)                   # sin(a) / omega
-        c_tab = tau3 * np.sin(0.5 * a) * np.sinc(a / (2.0 * np.pi))   # (1 - cos a) / omega
+        s_tab = tau3 * sinc(a / np.pi)                      # sin(a) / omega
+        c_tab = tau3 * np.sin(0.5 * a) * sinc(a / (2.0 * np.pi))   # (1 - cos a) / omega
         cos_a, sin_a = np.cos(a), np.sin(a)
         fut = ref.at(t + tau)
         th = pose[:, 2]

@@ -29,7 +29,7 @@ import dataclasses
 
 import numpy as np
 
-from pkblc_ros.core.arrays import FloatArray
+from pkblc_ros.core.arrays import clip, FloatArray
 from pkblc_ros.core.laws.base import Law, Reference, State, stack_cmd
 from pkblc_ros.core.params import Params, spec
 from pkblc_ros.core.robot import saturate
@@ -61,6 +61,14 @@ class PidParams(Params):
     i_max: float = spec(0.5, description='clamp on each integrator |I|', unit='m s', gt=0.0)
     tau_d: float = spec(0.1, description='time constant of the derivative low-pass filter; '
                         '0 = raw difference', unit='s', gt_eq=0.0)
+
+
+def _columns(*cols: FloatArray) -> FloatArray:
+    """``np.stack(cols, axis=1)`` without its Python-level overhead."""
+    out = np.empty((len(cols[0]), len(cols)))
+    for i, c in enumerate(cols):
+        out[:, i] = c
+    return out
 
 
 class Pid(Law):
@@ -98,8 +106,8 @@ class Pid(Law):
         d_x = a * state['deriv'][:, 0] + (1.0 - a) * raw_dx
         d_th = a * state['deriv'][:, 1] + (1.0 - a) * raw_dth
         i_old = state['integral']
-        i_x_new = np.clip(i_old[:, 0] + e_x * dt, -p.i_max, p.i_max)
-        i_y_new = np.clip(i_old[:, 1] + e_y * dt, -p.i_max, p.i_max)
+        i_x_new = clip(i_old[:, 0] + e_x * dt, -p.i_max, p.i_max)
+        i_y_new = clip(i_old[:, 1] + e_y * dt, -p.i_max, p.i_max)
         trial = self._command(r.v, r.omega, e, i_x_new, i_y_new, d_x, d_th)
         saturated = saturate(trial, self.robot)[1]
         # conditional integration: freeze where saturated, unless the error unwinds it
@@ -107,10 +115,9 @@ class Pid(Law):
         keep_y = saturated & (e_y * i_old[:, 1] >= 0.0)
         i_x = np.where(keep_x, i_old[:, 0], i_x_new)
         i_y = np.where(keep_y, i_old[:, 1], i_y_new)
-        cmd = np.where((keep_x | keep_y)[:, None],
-                       self._command(r.v, r.omega, e, i_x, i_y, d_x, d_th), trial)
-        new_state = {'integral': np.stack((i_x, i_y), axis=1),
-                     'prev_error': np.stack(e, axis=1),
-                     'deriv': np.stack((d_x, d_th), axis=1),
-                     'has_prev': np.ones_like(has_prev)}
+        redo = keep_x | keep_y
+        cmd = (np.where(redo[:, None], self._command(r.v, r.omega, e, i_x, i_y, d_x, d_th), trial)
+               if redo.any() else trial)
+        new_state = {'integral': _columns(i_x, i_y), 'prev_error': _columns(e_x, e_y, e_th),
+                     'deriv': _columns(d_x, d_th), 'has_prev': np.ones_like(has_prev)}
         return cmd, new_state

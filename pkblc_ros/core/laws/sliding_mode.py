@@ -38,7 +38,7 @@ import dataclasses
 
 import numpy as np
 
-from pkblc_ros.core.arrays import FloatArray
+from pkblc_ros.core.arrays import clip, FloatArray
 from pkblc_ros.core.laws.base import Law, Reference, State, stack_cmd
 from pkblc_ros.core.params import Params, spec
 from pkblc_ros.core.tracking import body_errors
@@ -66,7 +66,7 @@ class SlidingModeParams(Params):
 
 def sat(z: FloatArray) -> FloatArray:
     """Boundary-layer saturation sat(z) = clip(z, -1, 1) (replaces sign(z))."""
-    return np.clip(z, -1.0, 1.0)
+    return clip(z, -1.0, 1.0)
 
 
 def surfaces(e_x: FloatArray, e_y: FloatArray, e_theta: FloatArray,
