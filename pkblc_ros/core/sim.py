@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import dataclasses
 import time
+from collections.abc import Sequence
 from typing import Literal
 
 import numpy as np
@@ -68,8 +69,10 @@ class SimResult:
     ``pose (N, K, 3)`` true pose before step k, ``cmd (N, K, 2)`` commanded (saturated),
     ``saturated (N, K)``. With ``record='full'`` also ``pose_meas``, ``cmd_raw``,
     ``errors (N, K, 3)`` [e_x, e_y, e_theta] from the measured pose and ``V (N, K)`` (NaN when the
-    law defines none). ``final_pose (N, 3)`` is the pose after the last step. ``law_seconds`` is
-    the wall time spent inside ``law.step``.
+    law defines none); when the run was asked for ``trace_rows``, these four hold only those rows,
+    in that order (first axis ``len(trace_rows)``), and ``trace_rows`` says which.
+    ``final_pose (N, 3)`` is the pose after the last step. ``law_seconds`` is the wall time spent
+    inside ``law.step``.
     """
 
     dt: float
@@ -84,6 +87,7 @@ class SimResult:
     cmd_raw: FloatArray | None = None
     errors: FloatArray | None = None
     V: FloatArray | None = None
+    trace_rows: tuple[int, ...] | None = None
 
     @property
     def n(self) -> int:
@@ -98,12 +102,15 @@ class SimResult:
 
     def robot(self, i: int) -> SimResult:
         """Robot i of the batch as a batch of one."""
-        def pick(a: np.ndarray | None) -> np.ndarray | None:
-            return None if a is None else a[i:i + 1]
+        def pick(a: np.ndarray | None, j: int | None = i) -> np.ndarray | None:
+            return None if a is None or j is None else a[j:j + 1]
+        j = i if self.trace_rows is None else (
+            self.trace_rows.index(i) if i in self.trace_rows else None)
         return dataclasses.replace(
             self, pose=pick(self.pose), cmd=pick(self.cmd), saturated=pick(self.saturated),
-            final_pose=self.final_pose[i:i + 1], pose_meas=pick(self.pose_meas),
-            cmd_raw=pick(self.cmd_raw), errors=pick(self.errors), V=pick(self.V))
+            final_pose=self.final_pose[i:i + 1], pose_meas=pick(self.pose_meas, j),
+            cmd_raw=pick(self.cmd_raw, j), errors=pick(self.errors, j), V=pick(self.V, j),
+            trace_rows=None)
 
 
 def reference_table(trajectory: Trajectory, dt: float, k: int) -> RefSample:
@@ -112,10 +119,36 @@ def reference_table(trajectory: Trajectory, dt: float, k: int) -> RefSample:
     return trajectory.sample(t)
 
 
+def _errors_and_v(law: Law, table: RefSample, meas: FloatArray, errors: FloatArray,
+                  v_out: FloatArray) -> None:
+    """Fill ``errors (M, K, 3)`` and ``v_out (M, K)`` from the measured poses ``meas (M, K, 3)``:
+    body_errors and the law's Lyapunov function, elementwise, so evaluating them once over all
+    (row, step) pairs after the loop gives the values a per-step evaluation gives, bit for bit."""
+    m, k = meas.shape[:2]
+    if m * k == 0:
+        return
+    flat = meas.reshape(m * k, 3)
+    ref = dataclasses.replace(table, x=np.tile(np.asarray(table.x), m),
+                              y=np.tile(np.asarray(table.y), m),
+                              theta=np.tile(np.asarray(table.theta), m))
+    errs = body_errors(flat, ref)
+    for i in range(3):
+        errors[:, :, i] = errs[i].reshape(m, k)
+    v_lyap = law.lyapunov(errs)
+    if v_lyap is not None:
+        v_out[:] = np.asarray(v_lyap).reshape(m, k)
+
+
 def simulate(law: Law, trajectory: Trajectory, pose0: FloatArray, *,
              disturbances: DisturbanceSource | None = None, robot: RobotParams | None = None,
-             dt: float = 0.02, steps: int | None = None, record: Record = 'metrics') -> SimResult:
-    """Run the closed loop of ``law`` on ``trajectory`` for the robots ``pose0 (N, 3)``."""
+             dt: float = 0.02, steps: int | None = None, record: Record = 'metrics',
+             trace_rows: Sequence[int] | None = None) -> SimResult:
+    """Run the closed loop of ``law`` on ``trajectory`` for the robots ``pose0 (N, 3)``.
+
+    ``trace_rows`` (with ``record='full'``) keeps the per-step extras (measured pose, raw
+    command, errors, V) of those rows only: the same values, without evaluating them for every
+    robot of a large batch.
+    """
     pose = as_batch(pose0, 3, 'pose0').copy()
     n = pose.shape[0]
     if disturbances is not None and disturbances.n != n:
@@ -126,13 +159,18 @@ def simulate(law: Law, trajectory: Trajectory, pose0: FloatArray, *,
     rows = table.rows()
     full = record == 'full'
     keep = record != 'none'
+    rows_t = tuple(int(i) for i in trace_rows) if (full and trace_rows is not None) else None
+    if rows_t is not None and not all(0 <= i < n for i in rows_t):
+        raise ShapeError(f'trace_rows {rows_t} are not rows of a batch of {n}')
+    sel = None if rows_t is None else np.asarray(rows_t, dtype=np.intp)
+    nf = n if rows_t is None else len(rows_t)
     hist_pose = np.empty((n, k_total, 3)) if keep else None
     hist_cmd = np.empty((n, k_total, 2)) if keep else None
     hist_sat = np.empty((n, k_total), dtype=bool) if keep else None
-    hist_meas = np.empty((n, k_total, 3)) if full else None
-    hist_raw = np.empty((n, k_total, 2)) if full else None
-    hist_err = np.empty((n, k_total, 3)) if full else None
-    hist_v = np.full((n, k_total), np.nan) if full else None
+    hist_meas = np.empty((nf, k_total, 3)) if full else None
+    hist_raw = np.empty((nf, k_total, 2)) if full else None
+    hist_err = np.empty((nf, k_total, 3)) if full else None
+    hist_v = np.full((nf, k_total), np.nan) if full else None
     state = law.init_state(n)
     law_time = 0.0
     clock = time.perf_counter
@@ -150,17 +188,15 @@ def simulate(law: Law, trajectory: Trajectory, pose0: FloatArray, *,
             hist_cmd[:, k] = cmd
             hist_sat[:, k] = sat
         if full:
-            hist_meas[:, k] = meas
-            hist_raw[:, k] = raw
-            errs = body_errors(meas, sample)
-            hist_err[:, k, 0], hist_err[:, k, 1], hist_err[:, k, 2] = errs
-            v_lyap = law.lyapunov(errs)
-            if v_lyap is not None:
-                hist_v[:, k] = v_lyap
+            hist_meas[:, k] = meas if sel is None else meas[sel]
+            hist_raw[:, k] = raw if sel is None else raw[sel]
         exe = disturbances.actuate(k, cmd) if disturbances is not None else cmd
         pose = integrate_arc(pose, exe, dt)
+    if full:
+        _errors_and_v(law, table, hist_meas, hist_err, hist_v)
     ref_arr = np.stack([np.asarray(table.x), np.asarray(table.y), np.asarray(table.theta),
                         np.asarray(table.v), np.asarray(table.omega)], axis=1)
     return SimResult(dt=dt, t=np.asarray(table.t), ref=ref_arr, pose=hist_pose, cmd=hist_cmd,
                      saturated=hist_sat, final_pose=pose, law_seconds=law_time,
-                     pose_meas=hist_meas, cmd_raw=hist_raw, errors=hist_err, V=hist_v)
+                     pose_meas=hist_meas, cmd_raw=hist_raw, errors=hist_err, V=hist_v,
+                     trace_rows=rows_t)

@@ -23,7 +23,6 @@ from typing import Any, ClassVar
 import numpy as np
 import numpy.typing as npt
 from numpy.lib.stride_tricks import sliding_window_view
-from scipy.interpolate import CubicSpline
 from scipy.spatial import cKDTree
 
 from pkblc_ros.core.arrays import clip, FloatArray
@@ -251,6 +250,7 @@ class TimedPath(Trajectory):
             raise ConfigError('timed path stamps must be strictly increasing')
         self.waypoints = np.stack((tt, xx, yy), axis=1)
         bc = 'not-a-knot' if tt.size >= 4 else 'natural'
+        from scipy.interpolate import CubicSpline   # here: its import takes ~0.6 s
         self._spline = CubicSpline(tt, np.stack((xx, yy), axis=1), axis=0, bc_type=bc)
         self._d1 = self._spline.derivative(1)
         self._d2 = self._spline.derivative(2)

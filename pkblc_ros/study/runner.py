@@ -219,18 +219,19 @@ def run_unit(unit: WorkUnit) -> UnitResult:
     res = simulate(law, traj, initial_pose(traj, loop, n),
                    disturbances=dist,  # type: ignore[arg-type]  (same duck type)
                    robot=robot, dt=loop.dt, steps=unit.steps,
-                   record='full' if keep else 'metrics')
+                   record='full' if keep else 'metrics', trace_rows=keep or None)
     metrics = sim_metrics(res, traj, mparams)
     values = np.column_stack([np.asarray(metrics[name], dtype=np.float64)
                               for name in METRIC_NAMES])
     traces: dict[int, dict[str, np.ndarray]] = {}
     if keep:
+        rows_of = {'pose': None, 'cmd': None, 'error': None, 'saturated': None}
         arrays = {'pose': res.pose, 'pose_meas': res.pose_meas, 'cmd': res.cmd,
                   'cmd_raw': res.cmd_raw, 'errors': res.errors, 'V': res.V,
                   'error': res.position_error(), 'saturated': res.saturated}
-        for i in keep:
-            traces[i] = {name: np.array(arr[i]) for name, arr in arrays.items()
-                         if arr is not None}
+        for pos, i in enumerate(keep):     # the per-step extras hold the kept rows only
+            traces[i] = {name: np.array(arr[i if name in rows_of else pos])
+                         for name, arr in arrays.items() if arr is not None}
     return UnitResult(index=unit.index, metrics=values, traces=traces,
                       t=res.t if keep else None, ref=res.ref if keep else None,
                       law_seconds=res.law_seconds, wall_seconds=time.perf_counter() - start,
