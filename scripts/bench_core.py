@@ -103,13 +103,11 @@ def bare_pkblc(n: int, steps: int, noisy: bool, trajectory: str = 'figure_eight'
         # saturation: v, omega, then the wheel speeds
         v = np.minimum(np.maximum(v, -vmax), vmax)
         w = np.minimum(np.maximum(w, -wmax), wmax)
-        lw = sep * w
-        w_r = (2.0 * v + lw) / two_r
-        w_l = (2.0 * v - lw) / two_r
-        hit = (np.abs(w_r) > whmax) | (np.abs(w_l) > whmax)
+        two_v, lw = 2.0 * v, sep * w
+        hit = (np.abs(two_v) + np.abs(lw)) / two_r > whmax     # = max |wheel speed| > limit
         if hit.any():
-            w_r = np.minimum(np.maximum(w_r, -whmax), whmax)
-            w_l = np.minimum(np.maximum(w_l, -whmax), whmax)
+            w_r = np.minimum(np.maximum((two_v + lw) / two_r, -whmax), whmax)
+            w_l = np.minimum(np.maximum((two_v - lw) / two_r, -whmax), whmax)
             v = np.where(hit, rad * (w_r + w_l) * 0.5, v)
             w = np.where(hit, rad * (w_r - w_l) / sep, w)
         if noisy:
@@ -152,13 +150,11 @@ def bare_lqr(n: int, steps: int, noisy: bool, trajectory: str = 'figure_eight',
         w = wr[k] + (k3 * ex + k4 * ey + k5 * et)
         v = np.minimum(np.maximum(v, -vmax), vmax)
         w = np.minimum(np.maximum(w, -wmax), wmax)
-        lw = sep * w
-        w_r = (2.0 * v + lw) / two_r
-        w_l = (2.0 * v - lw) / two_r
-        hit = (np.abs(w_r) > whmax) | (np.abs(w_l) > whmax)
+        two_v, lw = 2.0 * v, sep * w
+        hit = (np.abs(two_v) + np.abs(lw)) / two_r > whmax     # = max |wheel speed| > limit
         if hit.any():
-            w_r = np.minimum(np.maximum(w_r, -whmax), whmax)
-            w_l = np.minimum(np.maximum(w_l, -whmax), whmax)
+            w_r = np.minimum(np.maximum((two_v + lw) / two_r, -whmax), whmax)
+            w_l = np.minimum(np.maximum((two_v - lw) / two_r, -whmax), whmax)
             v = np.where(hit, rad * (w_r + w_l) * 0.5, v)
             w = np.where(hit, rad * (w_r - w_l) / sep, w)
         if noisy:
@@ -206,13 +202,11 @@ def bare_sliding_mode(n: int, steps: int, noisy: bool, trajectory: str = 'figure
                                   + p_1 * np.minimum(np.maximum(ex / phi_1, -1.0), 1.0))
         v = np.minimum(np.maximum(v, -vmax), vmax)
         w = np.minimum(np.maximum(w, -wmax), wmax)
-        lw = sep * w
-        w_r = (2.0 * v + lw) / two_r
-        w_l = (2.0 * v - lw) / two_r
-        hit = (np.abs(w_r) > whmax) | (np.abs(w_l) > whmax)
+        two_v, lw = 2.0 * v, sep * w
+        hit = (np.abs(two_v) + np.abs(lw)) / two_r > whmax     # = max |wheel speed| > limit
         if hit.any():
-            w_r = np.minimum(np.maximum(w_r, -whmax), whmax)
-            w_l = np.minimum(np.maximum(w_l, -whmax), whmax)
+            w_r = np.minimum(np.maximum((two_v + lw) / two_r, -whmax), whmax)
+            w_l = np.minimum(np.maximum((two_v - lw) / two_r, -whmax), whmax)
             v = np.where(hit, rad * (w_r + w_l) * 0.5, v)
             w = np.where(hit, rad * (w_r - w_l) / sep, w)
         if noisy:
@@ -272,10 +266,8 @@ def bare_pid(n: int, steps: int, noisy: bool, trajectory: str = 'figure_eight',
         w_0 = wr[k] + (k_py * ey + k_pth * et + k_iy * i_yn + k_dth * d_th)
         v = np.minimum(np.maximum(v_0, -vmax), vmax)
         w = np.minimum(np.maximum(w_0, -wmax), wmax)
-        lw = sep * w
-        w_r = (2.0 * v + lw) / two_r
-        w_l = (2.0 * v - lw) / two_r
-        hit = (np.abs(w_r) > whmax) | (np.abs(w_l) > whmax)
+        two_v, lw = 2.0 * v, sep * w
+        hit = (np.abs(two_v) + np.abs(lw)) / two_r > whmax
         sat = (v != v_0) | (w != w_0) | hit
         keep_x = sat & (ex * i_x >= 0.0)
         keep_y = sat & (ey * i_y >= 0.0)
@@ -288,13 +280,11 @@ def bare_pid(n: int, steps: int, noisy: bool, trajectory: str = 'figure_eight',
                            w_0)
             v = np.minimum(np.maximum(v_0, -vmax), vmax)
             w = np.minimum(np.maximum(w_0, -wmax), wmax)
-            lw = sep * w
-            w_r = (2.0 * v + lw) / two_r
-            w_l = (2.0 * v - lw) / two_r
-            hit = (np.abs(w_r) > whmax) | (np.abs(w_l) > whmax)
+            two_v, lw = 2.0 * v, sep * w
+            hit = (np.abs(two_v) + np.abs(lw)) / two_r > whmax
         if hit.any():
-            w_r = np.minimum(np.maximum(w_r, -whmax), whmax)
-            w_l = np.minimum(np.maximum(w_l, -whmax), whmax)
+            w_r = np.minimum(np.maximum((two_v + lw) / two_r, -whmax), whmax)
+            w_l = np.minimum(np.maximum((two_v - lw) / two_r, -whmax), whmax)
             v = np.where(hit, rad * (w_r + w_l) * 0.5, v)
             w = np.where(hit, rad * (w_r - w_l) / sep, w)
         if noisy:
@@ -421,13 +411,11 @@ def _bare_pursuit(law: str, n: int, steps: int, noisy: bool, trajectory: str, dt
         hint = idx
         v = np.minimum(np.maximum(v, -vmax), vmax)
         w = np.minimum(np.maximum(w, -wmax), wmax)
-        lw = sep * w
-        w_r = (2.0 * v + lw) / two_r
-        w_l = (2.0 * v - lw) / two_r
-        hit = (np.abs(w_r) > whmax) | (np.abs(w_l) > whmax)
+        two_v, lw = 2.0 * v, sep * w
+        hit = (np.abs(two_v) + np.abs(lw)) / two_r > whmax     # = max |wheel speed| > limit
         if hit.any():
-            w_r = np.minimum(np.maximum(w_r, -whmax), whmax)
-            w_l = np.minimum(np.maximum(w_l, -whmax), whmax)
+            w_r = np.minimum(np.maximum((two_v + lw) / two_r, -whmax), whmax)
+            w_l = np.minimum(np.maximum((two_v - lw) / two_r, -whmax), whmax)
             v = np.where(hit, rad * (w_r + w_l) * 0.5, v)
             w = np.where(hit, rad * (w_r - w_l) / sep, w)
         if noisy:
@@ -507,13 +495,11 @@ def bare_stanley(n: int, steps: int, noisy: bool, trajectory: str = 'figure_eigh
         hint = idx
         v = np.minimum(np.maximum(v, -vmax), vmax)
         w = np.minimum(np.maximum(w, -wmax), wmax)
-        lw = sep * w
-        w_r = (2.0 * v + lw) / two_r
-        w_l = (2.0 * v - lw) / two_r
-        hit = (np.abs(w_r) > whmax) | (np.abs(w_l) > whmax)
+        two_v, lw = 2.0 * v, sep * w
+        hit = (np.abs(two_v) + np.abs(lw)) / two_r > whmax     # = max |wheel speed| > limit
         if hit.any():
-            w_r = np.minimum(np.maximum(w_r, -whmax), whmax)
-            w_l = np.minimum(np.maximum(w_l, -whmax), whmax)
+            w_r = np.minimum(np.maximum((two_v + lw) / two_r, -whmax), whmax)
+            w_l = np.minimum(np.maximum((two_v - lw) / two_r, -whmax), whmax)
             v = np.where(hit, rad * (w_r + w_l) * 0.5, v)
             w = np.where(hit, rad * (w_r - w_l) / sep, w)
         if noisy:
@@ -581,13 +567,11 @@ def bare_mpc_grid(n: int, steps: int, noisy: bool, trajectory: str = 'figure_eig
         w = w_c[i_w]
         v = np.minimum(np.maximum(v, -vmax), vmax)
         w = np.minimum(np.maximum(w, -wmax), wmax)
-        lw = sep * w
-        w_r = (2.0 * v + lw) / two_r
-        w_l = (2.0 * v - lw) / two_r
-        hit = (np.abs(w_r) > whmax) | (np.abs(w_l) > whmax)
+        two_v, lw = 2.0 * v, sep * w
+        hit = (np.abs(two_v) + np.abs(lw)) / two_r > whmax     # = max |wheel speed| > limit
         if hit.any():
-            w_r = np.minimum(np.maximum(w_r, -whmax), whmax)
-            w_l = np.minimum(np.maximum(w_l, -whmax), whmax)
+            w_r = np.minimum(np.maximum((two_v + lw) / two_r, -whmax), whmax)
+            w_l = np.minimum(np.maximum((two_v - lw) / two_r, -whmax), whmax)
             v = np.where(hit, rad * (w_r + w_l) * 0.5, v)
             w = np.where(hit, rad * (w_r - w_l) / sep, w)
         if noisy:

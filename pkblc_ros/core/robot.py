@@ -63,27 +63,41 @@ def saturate(cmd: FloatArray, robot: RobotParams) -> tuple[FloatArray, BoolArray
     if not np.isfinite(cmd).all():
         finite = np.isfinite(cmd).all(axis=1)
         raw = np.where(finite[:, None], cmd, 0.0)
-    v = clip(raw[:, 0], -robot.v_max, robot.v_max)
-    w = clip(raw[:, 1], -robot.omega_max, robot.omega_max)
-    lw = robot.wheel_separation * w
+    lo, hi = _limits(robot)
+    out = clip(raw, lo, hi)                              # [v, omega] clipped
+    touched = out != raw
+    saturated = touched[:, 0] | touched[:, 1]
+    two_v = 2.0 * out[:, 0]
+    lw = robot.wheel_separation * out[:, 1]
     two_r = 2.0 * robot.wheel_radius
     wmax = robot.wheel_speed_max
-    w_right = (2.0 * v + lw) / two_r
-    w_left = (2.0 * v - lw) / two_r
-    wheel_hit = (np.abs(w_right) > wmax) | (np.abs(w_left) > wmax)
-    out = np.empty((len(v), 2))
-    out[:, 0] = v
-    out[:, 1] = w
+    # max(|2v + L w|, |2v - L w|) / 2r = (|2v| + |L w|) / 2r exactly in floating point (rounding
+    # is monotonic and sign-symmetric), so this is the test of each wheel speed against the limit
+    wheel_hit = (np.abs(two_v) + np.abs(lw)) / two_r > wmax
     if wheel_hit.any():
-        w_right = clip(w_right, -wmax, wmax)
-        w_left = clip(w_left, -wmax, wmax)
+        w_right = clip((two_v + lw) / two_r, -wmax, wmax)
+        w_left = clip((two_v - lw) / two_r, -wmax, wmax)
         r = robot.wheel_radius
-        out[wheel_hit, 0] = (r * (w_right + w_left) * 0.5)[wheel_hit]
-        out[wheel_hit, 1] = (r * (w_right - w_left) / robot.wheel_separation)[wheel_hit]
-    saturated = (v != raw[:, 0]) | (w != raw[:, 1]) | wheel_hit
+        v_w = (r * (w_right + w_left) * 0.5)[wheel_hit]
+        w_w = (r * (w_right - w_left) / robot.wheel_separation)[wheel_hit]
+        out[wheel_hit, 0] = v_w
+        out[wheel_hit, 1] = w_w
+        saturated |= wheel_hit
     if finite is not None:
         saturated |= ~finite
     return out, saturated
+
+
+_LIMITS: dict[RobotParams, tuple[FloatArray, FloatArray]] = {}
+
+
+def _limits(robot: RobotParams) -> tuple[FloatArray, FloatArray]:
+    """([-v_max, -omega_max], [v_max, omega_max]) of a robot (cached: params are frozen)."""
+    lim = _LIMITS.get(robot)
+    if lim is None:
+        hi = np.array([robot.v_max, robot.omega_max])
+        lim = _LIMITS.setdefault(robot, (-hi, hi))
+    return lim
 
 
 def integrate_arc(pose: FloatArray, cmd: FloatArray, dt: float) -> FloatArray:
@@ -97,7 +111,7 @@ def integrate_arc(pose: FloatArray, cmd: FloatArray, dt: float) -> FloatArray:
     c = dt * cmd[:, 0] * sinc(h / np.pi)
     mid = pose[:, 2] + h
     out = np.empty_like(pose)
-    out[:, 0] = pose[:, 0] + c * np.cos(mid)
-    out[:, 1] = pose[:, 1] + c * np.sin(mid)
-    out[:, 2] = pose[:, 2] + 2.0 * h
+    np.add(pose[:, 0], c * np.cos(mid), out=out[:, 0])
+    np.add(pose[:, 1], c * np.sin(mid), out=out[:, 1])
+    np.add(pose[:, 2], 2.0 * h, out=out[:, 2])
     return out

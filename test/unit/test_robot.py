@@ -42,6 +42,38 @@ def test_saturation_respects_every_limit(cmd):
     assert np.array_equal(out[untouched], cmd[untouched])
 
 
+def _saturate_by_definition(cmd, robot):
+    """Protocol step 6 as written: clip v and omega, evaluate both wheel speeds, clip them."""
+    finite = np.isfinite(cmd).all(axis=1)
+    raw = np.where(finite[:, None], cmd, 0.0)
+    v = np.clip(raw[:, 0], -robot.v_max, robot.v_max)
+    w = np.clip(raw[:, 1], -robot.omega_max, robot.omega_max)
+    lw = robot.wheel_separation * w
+    two_r = 2.0 * robot.wheel_radius
+    wmax = robot.wheel_speed_max
+    w_right = (2.0 * v + lw) / two_r
+    w_left = (2.0 * v - lw) / two_r
+    hit = (np.abs(w_right) > wmax) | (np.abs(w_left) > wmax)
+    out = np.stack((v, w), axis=1)
+    w_right, w_left = np.clip(w_right, -wmax, wmax), np.clip(w_left, -wmax, wmax)
+    out[hit, 0] = (robot.wheel_radius * (w_right + w_left) * 0.5)[hit]
+    out[hit, 1] = (robot.wheel_radius * (w_right - w_left) / robot.wheel_separation)[hit]
+    return out, (v != raw[:, 0]) | (w != raw[:, 1]) | hit | ~finite
+
+
+@settings(max_examples=300)
+@given(arrays(np.float64, (16, 2), elements=st.floats(-3.0, 3.0, allow_nan=False)))
+def test_saturation_equals_its_definition_bit_for_bit(cmd):
+    """The fast wheel test (|2v| + |L w|) / 2r > limit is the two wheel tests, exactly."""
+    robot = RobotParams(wheel_speed_max=12.0)     # a low limit: many commands hit it
+    out, sat = saturate(cmd, robot)
+    ref_out, ref_sat = _saturate_by_definition(cmd, robot)
+    assert np.array_equal(out, ref_out) and np.array_equal(sat, ref_sat)
+    out, sat = saturate(cmd, ROBOT)
+    ref_out, ref_sat = _saturate_by_definition(cmd, ROBOT)
+    assert np.array_equal(out, ref_out) and np.array_equal(sat, ref_sat)
+
+
 def test_saturation_flags_each_limit_and_non_finite_input():
     cmd = np.array([[0.5, 0.1], [2.0, 0.0], [0.0, 3.0], [1.0, 2.4], [np.nan, 0.0], [0.0, np.inf]])
     out, sat = saturate(cmd, ROBOT)
