@@ -10,6 +10,7 @@ A :class:`~pkblc_ros.errors.ConfigError` at start-up is printed as one line and 
 """
 from __future__ import annotations
 
+import gc
 import signal
 import sys
 import threading
@@ -56,41 +57,68 @@ class PkblcNode(Node):
 
 
 class SubscriptionWaiter:
-    """Wait on a few subscriptions (and timers) directly and run their callbacks: the hot loop.
+    """Wait on the node's entities directly and run the hot callbacks here: the hot loop.
 
-    ``Executor.spin_once`` rebuilds a wait set over every entity of the node (parameter services,
-    timers, ...) in Python on every call, which costs more than a lock-step round trip itself.
-    This is the pattern of ``rclpy.wait_for_message``: one persistent wait set over the given
-    subscriptions. Everything else of the node is serviced by ``executor.spin_once(0)`` between
-    waits (at least every ``service_period`` seconds).
+    ``Executor.spin_once`` rebuilds a wait set over every entity of the node in Python on every
+    call (and with a timeout it builds a timer): ~170 us here, more than a lock-step round trip
+    of the messages themselves. This is the pattern of ``rclpy.wait_for_message``: one persistent
+    wait set, holding the hot ``subscriptions`` and ``timers`` (taken and called here) and every
+    other subscription, timer, service and client of the node. Only when one of those others is
+    ready (a parameter request, a new reference path) does the executor run, once
+    (``spin_once(0)``), so nothing else costs the hot path, and a service is answered as soon as
+    its request arrives. The node's entities are collected again, and the executor run, at least
+    every ``service_period`` seconds (entities created later, QoS events).
     """
 
-    def __init__(self, node: Node, subscriptions: Sequence[Any], executor: SingleThreadedExecutor,
-                 *, timers: Sequence[Any] = (), service_period: float = 0.02) -> None:
+    def __init__(self, node: PkblcNode | Node, subscriptions: Sequence[Any],
+                 executor: SingleThreadedExecutor, *, timers: Sequence[Any] = (),
+                 service_period: float = 1.0) -> None:
         from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+        self._rclpy = _rclpy
+        self._node = node
         self._subs = list(subscriptions)
         self._timers = list(timers)
-        self._ws = _rclpy.WaitSet(len(self._subs), 0, len(self._timers), 0, 0, 0,
-                                  node.context.handle)
         self._executor = executor
         self._service_period = service_period
+        self._collect()
+
+    def _collect(self) -> None:
+        """The node's other entities and a wait set sized for all of them."""
+        node = self._node
+        hot = {id(e) for e in self._subs + self._timers}
+        wake = getattr(node, '_wake', None)   # PkblcNode's TICK timer: this wait has a timeout
+        self._other_subs = [e for e in node.subscriptions if id(e) not in hot]
+        self._other_timers = [e for e in node.timers if id(e) not in hot and e is not wake]
+        self._services = list(node.services)
+        self._clients = list(node.clients)
+        self._ws = self._rclpy.WaitSet(
+            len(self._subs) + len(self._other_subs), 0,
+            len(self._timers) + len(self._other_timers), len(self._clients),
+            len(self._services), 0, node.context.handle)
         self._serviced = time.monotonic()
 
     def wait(self, timeout: float) -> int:
         """Wait up to ``timeout`` s; run the due timers' and the messages' callbacks (count)."""
-        now = time.monotonic()
-        if now - self._serviced >= self._service_period:
-            self._serviced = now
+        if time.monotonic() - self._serviced >= self._service_period:
             self._executor.spin_once(timeout_sec=0.0)
+            self._collect()
         ws = self._ws
         ws.clear_entities()
         for sub in self._subs:
             ws.add_subscription(sub.handle)
+        for sub in self._other_subs:
+            ws.add_subscription(sub.handle)
         for tmr in self._timers:
             ws.add_timer(tmr.handle)
+        for tmr in self._other_timers:
+            ws.add_timer(tmr.handle)
+        for cli in self._clients:
+            ws.add_client(cli.handle)
+        for srv in self._services:
+            ws.add_service(srv.handle)
         ws.wait(int(timeout * 1e9))
         n = 0
-        if self._timers:
+        if self._timers or self._other_timers:
             due = ws.get_ready_entities('timer')
             for tmr in self._timers:
                 if tmr.handle.pointer in due and tmr.handle.is_timer_ready():
@@ -105,7 +133,21 @@ class SubscriptionWaiter:
                     if info is not None:
                         sub.callback(info[0])
                         n += 1
+        if self._others_ready(ws, ready):
+            self._executor.spin_once(timeout_sec=0.0)
+            n += 1
         return n
+
+    def _others_ready(self, ws: Any, ready_subs: Sequence[int]) -> bool:
+        if ready_subs and any(s.handle.pointer in ready_subs for s in self._other_subs):
+            return True
+        if self._other_timers:
+            due = ws.get_ready_entities('timer')
+            if any(t.handle.pointer in due for t in self._other_timers):
+                return True
+        if self._services and ws.get_ready_entities('service'):
+            return True
+        return bool(self._clients and ws.get_ready_entities('client'))
 
 
 def main_for(factory: Callable[[], PkblcNode], args: Sequence[str] | None = None, *,
@@ -137,6 +179,10 @@ def main_for(factory: Callable[[], PkblcNode], args: Sequence[str] | None = None
             return 1
         executor = SingleThreadedExecutor()
         executor.add_node(node)
+        # everything built so far lives as long as the node: out of the collector's sight, so a
+        # full collection in the loop scans only what the loop itself allocates
+        gc.collect()
+        gc.freeze()
         try:
             node.run(executor, stop)
         except (KeyboardInterrupt, ExternalShutdownException):
