@@ -14,7 +14,7 @@ drift, coloured noise) slot in without touching any law:
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any, Protocol
 
 import numpy as np
@@ -95,11 +95,15 @@ class _Chunked:
     """Per-robot standard normals of shape (cols,) per step, drawn many steps per generator call.
 
     Each robot's block is contiguous (``out=`` fills it in place); a step reads one row per robot.
+    ``transform`` (in place, elementwise) turns each drawn chunk into what a step needs, e.g. the
+    scaled noise: the same values as applying it step by step, in one numpy call per chunk.
     """
 
-    def __init__(self, gens: Sequence[np.random.Generator], cols: int) -> None:
+    def __init__(self, gens: Sequence[np.random.Generator], cols: int,
+                 transform: Callable[[FloatArray], object] | None = None) -> None:
         self._gens = list(gens)
         self._cols = cols
+        self._transform = transform
         n = max(len(self._gens), 1)
         self.chunk = int(min(CHUNK, max(16, CHUNK_ELEMENTS // (n * cols))))
         self._first = 0
@@ -112,6 +116,8 @@ class _Chunked:
         while k >= self._next:        # skipped chunks are drawn so the stream stays fixed
             for i, g in enumerate(self._gens):
                 g.standard_normal(out=self._raw[i])
+            if self._transform is not None:
+                self._transform(self._raw)
             self._first, self._next = self._next, self._next + self.chunk
         return self._raw[:, k - self._first, :]
 
@@ -121,12 +127,10 @@ class GaussianNoise:
 
     def __init__(self, scenario: ScenarioParams, gens: Sequence[np.random.Generator]) -> None:
         self.sigma = np.array([scenario.sigma_xy, scenario.sigma_xy, scenario.sigma_theta])
-        self._noise = _Chunked(gens, 3)
+        self._noise = _Chunked(gens, 3, lambda raw: np.multiply(raw, self.sigma, out=raw))
 
     def measure(self, k: int, pose: FloatArray) -> FloatArray:
-        out = self._noise.at(k) * self.sigma
-        out += pose
-        return out
+        return self._noise.at(k) + pose      # chunks hold sigma * N(0, 1)
 
 
 class WheelSlip:
@@ -140,21 +144,22 @@ class WheelSlip:
         self.scenario = scenario
         self.mean = np.stack([g.uniform(scenario.slip_low, scenario.slip_high, size=2)
                               for g in gens]) if gens else np.empty((0, 2))
-        self._normals = _Chunked(gens, 2)
+        self._slip = _Chunked(gens, 2, self._to_slip)
+
+    def _to_slip(self, raw: FloatArray) -> None:
+        """Chunk of normals (N, chunk, 2) -> clip(S + jitter z, 0, slip_max), in place."""
+        sc = self.scenario
+        np.multiply(raw, sc.slip_jitter, out=raw)
+        raw += self.mean[:, None, :]
+        np.maximum(raw, 0.0, out=raw)
+        np.minimum(raw, sc.slip_max, out=raw)
 
     def factors(self, k: int) -> FloatArray:
         """The slip (s_v, s_w) of step k, (N, 2)."""
-        sc = self.scenario
-        out = self._normals.at(k) * sc.slip_jitter
-        out += self.mean
-        np.maximum(out, 0.0, out=out)
-        return np.minimum(out, sc.slip_max, out=out)      # = np.clip(out, 0, slip_max)
+        return self._slip.at(k).copy()
 
     def actuate(self, k: int, cmd: FloatArray) -> FloatArray:
-        keep = self.factors(k)
-        np.subtract(1.0, keep, out=keep)
-        keep *= cmd
-        return keep
+        return (1.0 - self._slip.at(k)) * cmd
 
 
 class DisturbanceSource(Protocol):

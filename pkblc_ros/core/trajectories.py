@@ -103,6 +103,11 @@ class Trajectory:
         speed2 = dx * dx + dy * dy
         return np.sqrt(speed2), (dx * ddy - dy * ddx) / (speed2 + OMEGA_EPS)
 
+    def pose_at(self, t: npt.ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """(x_d, y_d, theta_d) at time(s) t: those fields of :meth:`sample`, bit for bit."""
+        x, y, dx, dy = self.derivatives(np.asarray(t, dtype=np.float64))[:4]
+        return x, y, np.arctan2(dy, dx)
+
     def positions(self, t: npt.ArrayLike) -> FloatArray:
         tt = np.asarray(t, dtype=np.float64)
         x, y = self.derivatives(tt)[:2]
@@ -281,6 +286,10 @@ class TimedPath(Trajectory):
         d1 = np.where(inside, d1, 0.0)
         d2 = np.where(inside, d2, 0.0)
         return (p[..., 0], p[..., 1], d1[..., 0], d1[..., 1], d2[..., 0], d2[..., 1])
+
+    def pose_at(self, t: npt.ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
+        s = self.sample(t)      # the held boundary heading outside the stamps
+        return s.x, s.y, s.theta
 
     def sample(self, t: npt.ArrayLike) -> RefSample:
         s = super().sample(t)

@@ -151,11 +151,17 @@ class ScenarioBatch:
     """Disturbances of a batch whose consecutive row blocks belong to different scenarios.
 
     Each block is handled by its own core :class:`Disturbances`, so row i sees exactly the draws
-    it would see in a batch of its scenario alone.
+    it would see in a batch of its scenario alone. The blocks are consecutive and cover the batch
+    in order (as :func:`run_unit` builds them), so a step is one concatenation of the blocks.
     """
 
     def __init__(self, parts: Sequence[tuple[slice, Disturbances]]) -> None:
         self.parts = list(parts)
+        start = 0
+        for sl, d in self.parts:
+            if sl.start != start or sl.stop - sl.start != d.n or sl.step not in (None, 1):
+                raise ValueError('scenario blocks must be consecutive and cover the batch')
+            start = sl.stop
         self._measure = [(s, d) for s, d in self.parts if d.measurement]
         self._actuate = [(s, d) for s, d in self.parts if d.actuation]
 
@@ -166,18 +172,12 @@ class ScenarioBatch:
     def measure(self, k: int, pose: FloatArray) -> FloatArray:
         if not self._measure:
             return pose
-        out = pose.copy()
-        for sl, d in self._measure:
-            out[sl] = d.measure(k, pose[sl])
-        return out
+        return np.concatenate([d.measure(k, pose[sl]) for sl, d in self.parts])
 
     def actuate(self, k: int, cmd: FloatArray) -> FloatArray:
         if not self._actuate:
             return cmd
-        out = cmd.copy()
-        for sl, d in self._actuate:
-            out[sl] = d.actuate(k, cmd[sl])
-        return out
+        return np.concatenate([d.actuate(k, cmd[sl]) for sl, d in self.parts])
 
 
 _TRAJ_CACHE: dict[tuple[str, tuple[tuple[str, Any], ...]], Trajectory] = {}

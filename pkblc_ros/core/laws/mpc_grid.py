@@ -116,6 +116,7 @@ class MpcGrid(Law):
         self._dw = grid_offsets(p.n_omega, p.omega_span, p.grid_power)
         self._effort = (p.w_v * self._dv * self._dv)[:, None] + (
             p.w_omega * self._dw * self._dw)[None, :]
+        self._tau: dict[float, FloatArray] = {}
 
     def candidates(self, v_d: float, omega_d: float) -> tuple[FloatArray, FloatArray]:
         """The grid (v (n_v,), omega (n_omega,)) around (v_d, omega_d)."""
@@ -130,20 +131,22 @@ class MpcGrid(Law):
         w_d = np.atleast_1d(np.asarray(r.omega, dtype=np.float64))
         v_c = v_d[:, None] + self._dv[None, :]              # (1|N, V)
         w_c = w_d[:, None] + self._dw[None, :]              # (1|N, W)
-        tau = dt * np.arange(1, p.horizon + 1, dtype=np.float64)
-        a = tau[:, None, None] * w_c[None, :, :]            # (H, 1|N, W)
+        tau = self._tau.get(dt)
+        if tau is None:
+            tau = self._tau.setdefault(dt, dt * np.arange(1, p.horizon + 1, dtype=np.float64))
         tau3 = tau[:, None, None]
+        a = tau3 * w_c[None, :, :]                          # (H, 1|N, W)
         s_tab = tau3 * sinc(a / np.pi)                      # sin(a) / omega
         c_tab = tau3 * np.sin(0.5 * a) * sinc(a / (2.0 * np.pi))   # (1 - cos a) / omega
         cos_a, sin_a = np.cos(a), np.sin(a)
-        fut = ref.at(t + tau)
+        fut_x, fut_y, fut_th = ref.trajectory.pose_at(t + tau)    # the reference at t + tau_j
         th = pose[:, 2]
         c, s = np.cos(th), np.sin(th)
-        gx = np.asarray(fut.x)[:, None] - pose[None, :, 0]  # (H, N)
-        gy = np.asarray(fut.y)[:, None] - pose[None, :, 1]
+        gx = np.asarray(fut_x)[:, None] - pose[None, :, 0]  # (H, N)
+        gy = np.asarray(fut_y)[:, None] - pose[None, :, 1]
         d_x = c[None, :] * gx + s[None, :] * gy             # reference in the body frame
         d_y = c[None, :] * gy - s[None, :] * gx
-        b = np.asarray(fut.theta)[:, None] - th[None, :]    # theta_d,j - theta
+        b = np.asarray(fut_th)[:, None] - th[None, :]       # theta_d,j - theta
         sq = (s_tab * s_tab + c_tab * c_tab).sum(axis=0)    # (1|N, W)
         cross = (d_x[:, :, None] * s_tab + d_y[:, :, None] * c_tab).sum(axis=0)   # (N, W)
         dist = (d_x * d_x + d_y * d_y).sum(axis=0)          # (N,)
