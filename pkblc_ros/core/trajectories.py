@@ -432,13 +432,26 @@ class PathGeometry:
         return self._result(xy, idx, u[rows, j])
 
     def distance(self, xy: FloatArray) -> FloatArray:
-        """Unsigned distance from points ``(..., 2)`` to the path as a set (the contour error)."""
+        """Unsigned distance from points ``(..., 2)`` to the path as a set (the contour error).
+
+        The nearest vertex (KD-tree), then the smaller squared distance to its two segments
+        (projection as in :meth:`closest`), evaluated per segment column by column."""
         flat = xy.reshape(-1, 2)
         _, vert = self._tree.query(flat)
-        nseg = len(self.seg)
-        cand = np.stack((np.clip(vert - 1, 0, nseg - 1), np.clip(vert, 0, nseg - 1)), axis=1)
-        _, d2 = self._project(flat[:, None, :], cand)
-        return np.sqrt(d2.min(axis=1)).reshape(xy.shape[:-1])
+        last = len(self.seg) - 1
+        x, y = flat[:, 0], flat[:, 1]
+        d2 = np.minimum(self._seg_d2(x, y, clip(vert - 1, 0, last)),
+                        self._seg_d2(x, y, clip(vert, 0, last)))
+        return np.sqrt(d2).reshape(xy.shape[:-1])
+
+    def _seg_d2(self, x: FloatArray, y: FloatArray, idx: npt.NDArray[np.intp]) -> FloatArray:
+        """Squared distance from points (x, y) to segments idx: the values of :meth:`_project`."""
+        ax, ay = self.points[:-1, 0][idx], self.points[:-1, 1][idx]
+        dx, dy = self.seg[:, 0][idx], self.seg[:, 1][idx]
+        u = clip(((x - ax) * dx + (y - ay) * dy) / self._den[idx], 0.0, 1.0)
+        ex = ax + u * dx - x
+        ey = ay + u * dy - y
+        return ex * ex + ey * ey
 
     def at_arclength(self, s: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Point (N, 2), tangent heading (N,) and reference time (N,) at arc length s (clamped)."""

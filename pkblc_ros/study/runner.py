@@ -46,9 +46,11 @@ BLAS_ENV = ('OPENBLAS_NUM_THREADS', 'OMP_NUM_THREADS', 'MKL_NUM_THREADS')
 """Set to 1 for the workers (unless the user set them): the laws solve many tiny (3 x 3) problems,
 where a multi-threaded BLAS is several times slower than one thread (LQR: about 4x here)."""
 
-COST_HINT = {'lqr': 30.0, 'mpc_grid': 5.0, 'pure_pursuit': 6.0, 'adaptive_pure_pursuit': 6.0,
-             'stanley': 4.0, 'pid': 2.0}
-"""Relative cost of a robot-step per law, only used to start the slowest units first."""
+COST_HINT = {'mpc_grid': 4.5, 'pure_pursuit': 3.0, 'adaptive_pure_pursuit': 3.0, 'stanley': 3.0,
+             'pid': 1.5, 'lqr': 1.5, 'sliding_mode': 1.1}
+"""Relative cost of a robot-step per law (P-KBLC = 1; measured work-unit wall times of the paper
+study and of 12 000 runs), only used to start the slowest units first: the results never depend
+on it, the tail of a run on a small pool does."""
 
 
 @dataclasses.dataclass(frozen=True)

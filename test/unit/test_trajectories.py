@@ -126,3 +126,24 @@ def test_geometry_arclength_lookup_is_consistent():
                                atol=1e-9)
     np.testing.assert_allclose(t, [0.0, 10.0, 30.0], atol=1e-9)
     np.testing.assert_allclose(heading, math.pi / 6, atol=1e-12)
+
+
+@pytest.mark.parametrize('name', NAMES)
+def test_distance_is_the_smaller_projection_onto_the_nearest_vertex_segments(name):
+    """distance() (column-wise, the hot metric path) equals _project on the two segments that
+    meet at the nearest vertex, bit for bit, and is never below the brute-force distance to
+    every segment (it cannot find a point nearer than the path has)."""
+    geo = make_trajectory(name).geometry
+    rng = np.random.default_rng(7)
+    base = geo.points[rng.integers(0, len(geo.points), 400)]
+    pts = base + rng.normal(scale=0.3, size=base.shape)
+    _, vert = geo._tree.query(pts)
+    last = len(geo.seg) - 1
+    cand = np.stack((np.clip(vert - 1, 0, last), np.clip(vert, 0, last)), axis=1)
+    _, d2 = geo._project(pts[:, None, :], cand)
+    got = geo.distance(pts.reshape(20, 20, 2))
+    assert got.shape == (20, 20)
+    np.testing.assert_array_equal(got.ravel(), np.sqrt(d2.min(axis=1)))
+    every = np.broadcast_to(np.arange(len(geo.seg)), (len(pts), len(geo.seg)))
+    _, d2_all = geo._project(pts[:, None, :], every)
+    assert np.all(got.ravel() >= np.sqrt(d2_all.min(axis=1)) - 1e-12)
