@@ -235,6 +235,21 @@ _CDR_LE = b'\x00\x01'
 _TIME = struct.Struct('<iI')
 _UINT = struct.Struct('<I')
 _POSE = struct.Struct('<7d')
+_TWIST = struct.Struct('<6d')
+_BASE = 4
+
+
+def _cdr_header(raw: bytes) -> tuple[int, bytes, int] | None:
+    """Stamp (ns), frame_id bytes and the offset after a leading std_msgs/Header of a
+    little-endian CDR (XCDR1) message, or None (another encoding, too short, negative stamp).
+    Offsets are relative to the end of the 4-byte encapsulation header, as CDR aligns them."""
+    if len(raw) < 16 or raw[:2] != _CDR_LE:
+        return None
+    sec, nsec = _TIME.unpack_from(raw, _BASE)
+    n1 = _UINT.unpack_from(raw, _BASE + 8)[0]
+    if sec < 0 or _BASE + 12 + n1 > len(raw):
+        return None
+    return sec * NS_PER_S + nsec, raw[_BASE + 12:_BASE + 12 + max(n1 - 1, 0)], 12 + n1
 
 
 def odometry_from_cdr(raw: bytes) -> tuple[int, str, tuple[float, ...]] | None:
@@ -245,23 +260,41 @@ def odometry_from_cdr(raw: bytes) -> tuple[int, str, tuple[float, ...]] | None:
     a dozen nested objects: about 60 us per message). Returns None for any other encoding or a
     buffer too short; deserialize the message then.
     """
-    if len(raw) < 24 or raw[:2] != _CDR_LE:
+    head = _cdr_header(raw)
+    if head is None:
         return None
-    base = 4   # alignment is relative to the end of the encapsulation header
-    sec, nsec = _TIME.unpack_from(raw, base)
-    n1 = _UINT.unpack_from(raw, base + 8)[0]
-    frame = raw[base + 12:base + 12 + max(n1 - 1, 0)]
-    pos = 12 + n1
-    pos = (pos + 3) & ~3
-    if base + pos + 4 > len(raw):
+    stamp_ns, frame, pos = head
+    pos = (pos + 3) & ~3                       # child_frame_id
+    if _BASE + pos + 4 > len(raw):
         return None
-    n2 = _UINT.unpack_from(raw, base + pos)[0]
+    n2 = _UINT.unpack_from(raw, _BASE + pos)[0]
     pos = (pos + 4 + n2 + 7) & ~7
-    if base + pos + _POSE.size > len(raw) or sec < 0:
+    if _BASE + pos + _POSE.size > len(raw):
         return None
-    pose = _POSE.unpack_from(raw, base + pos)
+    pose = _POSE.unpack_from(raw, _BASE + pos)
     try:
         frame_id = frame.decode('utf-8')
     except UnicodeDecodeError:
         return None
-    return sec * NS_PER_S + nsec, frame_id, pose
+    return stamp_ns, frame_id, pose
+
+
+def twist_from_cdr(raw: bytes, stamped: bool) -> tuple[float, float, int | None] | None:
+    """``(linear.x, angular.z, stamp ns or None)`` of a serialized Twist or TwistStamped
+    (``stamped``), read from the little-endian CDR bytes (the simulator's command input: rclpy's
+    conversion of a TwistStamped costs about 15 us). None for any other encoding or a buffer too
+    short; deserialize the message then."""
+    stamp_ns: int | None = None
+    pos = 0
+    if stamped:
+        head = _cdr_header(raw)
+        if head is None:
+            return None
+        stamp_ns, _, pos = head
+        pos = (pos + 7) & ~7
+    elif len(raw) < 4 or raw[:2] != _CDR_LE:
+        return None
+    if _BASE + pos + _TWIST.size > len(raw):
+        return None
+    t = _TWIST.unpack_from(raw, _BASE + pos)
+    return t[0], t[5], stamp_ns

@@ -41,6 +41,7 @@ import numpy as np
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy)
 from rclpy.qos_overriding_options import QoSOverridingOptions
+from rclpy.serialization import deserialize_message
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Float64MultiArray
 
@@ -51,7 +52,8 @@ from pkblc_ros.core.robot import integrate_arc, RobotParams, saturate, wheels_to
 from pkblc_ros.core.sim import initial_pose, LoopParams, n_steps
 from pkblc_ros.core.trajectories import make_trajectory, TRAJECTORIES
 from pkblc_ros.errors import ConfigError
-from pkblc_ros.ros.conversions import ns_to_time, pose_covariance_6x6, seconds_to_ns
+from pkblc_ros.ros.conversions import (ns_to_time, pose_covariance_6x6, seconds_to_ns,
+                                       twist_from_cdr)
 from pkblc_ros.ros.node_main import main_for, PkblcNode, SubscriptionWaiter, TICK
 from pkblc_ros.ros.params import ParamsBinding
 from pkblc_ros.ros.raw import RawTemplate, try_template
@@ -182,13 +184,15 @@ class KinematicSim(PkblcNode):
         self._arrivals: list[tuple[float, float, float]] = []   # (receipt, v, omega) this period
         self._held: tuple[float, float, float] | None = None     # the command in force
         self._cmd_event = False
-        kind, topic, callback = {
-            'twist': (Twist, topics.CMD_VEL, self._on_twist),
-            'twist_stamped': (TwistStamped, topics.CMD_VEL, self._on_twist_stamped),
-            'wheel_speeds': (Float64MultiArray, topics.WHEEL_SPEEDS, self._on_wheels),
+        # raw: a Twist / TwistStamped is read from its CDR bytes (twist_from_cdr)
+        kind, topic, callback, raw = {
+            'twist': (Twist, topics.CMD_VEL, self._on_twist_raw, True),
+            'twist_stamped': (TwistStamped, topics.CMD_VEL, self._on_twist_raw, True),
+            'wheel_speeds': (Float64MultiArray, topics.WHEEL_SPEEDS, self._on_wheels, False),
         }[cfg.cmd_input]
+        self._cmd_stamped = cfg.cmd_input == 'twist_stamped'
         self._cmd_sub = self.create_subscription(kind, topic, callback, reliable,
-                                                 qos_overriding_options=qos_opts)
+                                                 qos_overriding_options=qos_opts, raw=raw)
 
         n = self.steps
         self.hist_pose = np.full((n, 3), np.nan)
@@ -276,12 +280,18 @@ class KinematicSim(PkblcNode):
         self._arrivals.append((now, v, w))
         self._cmd_event = True
 
-    def _on_twist(self, msg: Twist) -> None:
-        self._take(msg.linear.x, msg.angular.z, None)
-
-    def _on_twist_stamped(self, msg: TwistStamped) -> None:
-        st = msg.header.stamp
-        self._take(msg.twist.linear.x, msg.twist.angular.z, st.sec * 1_000_000_000 + st.nanosec)
+    def _on_twist_raw(self, raw: bytes) -> None:
+        cmd = twist_from_cdr(raw, self._cmd_stamped)
+        if cmd is None:   # not little-endian CDR: the generated deserializer
+            if self._cmd_stamped:
+                msg = deserialize_message(raw, TwistStamped)
+                st = msg.header.stamp
+                cmd = (msg.twist.linear.x, msg.twist.angular.z,
+                       st.sec * 1_000_000_000 + st.nanosec)
+            else:
+                msg = deserialize_message(raw, Twist)
+                cmd = (msg.linear.x, msg.angular.z, None)
+        self._take(*cmd)
 
     def _on_wheels(self, msg: Float64MultiArray) -> None:
         if len(msg.data) != 2:
