@@ -30,7 +30,7 @@ import json
 import math
 import threading
 import time
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path as FilePath
 from typing import Any
 
@@ -51,7 +51,7 @@ from pkblc_ros.core.laws.pkblc import lyapunov_rate
 from pkblc_ros.core.params import Params, spec
 from pkblc_ros.core.robot import RobotParams, saturate, twist_to_wheels
 from pkblc_ros.core.tracking import body_errors
-from pkblc_ros.core.trajectories import TimedPath
+from pkblc_ros.core.trajectories import RefSample, TimedPath
 from pkblc_ros.errors import ConfigError
 from pkblc_ros.ros.conversions import (ns_to_time, odometry_from_cdr, odometry_pose,
                                        path_to_timed_path, PathSampler, quaternion_to_yaw,
@@ -63,6 +63,48 @@ from pkblc_ros.topics import TRACKING_FIELDS
 
 _NAN = float('nan')
 _IDX = {name: i for i, name in enumerate(TRACKING_FIELDS)}
+
+TRACKING_INPUTS = ('odom_stamp', 't_ref', 'x', 'y', 'theta', 'x_d', 'y_d', 'theta_d', 'v_d',
+                   'v_raw', 'omega_raw', 'saturated', 'v', 'omega', 'law')
+"""What a command's ``~/tracking`` row is computed from (:func:`tracking_rows`): odometry stamp
+(s), reference time, measured pose, reference pose and speed, law output, saturation flag, command
+sent, and the index of the law (gains) in force. A zero command has NaN for the pose, reference
+and law output (and for odom_stamp when it answers no odometry)."""
+_IN = {name: i for i, name in enumerate(TRACKING_INPUTS)}
+
+
+def tracking_rows(inputs: np.ndarray, laws: Mapping[int, Law]) -> np.ndarray:
+    """``~/tracking`` rows (N, len(TRACKING_FIELDS)) of N commands' ``inputs`` (N,
+    len(TRACKING_INPUTS)); ``laws[i]`` is the law whose V (and, for P-KBLC, nominal V_dot) the
+    rows with ``law == i`` get. One vectorised evaluation for a whole run (the report) or one row
+    (the live topic), so both give the same bits."""
+    n = inputs.shape[0]
+    col = inputs.T
+    pose = inputs[:, _IN['x']:_IN['theta'] + 1]
+    ref = RefSample(t=col[_IN['t_ref']], x=col[_IN['x_d']], y=col[_IN['y_d']],
+                    theta=col[_IN['theta_d']], v=col[_IN['v_d']], omega=None, dx=None, dy=None,
+                    ddx=None, ddy=None)   # body_errors reads the pose only
+    e_x, e_y, e_th = body_errors(pose, ref)
+    out = np.full((n, len(TRACKING_FIELDS)), np.nan)
+    for name in ('odom_stamp', 't_ref', 'saturated', 'v_raw', 'omega_raw', 'v', 'omega'):
+        out[:, _IDX[name]] = col[_IN[name]]
+    out[:, _IDX['e_x']] = e_x
+    out[:, _IDX['e_y']] = e_y
+    out[:, _IDX['e_theta']] = e_th
+    out[:, _IDX['distance']] = np.hypot(col[_IN['x_d']] - col[_IN['x']],
+                                        col[_IN['y_d']] - col[_IN['y']])
+    which = col[_IN['law']]
+    for i, law in laws.items():
+        rows = which == i
+        if not rows.any():
+            continue
+        lyap = law.lyapunov((e_x[rows], e_y[rows], e_th[rows]))
+        if lyap is not None:
+            out[rows, _IDX['V']] = lyap
+        if law.name == 'pkblc':
+            out[rows, _IDX['V_dot_bound']] = lyapunov_rate(e_x[rows], e_th[rows],
+                                                           col[_IN['v_d']][rows], law.params)
+    return out
 
 
 @dataclasses.dataclass(frozen=True)
@@ -121,7 +163,7 @@ class Controller(PkblcNode):
         self._gains = ParamsBinding(self, law_cls.Params, prefix=cfg.law,
                                     on_change=self._on_gains)
         self.robot: RobotParams = self._robot_params.value
-        self.law: Law = make_law(cfg.law, self._gains.value, self.robot)
+        self.law: Law = make_law(cfg.law, self._gains.value, self.robot)  # the current one
         self.state = self.law.init_state(1)
         self.lockstep = cfg.mode == 'lockstep'
         self.period = 1.0 / cfg.rate_hz
@@ -179,8 +221,11 @@ class Controller(PkblcNode):
         # an array.array('d') takes the generated setter's fast path (no per-element checks)
         self._track = array.array('d', [_NAN] * len(TRACKING_FIELDS))
         self.tracking_msg.data = self._track
-        self._report_rows: array.array[float] | None = (
+        # report_path: the inputs of every command's row, evaluated at exit (tracking_rows)
+        self._report_inputs: array.array[float] | None = (
             array.array('d') if cfg.report_path else None)
+        self._inputs = array.array('d', [_NAN] * len(TRACKING_INPUTS))
+        self._laws: list[Law] = [self.law]   # every law (gains) in force during the run
         self._tracking_raw = try_template(
             self.tracking_msg, [f'data[{i}]' for i in range(len(TRACKING_FIELDS))])
 
@@ -208,11 +253,21 @@ class Controller(PkblcNode):
     # ---- parameters -----------------------------------------------------------------------
     def _on_gains(self, old: Params, new: Params) -> None:
         self.law = make_law(self.law_name, new, self.robot)
+        self._new_law()
         self.get_logger().info(f'{self.law_name} gains: {new.as_dict()}')
 
     def _on_robot(self, old: RobotParams, new: RobotParams) -> None:
         self.robot = new
         self.law = make_law(self.law_name, self._gains.value, new)
+        self._new_law()
+
+    def _new_law(self) -> None:
+        """The report keeps every law in force (its rows' V use their own gains); without a
+        report only the current one is kept."""
+        if self._report_inputs is not None:
+            self._laws.append(self.law)
+        else:
+            self._laws = [self.law]
 
     def _on_node_params(self, old: ControllerNodeParams, new: ControllerNodeParams) -> None:
         self.cfg = new
@@ -339,41 +394,36 @@ class Controller(PkblcNode):
         self._publish(v, w, cmd_ns)
         self._last_cmd = (v, w)
         self.commands += 1
-        if self._report_rows is None and not self.tracking_pub.get_subscription_count():
-            return   # nobody listens (a bag recorder or a monitor would be counted)
-        e_x, e_y, e_th = body_errors(p, sample)
-        lyap = self.law.lyapunov((e_x, e_y, e_th))
-        tr = self._track
-        tr[_IDX['odom_stamp']] = odom_ns * 1e-9
-        tr[_IDX['t_ref']] = tau
-        tr[_IDX['e_x']] = float(e_x[0])
-        tr[_IDX['e_y']] = float(e_y[0])
-        tr[_IDX['e_theta']] = float(e_th[0])
-        tr[_IDX['distance']] = math.hypot(sample.x - pose[0], sample.y - pose[1])
-        tr[_IDX['V']] = float(lyap[0]) if lyap is not None else _NAN
-        tr[_IDX['V_dot_bound']] = self._v_dot_bound(e_x, e_th, sample.v)
-        tr[_IDX['saturated']] = 1.0 if bool(sat[0]) else 0.0
-        tr[_IDX['v_raw']] = float(raw[0, 0])
-        tr[_IDX['omega_raw']] = float(raw[0, 1])
-        tr[_IDX['v']] = v
-        tr[_IDX['omega']] = w
-        self._publish_tracking()
+        self._track_inputs(odom_ns * 1e-9, tau, pose, (sample.x, sample.y, sample.theta, sample.v),
+                           (float(raw[0, 0]), float(raw[0, 1])), 1.0 if bool(sat[0]) else 0.0,
+                           v, w)
 
-    def _publish_tracking(self) -> None:
-        if self._report_rows is not None:
-            self._report_rows.extend(self._track)
+    def _track_inputs(self, odom_s: float, tau: float, pose: Sequence[float],
+                      ref: Sequence[float], raw: Sequence[float], saturated: float, v: float,
+                      w: float) -> None:
+        """Keep this command's row inputs for the report; compute and publish the row only when
+        ``~/tracking`` has a subscriber (a bag recorder or a monitor would be counted)."""
+        inp = self._inputs
+        inp[0], inp[1] = odom_s, tau
+        inp[2], inp[3], inp[4] = pose
+        inp[5], inp[6], inp[7], inp[8] = ref
+        inp[9], inp[10] = raw
+        inp[11], inp[12], inp[13] = saturated, v, w
+        inp[14] = float(len(self._laws) - 1)
+        if self._report_inputs is not None:
+            self._report_inputs.extend(inp)
         if not self.tracking_pub.get_subscription_count():
             return
+        row = tracking_rows(np.frombuffer(inp, dtype=np.float64)[None, :],
+                            {len(self._laws) - 1: self.law})[0]
+        tr = self._track
+        for i in range(len(tr)):
+            tr[i] = float(row[i])
         if self._tracking_raw is None:
-            self.tracking_msg.data = self._track
+            self.tracking_msg.data = tr
             self.tracking_pub.publish(self.tracking_msg)
         else:
-            self.tracking_pub.publish(self._tracking_raw.bytes(self._track))
-
-    def _v_dot_bound(self, e_x: np.ndarray, e_th: np.ndarray, v_d: float) -> float:
-        if self.law_name != 'pkblc':
-            return _NAN
-        return float(lyapunov_rate(e_x, e_th, np.asarray(v_d), self.law.params)[0])
+            self.tracking_pub.publish(self._tracking_raw.bytes(tr))
 
     def _within_limits(self, v: float, w: float) -> bool:
         r = self.robot
@@ -393,17 +443,9 @@ class Controller(PkblcNode):
         self._publish(0.0, 0.0, cmd_ns)
         self._last_cmd = (0.0, 0.0)
         self.zero_commands += 1
-        if self._report_rows is None and not self.tracking_pub.get_subscription_count():
-            return
-        tr = self._track
-        for i in range(len(tr)):
-            tr[i] = _NAN
-        if odom_ns is not None:
-            tr[_IDX['odom_stamp']] = odom_ns * 1e-9
-        tr[_IDX['saturated']] = 0.0
-        tr[_IDX['v']] = 0.0
-        tr[_IDX['omega']] = 0.0
-        self._publish_tracking()
+        nan3 = (_NAN, _NAN, _NAN)
+        self._track_inputs(odom_ns * 1e-9 if odom_ns is not None else _NAN, _NAN, nan3,
+                           nan3 + (_NAN,), nan3[:2], 0.0, 0.0, 0.0)
 
     def _publish(self, v: float, w: float, stamp_ns: int) -> None:
         stamp_ns = max(stamp_ns, 0)
@@ -448,16 +490,16 @@ class Controller(PkblcNode):
         self.get_logger().info(
             f'stopped with a zero command: {self.commands} commands, {self.zero_commands} zero, '
             f'{self.missed} missed periods, {self.rejected} odometry rejected')
-        if self._report_rows is not None:
+        if self._report_inputs is not None:
             self._write_report(self.cfg.report_path)
 
     def _write_report(self, path: str) -> None:
         """The run's ~/tracking rows (the zero command at exit is not one) and counters, as
         JSON, written atomically (a temporary file renamed)."""
-        n = len(TRACKING_FIELDS)
-        rows = self._report_rows
-        report = {'law': self.law_name, 'fields': list(TRACKING_FIELDS),
-                  'rows': [rows[i:i + n].tolist() for i in range(0, len(rows), n)],
+        inputs = np.frombuffer(self._report_inputs, dtype=np.float64)
+        rows = tracking_rows(inputs.reshape(-1, len(TRACKING_INPUTS)),
+                             dict(enumerate(self._laws)))
+        report = {'law': self.law_name, 'fields': list(TRACKING_FIELDS), 'rows': rows.tolist(),
                   'commands': self.commands, 'zero_commands': self.zero_commands,
                   'missed': self.missed, 'rejected': self.rejected,
                   'out_of_order': self.out_of_order}
