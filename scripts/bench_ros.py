@@ -2,15 +2,21 @@
 """ROS benchmark: lock-step closed-loop steps/s and real-time odometry-to-command latency, beside a
 bare rclpy ping-pong between two processes measured in the same run (the ceiling).
 
-    .venv-3.11/bin/python scripts/bench_ros.py [--steps 2000] [--seconds 8] [--json FILE]
+    .venv-3.11/bin/python scripts/bench_ros.py [--steps 2000] [--repeats 3] [--seconds 8]
+                                               [--json FILE]
 
 * ping-pong: std_msgs/Float64 echoed by a second process (SingleThreadedExecutor.spin), the
-  pinger waits for each echo with ``spin_once()``: round trips per second.
+  pinger waits for each echo with ``spin_once()``: round trips per second; measured before and
+  after each lock-step run (the ceiling is the median).
 * lock-step: ``pkblc-bringup --mode lockstep`` (sim, reference, controller as processes, P-KBLC on
-  the figure-eight under noise and slip): steps per second of the simulator's loop.
+  the figure-eight under noise and slip): steps per second of the simulator's loop, the median
+  of ``--repeats`` runs.
 * latency: a ``controller`` process in real time at 50 and 200 Hz driven by this process playing
   the robot (best-effort Odometry at the same rate); latency = arrival of the command here minus
   the publication of the odometry it answers (matched through ``~/tracking``'s odom_stamp).
+  Beside it, the same ping-pong paced at the same rate: the floor of any odometry-to-command
+  round trip at that cadence (between messages both processes sleep, and on this VM a process
+  woken from idle runs its first hundreds of microseconds several times slower than a hot one).
 
 Targets (issue 4): lock-step >= 1000 steps/s and >= half the ping-pong ceiling; latency median
 < 1 ms and p99 < 3 ms at 200 Hz. Figures depend on the machine's load: run it on an idle box.
@@ -19,6 +25,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import signal
 import statistics
@@ -68,7 +75,10 @@ def echo() -> None:
         rclpy.try_shutdown()
 
 
-def ping_pong(n: int) -> float:
+def ping_pong(n: int, pace_hz: float = 0.0) -> dict:
+    """Round trips through the echo process: back to back (``pace_hz`` = 0: rate) or one every
+    1 / pace_hz s (the real-time cadence: median and p99 of the round trip, the floor of the
+    odometry-to-command latency at that rate)."""
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.node import Node
@@ -96,20 +106,30 @@ def ping_pong(n: int) -> float:
             t = time.monotonic()
             while got[0] < want and time.monotonic() - t < 0.5:
                 ex.spin_once(timeout_sec=0.05)
+        rtt: list[float] = []
         t0 = time.perf_counter()
+        nxt = t0
         for i in range(n):
+            if pace_hz > 0.0:
+                nxt += 1.0 / pace_hz
+                while time.perf_counter() < nxt:
+                    time.sleep(max(0.0, nxt - time.perf_counter()))
             want = got[0] + 1
             msg.data = float(i)
+            t_send = time.perf_counter()
             pub.publish(msg)
             while got[0] < want:
                 ex.spin_once()
+            rtt.append(time.perf_counter() - t_send)
         rate = n / (time.perf_counter() - t0)
         ex.shutdown()
         node.destroy_node()
     finally:
         rclpy.try_shutdown(context=ctx)
         _stop(proc, 5.0)
-    return rate
+    rtt.sort()
+    return {'rate': rate, 'median_ms': 1e3 * statistics.median(rtt),
+            'p99_ms': 1e3 * rtt[min(len(rtt) - 1, int(0.99 * len(rtt)))]}
 
 
 def lockstep(steps: int) -> dict:
@@ -135,7 +155,8 @@ def latency(rate: float, seconds: float) -> dict:
     from std_msgs.msg import Float64MultiArray
 
     from pkblc_ros.core.trajectories import make_trajectory
-    from pkblc_ros.ros.conversions import ns_to_time, set_quaternion, trajectory_to_path
+    from pkblc_ros.ros.conversions import trajectory_to_path
+    from pkblc_ros.ros.raw import RawTemplate
     from pkblc_ros.topics import TRACKING_FIELDS
 
     log = tempfile.NamedTemporaryFile(prefix='bench_controller_', suffix='.log', delete=False)
@@ -185,6 +206,10 @@ def latency(rate: float, seconds: float) -> dict:
         waiter = SubscriptionWaiter(node, [cmd_sub, track_sub], ex)
         msg = Odometry()
         msg.header.frame_id = 'odom'
+        # the robot's side publishes pre-serialized odometry (as a C++ driver would, cheaply)
+        odom = RawTemplate(msg, ('pose.pose.position.x', 'pose.pose.position.y',
+                                 'pose.pose.orientation.z', 'pose.pose.orientation.w'),
+                           ('header.stamp',))
         period = 1.0 / rate
         clock = time.perf_counter
         t_measure = clock() + 1.0
@@ -194,12 +219,11 @@ def latency(rate: float, seconds: float) -> dict:
             if clock() >= nxt:
                 now_ns = node.get_clock().now().nanoseconds
                 s = traj.sample(min((now_ns - start_ns) * 1e-9, traj.t_end))
-                ns_to_time(now_ns, msg.header.stamp)
-                msg.pose.pose.position.x = float(s.x)
-                msg.pose.pose.position.y = float(s.y) + 0.02
-                set_quaternion(msg.pose.pose.orientation, float(s.theta))
+                h = 0.5 * float(s.theta)
+                raw = odom.bytes((float(s.x), float(s.y) + 0.02, math.sin(h), math.cos(h)),
+                                 (now_ns,))
                 sent[now_ns] = clock()
-                odom_pub.publish(msg)
+                odom_pub.publish(raw)
                 nxt += period
                 if clock() < t_measure:
                     lat.clear()
@@ -224,6 +248,8 @@ def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
     p.add_argument('--steps', type=int, default=2000, help='lock-step steps (default 2000)')
     p.add_argument('--round-trips', type=int, default=3000, help='ping-pong round trips')
+    p.add_argument('--repeats', type=int, default=3,
+                   help='lock-step runs, each followed by a ping-pong (default 3; medians)')
     p.add_argument('--seconds', type=float, default=8.0, help='latency run length per rate')
     p.add_argument('--json', metavar='FILE', help='write the figures as JSON')
     p.add_argument('--echo', action='store_true', help=argparse.SUPPRESS)
@@ -233,25 +259,36 @@ def main(argv: list[str] | None = None) -> int:
         echo()
         return 0
     load = os.getloadavg()[0]
-    pp1 = ping_pong(args.round_trips)
-    ls = lockstep(args.steps)
-    pp2 = ping_pong(args.round_trips)
+    # interleaved, so that a burst of load on the shared box hits both sides: the median of each
+    pps = [ping_pong(args.round_trips)['rate']]
+    runs = []
+    for _ in range(args.repeats):
+        runs.append(lockstep(args.steps))
+        pps.append(ping_pong(args.round_trips)['rate'])
     lat = [latency(50.0, args.seconds), latency(200.0, args.seconds)]
-    ceiling = 0.5 * (pp1 + pp2)
-    sps = ls['steps_per_s']
+    paced = {r['rate_hz']: ping_pong(int(r['rate_hz'] * args.seconds), r['rate_hz'])
+             for r in lat}
+    ceiling = statistics.median(pps)
+    each = [r['steps_per_s'] for r in runs]
+    sps = statistics.median(each)
+    ls = runs[each.index(sps)] if sps in each else runs[0]
     print(f'machine: {os.cpu_count()} cores, load average {load:.2f} at the start')
-    print(f'ping-pong ceiling       {pp1:8.0f} and {pp2:8.0f} round trips/s (mean {ceiling:.0f})')
-    print(f'lock-step closed loop   {sps:8.0f} steps/s  ({ls["steps"]} steps in '
-          f'{ls["loop_s"]:.2f} s; {sps / ceiling:.2f} x ping-pong; target >= 1000 and >= 0.50 x)')
+    print(f'ping-pong ceiling       {ceiling:8.0f} round trips/s (median of '
+          f'{", ".join(f"{v:.0f}" for v in pps)})')
+    print(f'lock-step closed loop   {sps:8.0f} steps/s  (median of '
+          f'{", ".join(f"{v:.0f}" for v in each)}; {ls["steps"]} steps in {ls["loop_s"]:.2f} s; '
+          f'{sps / ceiling:.2f} x ping-pong; target >= 1000 and >= 0.50 x)')
     for r in lat:
+        f = paced[r['rate_hz']]
         print(f'real time {r["rate_hz"]:5.0f} Hz        latency median {r["median_ms"]:.3f} ms, '
               f'p99 {r["p99_ms"]:.3f} ms, max {r["max_ms"]:.3f} ms over {r["samples"]} commands '
-              f'({r["samples"] / r["expected"]:.2f} of the odometry answered)')
+              f'({r["samples"] / r["expected"]:.2f} of the odometry answered); bare ping-pong '
+              f'at the same cadence: median {f["median_ms"]:.3f} ms, p99 {f["p99_ms"]:.3f} ms')
     print('targets at 200 Hz: median < 1 ms, p99 < 3 ms')
     if args.json:
         Path(args.json).write_text(json.dumps(
-            {'load_average': load, 'ping_pong': [pp1, pp2], 'lockstep': ls,
-             'latency': lat}, indent=1))
+            {'load_average': load, 'ping_pong': pps, 'lockstep': runs,
+             'latency': lat, 'paced_ping_pong': paced}, indent=1))
     return 0
 
 
