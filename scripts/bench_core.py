@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 
+from pkblc_ros.core.arrays import sinc
 from pkblc_ros.core.disturbances import Disturbances, make_scenario
 from pkblc_ros.core.laws import LAW_NAMES, make_law, Reference
 from pkblc_ros.core.laws.lqr import lqr_designs
@@ -40,8 +41,9 @@ from pkblc_ros.core.trajectories import make_trajectory
 # computes once per reference (the LQR gain schedule through its DARE, the path polyline of the
 # geometric laws) is computed here once before the timed loop too. ``noisy`` adds measurement
 # noise (sigma 0.02) and per-step wheel slip (per-robot mean U(0.05, 0.25), jitter 0.05, clip to
-# [0, 0.9]) drawn from one generator. test/unit/test_bench_bare.py checks that in the ideal case
-# every loop ends at the core simulator's final poses (same law, not a cheaper one).
+# [0, 0.9]) drawn from one generator; the normalised sinc is ``core.arrays.sinc`` (np.sinc bit
+# for bit, without its Python-level overhead). test/unit/test_bench_bare.py checks that in the
+# ideal case every loop ends at the core simulator's final poses (same law, not a cheaper one).
 # ---------------------------------------------------------------------------------------------
 
 BareRun = tuple[float, np.ndarray]
@@ -115,7 +117,7 @@ def bare_pkblc(n: int, steps: int, noisy: bool, trajectory: str = 'figure_eight'
             v = v * (1.0 - sl[:, 0])
             w = w * (1.0 - sl[:, 1])
         h = half_dt * w
-        cc = dt * v * np.sinc(h / cpi)
+        cc = dt * v * sinc(h / cpi)
         mid = th + h
         x = x + cc * np.cos(mid)
         y = y + cc * np.sin(mid)
@@ -162,7 +164,7 @@ def bare_lqr(n: int, steps: int, noisy: bool, trajectory: str = 'figure_eight',
             v = v * (1.0 - sl[:, 0])
             w = w * (1.0 - sl[:, 1])
         h = half_dt * w
-        cc = dt * v * np.sinc(h / cpi)
+        cc = dt * v * sinc(h / cpi)
         mid = th + h
         x = x + cc * np.cos(mid)
         y = y + cc * np.sin(mid)
@@ -214,7 +216,7 @@ def bare_sliding_mode(n: int, steps: int, noisy: bool, trajectory: str = 'figure
             v = v * (1.0 - sl[:, 0])
             w = w * (1.0 - sl[:, 1])
         h = half_dt * w
-        cc = dt * v * np.sinc(h / cpi)
+        cc = dt * v * sinc(h / cpi)
         mid = th + h
         x = x + cc * np.cos(mid)
         y = y + cc * np.sin(mid)
@@ -292,7 +294,7 @@ def bare_pid(n: int, steps: int, noisy: bool, trajectory: str = 'figure_eight',
             v = v * (1.0 - sl[:, 0])
             w = w * (1.0 - sl[:, 1])
         h = half_dt * w
-        cc = dt * v * np.sinc(h / cpi)
+        cc = dt * v * sinc(h / cpi)
         mid = th + h
         x = x + cc * np.cos(mid)
         y = y + cc * np.sin(mid)
@@ -423,7 +425,7 @@ def _bare_pursuit(law: str, n: int, steps: int, noisy: bool, trajectory: str, dt
             v = v * (1.0 - sl[:, 0])
             w = w * (1.0 - sl[:, 1])
         h = half_dt * w
-        cc = dt * v * np.sinc(h / cpi)
+        cc = dt * v * sinc(h / cpi)
         mid = th + h
         x = x + cc * np.cos(mid)
         y = y + cc * np.sin(mid)
@@ -507,7 +509,7 @@ def bare_stanley(n: int, steps: int, noisy: bool, trajectory: str = 'figure_eigh
             v = v * (1.0 - sl[:, 0])
             w = w * (1.0 - sl[:, 1])
         h = half_dt * w
-        cc = dt * v * np.sinc(h / cpi)
+        cc = dt * v * sinc(h / cpi)
         mid = th + h
         x = x + cc * np.cos(mid)
         y = y + cc * np.sin(mid)
@@ -544,8 +546,8 @@ def bare_mpc_grid(n: int, steps: int, noisy: bool, trajectory: str = 'figure_eig
         v_c = vr[k] + dv
         w_c = wr[k] + dw
         a = tau2 * w_c                                       # (H, W)
-        s_tab = tau2 * np.sinc(a / cpi)
-        c_tab = tau2 * np.sin(0.5 * a) * np.sinc(a / two_cpi)
+        s_tab = tau2 * sinc(a / cpi)
+        c_tab = tau2 * np.sin(0.5 * a) * sinc(a / two_cpi)
         fx, fy, fdx, fdy, _, _ = deriv(tr[k] + tau)
         c, s = np.cos(tm), np.sin(tm)
         gx = fx[:, None] - xm
@@ -579,7 +581,7 @@ def bare_mpc_grid(n: int, steps: int, noisy: bool, trajectory: str = 'figure_eig
             v = v * (1.0 - sl[:, 0])
             w = w * (1.0 - sl[:, 1])
         h = half_dt * w
-        cc = dt * v * np.sinc(h / cpi)
+        cc = dt * v * sinc(h / cpi)
         mid = th + h
         x = x + cc * np.cos(mid)
         y = y + cc * np.sin(mid)

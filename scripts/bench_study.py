@@ -10,12 +10,16 @@ each as the real command (``pkblc-study run ... --workers W``, figures and Rerun
 the peak memory of the whole process tree (psutil, sampled every 50 ms) and the study's own
 robot-step throughput. Beside it, in the same run and on the same number of worker processes, the
 core benchmark's bare numpy ceilings (``scripts/bench_core.py: BARE``, one hand-written loop per
-law, proven to be the core law by test/unit/test_bench_bare.py) run the SAME batches: every work
-unit's (law, trajectory, rows, steps) from the study's ``timing.csv``, with noise and slip. The
-ceiling's time is the sum of the loops' own timed seconds over the workers (no pool, no set-up:
-the most favourable figure for the ceiling). Two ratios ceiling / study:
+law, shown to end at the core law's poses in the ideal case by test/unit/test_bench_bare.py) run
+the SAME batches: every work unit's (law, trajectory, rows, steps) from the study's
+``timing.csv``. A unit holds the rows of all three scenarios, so the loops draw noise and slip for
+every row (the same numpy calls per step as for the disturbed rows only). The ceiling's time is
+the sum of the loops' own timed seconds over the workers (no pool, no set-up: the most favourable
+figure for the ceiling). Three ratios ceiling / study:
 
 * same law mix (the target, <= 2): each batch on its own law's bare loop;
+* ideal-only bound: the same loops without noise or slip (less work than the study: the ratio's
+  upper bound);
 * P-KBLC only (the old figure, kept for honesty): every batch on the bare unicycle + P-KBLC.
 
 Per-law compute time comes from ``timing.csv``. Figures, never assertions (targets: paper study
@@ -54,12 +58,12 @@ def _bench_core():
 _BENCH_CORE = None
 
 
-def bare_batch(law: str, trajectory: str, rows: int, steps: int) -> float:
+def bare_batch(law: str, trajectory: str, rows: int, steps: int, noisy: bool = True) -> float:
     """Seconds of the timed loop of ``law``'s bare ceiling for one batch (runs in a worker)."""
     global _BENCH_CORE
     if _BENCH_CORE is None:
         _BENCH_CORE = _bench_core()
-    rate = _BENCH_CORE.BARE[law](rows, steps, True, trajectory)[0]
+    rate = _BENCH_CORE.BARE[law](rows, steps, noisy, trajectory)[0]
     return rows * steps / rate
 
 
@@ -129,7 +133,8 @@ def run_study(config: Path, out: Path, workers: int, extra: list[str]) -> dict:
                         for t in timing]}
 
 
-def bare(batches: list[tuple[str, str, int, int]], workers: int) -> list[float]:
+def bare(batches: list[tuple[str, str, int, int]], workers: int,
+         noisy: bool = True) -> list[float]:
     """Timed-loop seconds of every batch's bare ceiling, run on ``workers`` processes at once
     (largest batches first, as the study schedules them)."""
     from pkblc_ros.study.runner import COST_HINT
@@ -139,7 +144,7 @@ def bare(batches: list[tuple[str, str, int, int]], workers: int) -> list[float]:
     with cf.ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
         list(pool.map(bare_batch, ['pkblc'] * workers, ['line'] * workers, [1] * workers,
                       [10] * workers))   # start the workers before timing
-        futures = {pool.submit(bare_batch, *batches[i]): i for i in order}
+        futures = {pool.submit(bare_batch, *batches[i], noisy): i for i in order}
         seconds = [0.0] * len(batches)
         for fut in cf.as_completed(futures):
             seconds[futures[fut]] = fut.result()
@@ -182,10 +187,11 @@ def main() -> int:
             batches = res.pop('batches')
             mix = bare(batches, args.workers)
             only = bare([('pkblc',) + b[1:] for b in batches], args.workers)
+            ideal = bare(batches, args.workers, noisy=False)
             for (law, *_), sec in zip(batches, mix):
                 d = res['per_law'][law]
                 d['bare_seconds'] = d.get('bare_seconds', 0.0) + sec
-            for key, secs in (('mix', mix), ('pkblc', only)):
+            for key, secs in (('mix', mix), ('pkblc', only), ('ideal', ideal)):
                 ceiling = res['robot_steps'] / (sum(secs) / args.workers)
                 res[f'bare_{key}_throughput'] = ceiling
                 res[f'ratio_{key}'] = ceiling / res['throughput']
@@ -196,27 +202,32 @@ def main() -> int:
                   f'{res["peak_rss_bytes"] / GIB:.2f} GiB, {res["throughput"]:,.0f} '
                   f'robot-steps/s; same-law-mix bare {res["bare_mix_throughput"]:,.0f} '
                   f'({res["ratio_mix"]:.2f}x, {res["ratio_mix_busy"]:.2f}x without pool '
-                  f'start-up); P-KBLC-only bare {res["bare_pkblc_throughput"]:,.0f} '
-                  f'({res["ratio_pkblc"]:.2f}x)', flush=True)
+                  f'start-up); ideal-only bound {res["bare_ideal_throughput"]:,.0f} '
+                  f'({res["ratio_ideal"]:.2f}x); P-KBLC-only bare '
+                  f'{res["bare_pkblc_throughput"]:,.0f} ({res["ratio_pkblc"]:.2f}x)', flush=True)
     results['load_average_after'] = os.getloadavg()
     lines = ['## Benchmark', '',
              f'`python scripts/bench_study.py` on this machine ({results["cpus"]} CPUs, '
              f'{args.workers} workers; load average before '
              f'{results["load_average_before"][0]:.2f}, after '
-             f'{results["load_average_after"][0]:.2f}: other jobs shared the cores). Command '
+             f'{results["load_average_after"][0]:.2f}). Command '
              '= the whole `pkblc-study run` (start-up, pool, report, figures, Rerun); study = the '
              'runs alone. Ceiling = the core benchmark\'s bare numpy loops '
-             '(`scripts/bench_core.py: BARE`, one hand-written loop per law, proven to be the '
-             'core law by `test/unit/test_bench_bare.py`) over the same batches (law, '
-             'trajectory, rows x steps, with noise and slip) on the same number of processes, '
+             '(`scripts/bench_core.py: BARE`, one hand-written loop per law, shown to end at the '
+             'core law\'s poses in the ideal case by `test/unit/test_bench_bare.py`) over the '
+             'same batches (law, trajectory, rows x steps) on the same number of processes, '
              'measured in the same run; its time is the loops\' own seconds summed over the '
-             'workers. **Same law mix** runs every batch on its own law\'s loop (the target); '
-             '**P-KBLC only** runs every batch on the bare unicycle + P-KBLC (the old, '
-             'flattering ceiling, kept for comparison).', '',
+             'workers. Every study batch holds the rows of all three scenarios (ideal, noise, '
+             'noise + slip), so the bare loop draws noise and slip for every row: the same '
+             'numpy calls per step as drawing them for the disturbed rows only, and fewer than '
+             'masking them. **Same law mix** runs every batch on its own law\'s loop (the '
+             'target); **ideal-only bound** runs the same loops without any disturbance (less '
+             'work than the study does: an upper bound on the ratio); **P-KBLC only** runs every '
+             'batch on the bare unicycle + P-KBLC (the old ceiling, for comparison).', '',
              '| case | runs | command (s) | study (s) | peak RSS (GiB) | robot-steps/s | '
-             'same-law-mix ceiling | ceiling / study | without pool start-up | P-KBLC-only '
-             'ceiling | ceiling / study | without pool start-up |',
-             '| --- ' + '| ---: ' * 11 + '|']
+             'same-law-mix ceiling | ceiling / study | without pool start-up | ideal-only bound '
+             '| bound / study | P-KBLC-only ceiling | ceiling / study | without pool start-up |',
+             '| --- ' + '| ---: ' * 13 + '|']
     for name in ('paper', 'large', 'pkblc_only'):
         if name not in results:
             continue
@@ -225,6 +236,7 @@ def main() -> int:
                      f'{r["study_seconds"]:.2f} | {r["peak_rss_bytes"] / GIB:.2f} | '
                      f'{r["throughput"]:,.0f} | {r["bare_mix_throughput"]:,.0f} | '
                      f'{r["ratio_mix"]:.2f} | {r["ratio_mix_busy"]:.2f} | '
+                     f'{r["bare_ideal_throughput"]:,.0f} | {r["ratio_ideal"]:.2f} | '
                      f'{r["bare_pkblc_throughput"]:,.0f} | {r["ratio_pkblc"]:.2f} | '
                      f'{r["ratio_pkblc_busy"]:.2f} |')
     lines += ['', 'Throughputs in robot-steps/s. "Without pool start-up" divides by the '

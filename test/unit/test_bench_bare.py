@@ -7,8 +7,10 @@ of ``simulate(make_law(name), ...)`` from the same initial poses. The loops repe
 floating-point operations in the same order, so the poses agree bit for bit; the test allows
 1e-9 m (rad) so that a harmless reassociation in either would not fail it, while any different
 algorithm (a smaller search window, another gain, a missing clip) moves the poses by millimetres.
-The initial poses include one far off the path, so the saturation of v, omega and of the wheel
-speeds and the PID's integrator freeze are exercised too.
+The initial poses include three far off the path (one turned almost backwards), so the clipped
+branch of the saturation (v, omega, wheel speeds) and the PID's integrator freeze are exercised
+for every law that reaches a limit from them: all but the pure-pursuit pair, whose commands stay
+within the default robot's limits from these starts (test_the_far_robots_saturate).
 """
 from __future__ import annotations
 
@@ -37,9 +39,10 @@ BENCH = _bench_core()
 
 
 def _poses(trajectory):
-    base = initial_pose(trajectory, LoopParams(), 5)
+    base = initial_pose(trajectory, LoopParams(), 7)
     offsets = np.array([[0.0, 0.0, 0.0], [0.05, -0.03, 0.1], [-0.04, 0.06, -0.2],
-                        [0.02, 0.02, 0.4], [0.8, -0.6, 1.2]])   # the last one saturates
+                        [0.02, 0.02, 0.4], [0.8, -0.6, 1.2],   # the last three saturate
+                        [0.3, 0.3, 2.8], [-0.5, 0.4, -2.5]])
     return base + offsets
 
 
@@ -60,18 +63,26 @@ def test_bare_loop_is_the_core_law(law, trajectory):
     assert np.abs(bare - core.final_pose).max() <= TOL
 
 
-def test_the_far_robot_saturates():
-    """The check above covers the clipped branch: the far robot's first commands saturate."""
-    from pkblc_ros.core.robot import RobotParams, saturate
-    from pkblc_ros.core.laws import Reference
-    traj = make_trajectory('figure_eight')
-    pose = _poses(traj)[-1:]
-    law = make_law('pkblc')
-    raw, _ = law.step(0.0, pose, Reference.of(traj, 0.0), law.init_state(1), 0.02)
-    assert saturate(raw, RobotParams())[1].all()
+NEVER_SATURATE = {'pure_pursuit', 'adaptive_pure_pursuit'}
+
+
+@pytest.mark.parametrize('law', sorted(set(LAW_NAMES) - NEVER_SATURATE))
+def test_the_far_robots_saturate(law):
+    """The check above covers the clipped branch: from the far starts of _poses, the law's
+    commands reach a limit on at least one of the trajectories it is checked on."""
+    hit = False
+    for name in ('figure_eight', 'circle', 'sine'):
+        traj = make_trajectory(name)
+        res = simulate(make_law(law), traj, _poses(traj)[4:], dt=0.02, steps=200, record='all')
+        hit = hit or bool(res.saturated.any())
+    assert hit
 
 
 @pytest.mark.parametrize('law', LAW_NAMES)
 def test_noisy_bare_loop_runs(law):
+    """With noise and slip the loop runs the same law on disturbed poses and commands: finite,
+    and not the ideal run."""
     rate, pose = BENCH.BARE[law](4, 50, True)
+    _, ideal = BENCH.BARE[law](4, 50, False)
     assert rate > 0.0 and pose.shape == (4, 3) and np.isfinite(pose).all()
+    assert np.abs(pose - ideal).min() > 0.0
