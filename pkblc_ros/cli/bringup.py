@@ -409,8 +409,8 @@ def run(args: argparse.Namespace, extras: Sequence[Extra] = ()) -> int:
             failed = _wait_sim(procs, t0 + timeout)
             wall = time.monotonic() - t0
     finally:
+        origin = collector.origin()   # the latched path, while its publisher is still up
         codes = procs.stop_all()
-        origin = collector.origin()
         collector.close()
     if failed:
         print(f'pkblc-bringup: error: {failed}', file=sys.stderr)
@@ -436,7 +436,7 @@ def run(args: argparse.Namespace, extras: Sequence[Extra] = ()) -> int:
              else None,
              'missed_periods': missed, 'sim_missed': report['missed'],
              'sim_late': report['late'], 'resent': report['resent'],
-             'tracking_messages': len(collector_tracking), 'exit_codes': codes,
+             'tracking_rows': len(collector_tracking), 'exit_codes': codes,
              'domain_id': int(env['ROS_DOMAIN_ID'])}
     say(f'{facts["steps"]} steps in {report["loop_s"]:.2f} s ({facts["steps_per_s"]:.0f} steps/s; '
         f'{wall:.2f} s with start-up), '

@@ -10,7 +10,8 @@
   odometry stamp.
 * Output: ``cmd_vel`` (Twist, or TwistStamped with ``enable_stamped_cmd_vel``), optionally
   ``wheel_speeds`` ([left, right] rad/s), and ``~/tracking`` (layout
-  :data:`pkblc_ros.topics.TRACKING_FIELDS`) for every command.
+  :data:`pkblc_ros.topics.TRACKING_FIELDS`) for every command while it has a subscriber; with
+  ``report_path`` every command's row goes to that JSON file at exit.
 * Safety: non-finite or degenerate odometry is rejected (counted, throttled warning); the command
   is zero when odometry is older than ``odom_timeout``, the reference is missing, stale
   (``reference_timeout``), not started or ended, and on SIGINT / SIGTERM before exit. Commands go
@@ -192,6 +193,7 @@ class Controller(PkblcNode):
                               history=HistoryPolicy.KEEP_LAST)
         qos_opts = QoSOverridingOptions.with_default_policies()
         # every message of the hot path is serialized once and patched per publish (ros.raw)
+        log = self.get_logger()
         if cfg.enable_stamped_cmd_vel:
             self.cmd_msg: Twist | TwistStamped = TwistStamped()
             self.cmd_msg.header.frame_id = cfg.base_frame
@@ -199,35 +201,34 @@ class Controller(PkblcNode):
             self.cmd_pub = self.create_publisher(TwistStamped, topics.CMD_VEL, reliable,
                                                  qos_overriding_options=qos_opts)
             self._cmd_raw = try_template(self.cmd_msg, ('twist.linear.x', 'twist.angular.z'),
-                                         ('header.stamp',))
+                                         ('header.stamp',), logger=log)
         else:
             self.cmd_msg = Twist()
             self._twist = self.cmd_msg
             self.cmd_pub = self.create_publisher(Twist, topics.CMD_VEL, reliable,
                                                  qos_overriding_options=qos_opts)
-            self._cmd_raw = try_template(self.cmd_msg, ('linear.x', 'angular.z'))
+            self._cmd_raw = try_template(self.cmd_msg, ('linear.x', 'angular.z'), logger=log)
         self.wheel_pub = None
         if cfg.publish_wheel_speeds:
             self.wheel_msg = Float64MultiArray()
             self.wheel_msg.data = [0.0, 0.0]
             self.wheel_pub = self.create_publisher(Float64MultiArray, topics.WHEEL_SPEEDS,
                                                    reliable, qos_overriding_options=qos_opts)
-            self._wheel_raw = try_template(self.wheel_msg, ('data[0]', 'data[1]'))
+            self._wheel_raw = try_template(self.wheel_msg, ('data[0]', 'data[1]'), logger=log)
         track_qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
                                durability=DurabilityPolicy.VOLATILE,
                                history=HistoryPolicy.KEEP_LAST)
         self.tracking_pub = self.create_publisher(Float64MultiArray, '~/tracking', track_qos)
         self.tracking_msg = tracking_message()
         # an array.array('d') takes the generated setter's fast path (no per-element checks)
-        self._track = array.array('d', [_NAN] * len(TRACKING_FIELDS))
-        self.tracking_msg.data = self._track
+        self.tracking_msg.data = array.array('d', [_NAN] * len(TRACKING_FIELDS))
         # report_path: the inputs of every command's row, evaluated at exit (tracking_rows)
         self._report_inputs: array.array[float] | None = (
             array.array('d') if cfg.report_path else None)
         self._inputs = array.array('d', [_NAN] * len(TRACKING_INPUTS))
         self._laws: list[Law] = [self.law]   # every law (gains) in force during the run
         self._tracking_raw = try_template(
-            self.tracking_msg, [f'data[{i}]' for i in range(len(TRACKING_FIELDS))])
+            self.tracking_msg, [f'data[{i}]' for i in range(len(TRACKING_FIELDS))], logger=log)
 
         latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL,
@@ -404,26 +405,23 @@ class Controller(PkblcNode):
         """Keep this command's row inputs for the report; compute and publish the row only when
         ``~/tracking`` has a subscriber (a bag recorder or a monitor would be counted)."""
         inp = self._inputs
-        inp[0], inp[1] = odom_s, tau
-        inp[2], inp[3], inp[4] = pose
-        inp[5], inp[6], inp[7], inp[8] = ref
-        inp[9], inp[10] = raw
-        inp[11], inp[12], inp[13] = saturated, v, w
-        inp[14] = float(len(self._laws) - 1)
+        inp[_IN['odom_stamp']], inp[_IN['t_ref']] = odom_s, tau
+        inp[_IN['x']], inp[_IN['y']], inp[_IN['theta']] = pose
+        inp[_IN['x_d']], inp[_IN['y_d']], inp[_IN['theta_d']], inp[_IN['v_d']] = ref
+        inp[_IN['v_raw']], inp[_IN['omega_raw']] = raw
+        inp[_IN['saturated']], inp[_IN['v']], inp[_IN['omega']] = saturated, v, w
+        inp[_IN['law']] = float(len(self._laws) - 1)
         if self._report_inputs is not None:
             self._report_inputs.extend(inp)
         if not self.tracking_pub.get_subscription_count():
             return
         row = tracking_rows(np.frombuffer(inp, dtype=np.float64)[None, :],
-                            {len(self._laws) - 1: self.law})[0]
-        tr = self._track
-        for i in range(len(tr)):
-            tr[i] = float(row[i])
+                            {len(self._laws) - 1: self.law})[0].tolist()
         if self._tracking_raw is None:
-            self.tracking_msg.data = tr
+            self.tracking_msg.data = array.array('d', row)
             self.tracking_pub.publish(self.tracking_msg)
         else:
-            self.tracking_pub.publish(self._tracking_raw.bytes(tr))
+            self.tracking_pub.publish(self._tracking_raw.bytes(row))
 
     def _within_limits(self, v: float, w: float) -> bool:
         r = self.robot

@@ -52,6 +52,7 @@ class Robot:
         self.path_pub.publish(trajectory_to_path(self.traj, start_ns=self.start_ns,
                                                  spacing=0.02, frame_id='odom'))
         self.mode = 'good'
+        self.sent: dict[int, tuple[float, float, float]] = {}   # odometry stamp -> pose
         self._stop = threading.Event()
         self.last_odom = 0.0
         self._thread = threading.Thread(target=self._loop, daemon=True)
@@ -78,6 +79,8 @@ class Robot:
                 set_quaternion(msg.pose.pose.orientation, float(s.theta))
                 if self.mode == 'nan':
                     msg.pose.pose.position.x = float('nan')
+                p = msg.pose.pose.position
+                self.sent[now] = (p.x, p.y, float(s.theta))
                 self.odom_pub.publish(msg)
                 if self.mode == 'good':
                     self.last_odom = time.monotonic()
@@ -230,3 +233,22 @@ def test_report_file_holds_every_tracking_row_it_published(probe: Any, start_nod
     # the probe matched a little after the controller started publishing: a suffix of the rows
     assert wait_for(lambda: len(live) > 25, 2.0)
     assert np.array_equal(np.array(rows[-len(live):]), np.array(live), equal_nan=True)
+    # the rows' contents: each command as the robot received it (the last one received is the
+    # zero at exit, not a row), and the errors of the pose it was computed from
+    field = {name: i for i, name in enumerate(TRACKING_FIELDS)}
+    table = np.array(rows)
+    got = [(c[1], c[2]) for c in robot.cmds[:-1]]
+    assert got and [tuple(r) for r in table[-len(got):, [field['v'], field['omega']]]] == got
+    stamps = np.array(sorted(robot.sent))
+    done = table[np.isfinite(table[:, field['t_ref']])]
+    assert len(done) == data['commands']
+    from pkblc_ros.core.tracking import body_errors
+    for r in done:
+        k = int(np.argmin(np.abs(stamps * 1e-9 - r[field['odom_stamp']])))
+        assert abs(stamps[k] * 1e-9 - r[field['odom_stamp']]) < 1e-6
+        x, y, th = robot.sent[int(stamps[k])]
+        e_x, e_y, e_th = body_errors(np.array([[x, y, th]]),
+                                     robot.traj.sample(float(r[field['t_ref']])))
+        np.testing.assert_allclose([r[field['e_x']], r[field['e_y']], r[field['e_theta']]],
+                                   [e_x[0], e_y[0], e_th[0]], atol=1e-6)
+        assert r[field['distance']] == pytest.approx(math.hypot(e_x[0], e_y[0]), abs=1e-6)

@@ -37,7 +37,8 @@ def test_lockstep_ros_run_reproduces_core_simulation(law: str, tmp_path: Path) -
     assert ros['in_tolerance_pct'] == core['in_tolerance_pct']
     assert ros['accepted'] == core['accepted']
     assert ros['saturated_pct'] == core['saturated_pct']
-    assert out['tracking_messages'] >= 2000
+    # one tracking row per step: a re-sent odometry is answered without stepping the law again
+    assert out['tracking_rows'] == 2000
 
 
 def test_lockstep_determinism_covers_two_laws() -> None:
