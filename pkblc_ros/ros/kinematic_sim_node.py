@@ -53,7 +53,7 @@ from pkblc_ros.core.sim import initial_pose, LoopParams, n_steps
 from pkblc_ros.core.trajectories import make_trajectory, TRAJECTORIES
 from pkblc_ros.errors import ConfigError
 from pkblc_ros.ros.conversions import (ns_to_time, pose_covariance_6x6, seconds_to_ns,
-                                       twist_from_cdr)
+                                       time_to_ns, twist_from_cdr)
 from pkblc_ros.ros.node_main import main_for, PkblcNode, SubscriptionWaiter, TICK
 from pkblc_ros.ros.params import ParamsBinding
 from pkblc_ros.ros.raw import RawTemplate, try_template
@@ -175,8 +175,9 @@ class KinematicSim(PkblcNode):
         self.odom_msg = self._odometry(cov)
         self.truth_msg = self._odometry([0.0] * 36)
         # serialized once; per step only the stamp, pose and twist are written (see ros.raw)
-        self._odom_raw = try_template(self.odom_msg, ODOM_FIELDS, ('header.stamp',))
-        self._truth_raw = try_template(self.truth_msg, ODOM_FIELDS, ('header.stamp',))
+        log = self.get_logger()
+        self._odom_raw = try_template(self.odom_msg, ODOM_FIELDS, ('header.stamp',), logger=log)
+        self._truth_raw = try_template(self.truth_msg, ODOM_FIELDS, ('header.stamp',), logger=log)
         self.clock_msg = Clock()
 
         # latest command: (v, omega, stamp_ns or None, monotonic receipt time)
@@ -243,11 +244,10 @@ class KinematicSim(PkblcNode):
         self.hist_pose[k] = self.pose[0]
         self.hist_meas[k] = meas[0]
         self.hist_stamp[k] = stamp_ns
-        self._send(stamp_ns)
+        self._send(k, stamp_ns)
 
-    def _send(self, stamp_ns: int) -> None:
-        """Publish the odometry (and ground truth, clock) of the step recorded at ``stamp_ns``."""
-        k = self.k
+    def _send(self, k: int, stamp_ns: int) -> None:
+        """Publish the odometry (and ground truth, clock) of step k (recorded), at ``stamp_ns``."""
         if self.clock_pub is not None and self.clock_pub.get_subscription_count():
             ns_to_time(stamp_ns, self.clock_msg.clock)
             self.clock_pub.publish(self.clock_msg)
@@ -270,8 +270,7 @@ class KinematicSim(PkblcNode):
 
     def _on_path(self, msg: Path) -> None:
         if msg.poses and self._path_origin is None:
-            st = msg.poses[0].header.stamp
-            self._path_origin = st.sec * 1_000_000_000 + st.nanosec
+            self._path_origin = time_to_ns(msg.poses[0].header.stamp)
 
     # ---- commands -------------------------------------------------------------------------
     def _take(self, v: float, w: float, stamp_ns: int | None) -> None:
@@ -285,9 +284,7 @@ class KinematicSim(PkblcNode):
         if cmd is None:   # not little-endian CDR: the generated deserializer
             if self._cmd_stamped:
                 msg = deserialize_message(raw, TwistStamped)
-                st = msg.header.stamp
-                cmd = (msg.twist.linear.x, msg.twist.angular.z,
-                       st.sec * 1_000_000_000 + st.nanosec)
+                cmd = (msg.twist.linear.x, msg.twist.angular.z, time_to_ns(msg.header.stamp))
             else:
                 msg = deserialize_message(raw, Twist)
                 cmd = (msg.linear.x, msg.angular.z, None)
@@ -343,7 +340,7 @@ class KinematicSim(PkblcNode):
     def _run_lockstep(self, executor: SingleThreadedExecutor, stop: threading.Event) -> None:
         dt = self.dt
         resend = self.cfg.resend_timeout
-        stamped = self.cfg.cmd_input == 'twist_stamped'
+        stamped = self._cmd_stamped
         cmd = np.zeros((1, 2))
         waiter = SubscriptionWaiter(self, [self._cmd_sub], executor)
         clock = time.monotonic
@@ -364,7 +361,7 @@ class KinematicSim(PkblcNode):
                 waiter.wait(TICK)
                 if not self._cmd_event and clock() - sent > resend:
                     self.resent += 1
-                    self._send(stamp_ns)
+                    self._send(k, stamp_ns)
                     sent = clock()
             else:
                 return
@@ -383,7 +380,7 @@ class KinematicSim(PkblcNode):
                 return
             self.start_ns = origin
             self._loop_start = time.monotonic()
-            self._send(origin)   # step 0 again, at its time (measured once, in _prime)
+            self._send(0, origin)   # step 0 again, at its time (measured once, in _prime)
         else:
             self.start_ns = self.get_clock().now().nanoseconds
             self._loop_start = time.monotonic()
@@ -419,7 +416,7 @@ class KinematicSim(PkblcNode):
             if now > stamp - seconds_to_ns(0.2):   # no answer yet: announce step 0 again, later
                 stamp = now + seconds_to_ns(START_LEAD)
                 self.hist_stamp[0] = stamp
-                self._send(stamp)
+                self._send(0, stamp)
                 self.get_logger().info('reference did not answer in time; step 0 announced '
                                        'again')
         else:

@@ -62,12 +62,15 @@ class SubscriptionWaiter:
     ``Executor.spin_once`` rebuilds a wait set over every entity of the node in Python on every
     call (and with a timeout it builds a timer): ~170 us here, more than a lock-step round trip
     of the messages themselves. This is the pattern of ``rclpy.wait_for_message``: one persistent
-    wait set, holding the hot ``subscriptions`` and ``timers`` (taken and called here) and every
-    other subscription, timer, service and client of the node. Only when one of those others is
-    ready (a parameter request, a new reference path) does the executor run, once
-    (``spin_once(0)``), so nothing else costs the hot path, and a service is answered as soon as
-    its request arrives. The node's entities are collected again, and the executor run, at least
-    every ``service_period`` seconds (entities created later, QoS events).
+    wait set, holding the hot ``subscriptions`` and ``timers`` (taken and called here, with the
+    PkblcNode's no-op wake-up timer) and every other subscription, timer, service and client of
+    the node. Only when one of those others is ready (a parameter request, a new reference path,
+    a ``/clock`` message under ``use_sim_time``) does the executor run, once (``spin_once(0)``),
+    so nothing else costs the hot path, and a service is answered as soon as its request
+    arrives. The node's entities are collected again, and the executor run, at least every
+    ``service_period`` seconds (entities created later, QoS events). Under ``use_sim_time`` every
+    ``/clock`` message costs one executor pass: a lock-step simulator publishes ``/clock`` only
+    when something subscribes to it, so leave ``use_sim_time`` off for the lock-step controller.
     """
 
     def __init__(self, node: PkblcNode | Node, subscriptions: Sequence[Any],
@@ -85,10 +88,12 @@ class SubscriptionWaiter:
     def _collect(self) -> None:
         """The node's other entities and a wait set sized for all of them."""
         node = self._node
+        wake = getattr(node, '_wake', None)   # PkblcNode's TICK timer: called here, a no-op
+        if wake is not None and all(t is not wake for t in self._timers):
+            self._timers.append(wake)
         hot = {id(e) for e in self._subs + self._timers}
-        wake = getattr(node, '_wake', None)   # PkblcNode's TICK timer: this wait has a timeout
         self._other_subs = [e for e in node.subscriptions if id(e) not in hot]
-        self._other_timers = [e for e in node.timers if id(e) not in hot and e is not wake]
+        self._other_timers = [e for e in node.timers if id(e) not in hot]
         self._services = list(node.services)
         self._clients = list(node.clients)
         self._ws = self._rclpy.WaitSet(
@@ -118,13 +123,12 @@ class SubscriptionWaiter:
             ws.add_service(srv.handle)
         ws.wait(int(timeout * 1e9))
         n = 0
-        if self._timers or self._other_timers:
-            due = ws.get_ready_entities('timer')
-            for tmr in self._timers:
-                if tmr.handle.pointer in due and tmr.handle.is_timer_ready():
-                    tmr.handle.call_timer()
-                    tmr.callback()
-                    n += 1
+        due = ws.get_ready_entities('timer') if self._timers or self._other_timers else ()
+        for tmr in self._timers:
+            if tmr.handle.pointer in due and tmr.handle.is_timer_ready():
+                tmr.handle.call_timer()
+                tmr.callback()
+                n += 1
         ready = ws.get_ready_entities('subscription')
         if ready:
             for sub in self._subs:
@@ -133,18 +137,16 @@ class SubscriptionWaiter:
                     if info is not None:
                         sub.callback(info[0])
                         n += 1
-        if self._others_ready(ws, ready):
+        if self._others_ready(ws, ready, due):
             self._executor.spin_once(timeout_sec=0.0)
             n += 1
         return n
 
-    def _others_ready(self, ws: Any, ready_subs: Sequence[int]) -> bool:
+    def _others_ready(self, ws: Any, ready_subs: Sequence[int], due: Sequence[int]) -> bool:
         if ready_subs and any(s.handle.pointer in ready_subs for s in self._other_subs):
             return True
-        if self._other_timers:
-            due = ws.get_ready_entities('timer')
-            if any(t.handle.pointer in due for t in self._other_timers):
-                return True
+        if due and any(t.handle.pointer in due for t in self._other_timers):
+            return True
         if self._services and ws.get_ready_entities('service'):
             return True
         return bool(self._clients and ws.get_ready_entities('client'))

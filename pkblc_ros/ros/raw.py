@@ -28,11 +28,9 @@ from typing import Any
 from rclpy.serialization import serialize_message
 
 from pkblc_ros.errors import PkblcError
+from pkblc_ros.ros.conversions import _CDR_LE, _TIME, NS_PER_S
 
-NS_PER_S = 1_000_000_000
-_CDR_LE = b'\x00\x01'
 _DOUBLE = struct.Struct('<d')
-_TIME = struct.Struct('<iI')
 _PART = re.compile(r'^([A-Za-z_][A-Za-z0-9_]*)(?:\[(\d+)\])?$')
 
 
@@ -126,10 +124,13 @@ class RawTemplate:
         return bytes(buf)
 
 
-def try_template(msg: Any, doubles: Sequence[str], stamps: Sequence[str] = ()) \
-        -> RawTemplate | None:
-    """A :class:`RawTemplate`, or None when this message cannot have one (publish normally)."""
+def try_template(msg: Any, doubles: Sequence[str], stamps: Sequence[str] = (), *,
+                 logger: Any = None) -> RawTemplate | None:
+    """A :class:`RawTemplate`, or None when this message cannot have one (publish normally;
+    said once on ``logger``, an rclpy logger, if given)."""
     try:
         return RawTemplate(msg, doubles, stamps)
-    except RawTemplateError:
+    except RawTemplateError as err:
+        if logger is not None:
+            logger.info(f'{type(msg).__name__} published the ordinary way (no template: {err})')
         return None

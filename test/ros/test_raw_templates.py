@@ -79,6 +79,19 @@ def test_tracking_template_keeps_the_layout_and_writes_every_value() -> None:
     assert math.isnan(got.data[2])
 
 
+@settings(max_examples=40, deadline=None)
+@given(finite, finite)
+def test_wheel_speeds_template_equals_the_message(left: float, right: float) -> None:
+    msg = Float64MultiArray()
+    msg.data = [0.0, 0.0]   # as the controller builds it
+    t = RawTemplate(msg, ('data[0]', 'data[1]'))
+    expected = Float64MultiArray()
+    expected.data = [left, right]
+    got = deserialize_message(t.bytes((left, right)), Float64MultiArray)
+    assert got == expected
+    assert len(t.bytes((left, right))) == len(serialize_message(expected))
+
+
 def test_a_template_is_reused_without_leaking_earlier_values() -> None:
     t = RawTemplate(Twist(), ('linear.x', 'angular.z'))
     t.bytes((1.0, 2.0))
