@@ -154,10 +154,6 @@ class WheelSlip:
         np.maximum(raw, 0.0, out=raw)
         np.minimum(raw, sc.slip_max, out=raw)
 
-    def factors(self, k: int) -> FloatArray:
-        """The slip (s_v, s_w) of step k, (N, 2)."""
-        return self._slip.at(k).copy()
-
     def actuate(self, k: int, cmd: FloatArray) -> FloatArray:
         return (1.0 - self._slip.at(k)) * cmd
 

@@ -257,8 +257,8 @@ def odometry_from_cdr(raw: bytes) -> tuple[int, str, tuple[float, ...]] | None:
 
     Reads only what the controller needs from the plain little-endian CDR (XCDR1) encoding that
     rmw_fastrtps uses, which saves rclpy's conversion of the whole message (two covariance arrays,
-    a dozen nested objects: about 60 us per message). Returns None for any other encoding or a
-    buffer too short; deserialize the message then.
+    a dozen nested objects: about 35 us per message hot, measured here). Returns None for any
+    other encoding or a buffer too short; deserialize the message then.
     """
     head = _cdr_header(raw)
     if head is None:
