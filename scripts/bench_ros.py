@@ -75,6 +75,13 @@ def echo() -> None:
         rclpy.try_shutdown()
 
 
+def _spread_ms(seconds: list[float]) -> dict[str, float]:
+    """Median, p99 (nearest rank) and maximum of durations in seconds, in milliseconds."""
+    s = sorted(seconds)
+    return {'median_ms': 1e3 * statistics.median(s),
+            'p99_ms': 1e3 * s[min(len(s) - 1, int(0.99 * len(s)))], 'max_ms': 1e3 * s[-1]}
+
+
 def ping_pong(n: int, pace_hz: float = 0.0) -> dict:
     """Round trips through the echo process: back to back (``pace_hz`` = 0: rate) or one every
     1 / pace_hz s (the real-time cadence: median and p99 of the round trip, the floor of the
@@ -127,9 +134,7 @@ def ping_pong(n: int, pace_hz: float = 0.0) -> dict:
     finally:
         rclpy.try_shutdown(context=ctx)
         _stop(proc, 5.0)
-    rtt.sort()
-    return {'rate': rate, 'median_ms': 1e3 * statistics.median(rtt),
-            'p99_ms': 1e3 * rtt[min(len(rtt) - 1, int(0.99 * len(rtt)))]}
+    return {'rate': rate, **_spread_ms(rtt)}
 
 
 def lockstep(steps: int) -> dict:
@@ -237,11 +242,7 @@ def latency(rate: float, seconds: float) -> dict:
         log.close()
     if not lat:
         raise RuntimeError(f'no command received; see {log.name}')
-    lat.sort()
-    return {'rate_hz': rate, 'samples': len(lat), 'expected': n_sent,
-            'median_ms': 1e3 * statistics.median(lat),
-            'p99_ms': 1e3 * lat[min(len(lat) - 1, int(0.99 * len(lat)))],
-            'max_ms': 1e3 * lat[-1]}
+    return {'rate_hz': rate, 'samples': len(lat), 'expected': n_sent, **_spread_ms(lat)}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -270,8 +271,8 @@ def main(argv: list[str] | None = None) -> int:
              for r in lat}
     ceiling = statistics.median(pps)
     each = [r['steps_per_s'] for r in runs]
-    sps = statistics.median(each)
-    ls = runs[each.index(sps)] if sps in each else runs[0]
+    sps = statistics.median_low(each)   # a run's own figure, whatever the number of runs
+    ls = runs[each.index(sps)]
     print(f'machine: {os.cpu_count()} cores, load average {load:.2f} at the start')
     print(f'ping-pong ceiling       {ceiling:8.0f} round trips/s (median of '
           f'{", ".join(f"{v:.0f}" for v in pps)})')

@@ -231,8 +231,10 @@ class PathSampler:
                          dx=dx, dy=dy, ddx=ddx, ddy=ddy)
 
 
-_CDR_LE = b'\x00\x01'
-_TIME = struct.Struct('<iI')
+CDR_LE = b'\x00\x01'
+"""The encapsulation of plain little-endian CDR (XCDR1), as rmw_fastrtps writes it."""
+CDR_TIME = struct.Struct('<iI')
+"""builtin_interfaces/Time in CDR: int32 sec, uint32 nanosec."""
 _UINT = struct.Struct('<I')
 _POSE = struct.Struct('<7d')
 _TWIST = struct.Struct('<6d')
@@ -243,9 +245,9 @@ def _cdr_header(raw: bytes) -> tuple[int, bytes, int] | None:
     """Stamp (ns), frame_id bytes and the offset after a leading std_msgs/Header of a
     little-endian CDR (XCDR1) message, or None (another encoding, too short, negative stamp).
     Offsets are relative to the end of the 4-byte encapsulation header, as CDR aligns them."""
-    if len(raw) < 16 or raw[:2] != _CDR_LE:
+    if len(raw) < 16 or raw[:2] != CDR_LE:
         return None
-    sec, nsec = _TIME.unpack_from(raw, _BASE)
+    sec, nsec = CDR_TIME.unpack_from(raw, _BASE)
     n1 = _UINT.unpack_from(raw, _BASE + 8)[0]
     if sec < 0 or _BASE + 12 + n1 > len(raw):
         return None
@@ -292,7 +294,7 @@ def twist_from_cdr(raw: bytes, stamped: bool) -> tuple[float, float, int | None]
             return None
         stamp_ns, _, pos = head
         pos = (pos + 7) & ~7
-    elif len(raw) < 4 or raw[:2] != _CDR_LE:
+    elif len(raw) < 4 or raw[:2] != CDR_LE:
         return None
     if _BASE + pos + _TWIST.size > len(raw):
         return None

@@ -28,7 +28,7 @@ from typing import Any
 from rclpy.serialization import serialize_message
 
 from pkblc_ros.errors import PkblcError
-from pkblc_ros.ros.conversions import _CDR_LE, _TIME, NS_PER_S
+from pkblc_ros.ros.conversions import CDR_LE, CDR_TIME, NS_PER_S
 
 _DOUBLE = struct.Struct('<d')
 _PART = re.compile(r'^([A-Za-z_][A-Za-z0-9_]*)(?:\[(\d+)\])?$')
@@ -80,7 +80,7 @@ class RawTemplate:
 
     def __init__(self, msg: Any, doubles: Sequence[str], stamps: Sequence[str] = ()) -> None:
         base = serialize_message(msg)
-        if base[:2] != _CDR_LE:
+        if base[:2] != CDR_LE:
             raise RawTemplateError(f'encoding {base[:2]!r} is not little-endian CDR')
         probe = copy.deepcopy(msg)
         # sentinels: finite doubles with distinctive bit patterns, times no real message carries
@@ -97,7 +97,7 @@ class RawTemplate:
             raise RawTemplateError('the probe changed the message size')
         self._double_at = [_find_once(raw, _DOUBLE.pack(s), p)
                            for p, s in zip(doubles, sentinels)]
-        self._stamp_at = [_find_once(raw, _TIME.pack(*m), p) for p, m in zip(stamps, marks)]
+        self._stamp_at = [_find_once(raw, CDR_TIME.pack(*m), p) for p, m in zip(stamps, marks)]
         # consecutive doubles (a float64[] or a geometry_msgs/Vector3) are written by one call
         runs: list[tuple[int, int, int]] = []   # (offset, first value index, count)
         for i, at in enumerate(self._double_at):
@@ -120,7 +120,7 @@ class RawTemplate:
             if ns < 0:
                 raise RawTemplateError(f'a ROS time cannot be negative, got {ns} ns')
             sec, nsec = divmod(int(ns), NS_PER_S)
-            _TIME.pack_into(buf, at, sec, nsec)
+            CDR_TIME.pack_into(buf, at, sec, nsec)
         return bytes(buf)
 
 
