@@ -31,6 +31,8 @@ controller:
       v_max: 1.0  # limit on |v| [m/s] (> 0.0)
       omega_max: 2.5  # limit on |omega| [rad/s] (> 0.0)
       wheel_speed_max: 25.0  # limit on each |wheel speed| [rad/s] (> 0.0)
+      accel_v: 0.0  # limit on |dv/dt| of the command (0 = off) [m/s^2] (>= 0.0)
+      accel_omega: 0.0  # limit on |domega/dt| of the command (0 = off) [rad/s^2] (>= 0.0)
     pkblc:
       # longitudinal gain at zero error, k_x(0); v += k_x e_x (sec. IV eq. 1, 4.2) [1/s] (> 0.0)
       k_x0: 4.242640687119286

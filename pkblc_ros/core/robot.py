@@ -32,6 +32,15 @@ class RobotParams(Params):
     omega_max: float = spec(2.5, description='limit on |omega|', unit='rad/s', gt=0.0)
     wheel_speed_max: float = spec(25.0, description='limit on each |wheel speed|', unit='rad/s',
                                   gt=0.0)
+    accel_v: float = spec(0.0, description='limit on |dv/dt| of the command (0 = off)',
+                          unit='m/s^2', gt_eq=0.0)
+    accel_omega: float = spec(0.0, description='limit on |domega/dt| of the command (0 = off)',
+                              unit='rad/s^2', gt_eq=0.0)
+
+    @property
+    def rate_limited(self) -> bool:
+        """True when either command rate limit is on."""
+        return self.accel_v > 0.0 or self.accel_omega > 0.0
 
 
 def twist_to_wheels(cmd: FloatArray, robot: RobotParams) -> FloatArray:
@@ -86,6 +95,31 @@ def saturate(cmd: FloatArray, robot: RobotParams) -> tuple[FloatArray, BoolArray
     if finite is not None:
         saturated |= ~finite
     return out, saturated
+
+
+def rate_limit(cmd: FloatArray, prev: FloatArray, robot: RobotParams,
+               dt: float) -> tuple[FloatArray, BoolArray]:
+    """Protocol v3 step 6b: limit each command component's change per step; return (cmd, limited).
+
+    ``v_k = v_{k-1} + clip(v_s - v_{k-1}, -accel_v dt, +accel_v dt)``, the same for omega with
+    ``accel_omega`` (a limit of 0 is off), as ros2_control's diff_drive_controller limits each of
+    linear and angular velocity on its own. ``cmd`` and ``prev`` are ``(N, 2)`` [v, omega]; the
+    previous command of the first step is (0, 0). With both limits off ``cmd`` is returned as is
+    (bit for bit v2). ``limited[i]`` is True when a limit acted on robot i.
+    """
+    if not robot.rate_limited:
+        return cmd, np.zeros(cmd.shape[0], dtype=bool)
+    out = cmd.copy()
+    limited = np.zeros(cmd.shape[0], dtype=bool)
+    for j, accel in ((0, robot.accel_v), (1, robot.accel_omega)):
+        if accel > 0.0:
+            step = accel * dt
+            delta = cmd[:, j] - prev[:, j]
+            lim = clip(delta, -step, step)
+            hit = lim != delta
+            out[hit, j] = prev[hit, j] + lim[hit]
+            limited |= hit
+    return out, limited
 
 
 _LIMITS: dict[RobotParams, tuple[FloatArray, FloatArray]] = {}

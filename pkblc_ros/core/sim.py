@@ -7,7 +7,8 @@ step k, with t_k = k dt (computed, never accumulated):
 2. the metric sample uses the TRUE pose before the step (recorded here, evaluated in metrics),
 3. measurement = true pose + disturbances (noise),
 4.-5. the law maps the measured pose and the reference to a raw command,
-6. saturation (robot model, the same for every law),
+6. saturation (robot model, the same for every law), then the rate limit (protocol v3 step 6b,
+   off unless ``robot.accel_v`` / ``robot.accel_omega`` are set),
 7. the energy index uses the commanded (saturated) command (recorded here),
 8. actuation disturbances (slip),
 9. exact arc integration over dt.
@@ -25,7 +26,7 @@ from pkblc_ros.core.arrays import BoolArray, FloatArray, as_batch
 from pkblc_ros.core.disturbances import DisturbanceSource
 from pkblc_ros.core.laws.base import Law, Reference
 from pkblc_ros.core.params import Params, spec
-from pkblc_ros.core.robot import RobotParams, integrate_arc, saturate
+from pkblc_ros.core.robot import integrate_arc, rate_limit, RobotParams, saturate
 from pkblc_ros.core.tracking import body_errors
 from pkblc_ros.core.trajectories import RefSample, Trajectory
 from pkblc_ros.errors import ShapeError
@@ -172,6 +173,9 @@ def simulate(law: Law, trajectory: Trajectory, pose0: FloatArray, *,
     hist_err = np.empty((nf, k_total, 3)) if full else None
     hist_v = np.full((nf, k_total), np.nan) if full else None
     state = law.init_state(n)
+    limited = robot.rate_limited
+    prev = np.zeros((n, 2))
+    told = type(law).commanded is not Law.commanded
     law_time = 0.0
     clock = time.perf_counter
     for k in range(k_total):
@@ -184,6 +188,11 @@ def simulate(law: Law, trajectory: Trajectory, pose0: FloatArray, *,
         raw, state = law.step(sample.t, meas, ref, state, dt)
         law_time += clock() - t0
         cmd, sat = saturate(raw, robot)
+        if limited:
+            cmd, _ = rate_limit(cmd, prev, robot, dt)
+            prev = cmd
+        if told:
+            state = law.commanded(state, cmd)
         if keep:
             hist_cmd[:, k] = cmd
             hist_sat[:, k] = sat

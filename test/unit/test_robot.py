@@ -9,8 +9,8 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 from scipy.integrate import solve_ivp
 
-from pkblc_ros.core.robot import (integrate_arc, RobotParams, saturate, twist_to_wheels,
-                                  wheels_to_twist)
+from pkblc_ros.core.robot import (integrate_arc, rate_limit, RobotParams, saturate,
+                                  twist_to_wheels, wheels_to_twist)
 from pkblc_ros.errors import ConfigError
 
 ROBOT = RobotParams()
@@ -112,3 +112,28 @@ def test_integration_keeps_heading_unwrapped():
 def test_bad_robot_params_name_field_value_and_rule(field, value):
     with pytest.raises(ConfigError, match=rf'robot\.{field} with value .* must be'):
         RobotParams(**{field: value})
+
+
+@settings(max_examples=60)
+@given(arrays(np.float64, (40, 2), elements=finite), st.floats(0.1, 5.0), st.floats(0.1, 20.0))
+def test_rate_limit_never_exceeds_its_bound_and_follows_its_definition(seq, a_v, a_w):
+    robot = RobotParams(accel_v=a_v, accel_omega=a_w)
+    dt = 0.02
+    prev = np.zeros((1, 2))
+    for k in range(seq.shape[0]):
+        cmd, hit = rate_limit(seq[k:k + 1], prev, robot, dt)
+        step = np.array([a_v * dt, a_w * dt])
+        want = prev + np.clip(seq[k:k + 1] - prev, -step, step)
+        np.testing.assert_allclose(cmd, want, rtol=0, atol=1e-12)
+        assert np.all(np.abs(cmd - prev) <= step * (1 + 1e-12))
+        assert bool(hit[0]) == bool(np.any(np.abs(seq[k] - prev[0]) > step))
+        prev = cmd
+
+
+def test_rate_limit_off_passes_the_command_through_and_one_axis_alone():
+    cmd = np.array([[0.7, -2.0], [0.1, 0.2]])
+    out, hit = rate_limit(cmd, np.zeros((2, 2)), ROBOT, 0.02)
+    assert out is cmd and not hit.any()
+    out, hit = rate_limit(cmd, np.zeros((2, 2)), RobotParams(accel_v=1.0), 0.02)
+    np.testing.assert_array_equal(out, [[0.02, -2.0], [0.02, 0.2]])
+    assert hit.all()

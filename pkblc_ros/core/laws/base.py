@@ -9,7 +9,8 @@ A law is a class bound to its frozen, self-validating ``Params`` and the robot m
 * ``pose_meas`` is the measured pose ``(N, 3)`` ``[x, y, theta]``; ``ref`` is a :class:`Reference`.
 * ``step`` never mutates its inputs and returns a new state; state arrays have the batch as their
   first axis, so robot i of a batch is ``{k: v[i:i+1]}`` and a batch of N equals N single calls.
-* Saturation is NOT inside a law: the robot model applies it the same way for every law.
+* Saturation is NOT inside a law: the robot model applies it the same way for every law, then the
+  rate limit; a law that needs the command actually sent overrides :meth:`Law.commanded`.
 """
 from __future__ import annotations
 
@@ -77,6 +78,12 @@ class Law:
     def step(self, t: float, pose: FloatArray, ref: Reference, state: State,
              dt: float) -> tuple[FloatArray, State]:
         raise NotImplementedError
+
+    def commanded(self, state: State, cmd: FloatArray) -> State:
+        """Told the command ``(N, 2)`` actually sent for this step (after saturation and the rate
+        limit), so laws with integrators can unwind (anti-windup). The loop calls it only when a
+        law overrides it; the default keeps the state as it is."""
+        return state
 
     def lyapunov(self, errors: tuple[FloatArray, FloatArray, FloatArray]) -> FloatArray | None:
         """The law's Lyapunov function of the body-frame errors, if it has one."""
