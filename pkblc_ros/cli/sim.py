@@ -13,7 +13,7 @@ from typing import Any
 
 from pkblc_ros.core.disturbances import SCENARIOS
 from pkblc_ros.core.laws import LAW_NAMES
-from pkblc_ros.core.metrics import METRIC_NAMES, run_record, sim_metrics
+from pkblc_ros.core.metrics import ALL_METRIC_NAMES, run_record, sim_metrics
 from pkblc_ros.core.sim import simulate
 from pkblc_ros.core.trajectories import TRAJECTORIES
 from pkblc_ros.errors import PkblcError
@@ -59,7 +59,7 @@ def _table(record: dict[str, Any], tolerance: float) -> str:
             f"(trial {record['trial']}, seed {record['seed']}, {record['steps']} steps, "
             f'band {tolerance:g} m)')
     lines = [head]
-    for key in (*METRIC_NAMES, 'compute_us_per_step'):
+    for key in (*ALL_METRIC_NAMES, 'compute_us_per_step'):
         val = record[key]
         text = ('never' if key == 'settling_time' else 'n/a') if val is None else (
             str(val).lower() if isinstance(val, bool) else f'{val:.4f}')

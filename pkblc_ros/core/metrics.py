@@ -12,6 +12,12 @@ Beyond the paper: heading RMSE, cross-track (contour) RMSE = distance to the pat
 to the geometric laws, which do not follow the clock), final error, settling time into the band
 (NaN if the run ends outside it), share of saturated steps, and omega's total variation per second
 (chattering).
+
+Protocol v3 reports the transient and the steady state apart (:data:`PHASE_METRIC_NAMES`), split at
+``steady_after`` seconds after the first sample (10 s)::
+
+    steady_rmse   = sqrt(mean of e_k^2 over t_k - t_0 >= steady_after)   (NaN if no such sample)
+    transient_iae = sum of e_k dt over t_k - t_0 < steady_after
 """
 from __future__ import annotations
 
@@ -32,7 +38,14 @@ METRIC_NAMES: tuple[str, ...] = (
     'heading_rmse', 'cross_track_rmse', 'final_error', 'settling_time', 'saturated_pct',
     'omega_tv',
 )
-"""Per-run metric keys, in report order (all deterministic for a given seed)."""
+"""Per-run metric keys of the paper study (v2), in report order (all deterministic for a given
+seed)."""
+
+PHASE_METRIC_NAMES: tuple[str, ...] = ('steady_rmse', 'transient_iae')
+"""Protocol v3's steady-state / transient split (Table 2), computed with every other metric."""
+
+ALL_METRIC_NAMES: tuple[str, ...] = METRIC_NAMES + PHASE_METRIC_NAMES
+"""Every per-run metric key: the v2 ones first, in their order, then the v3 ones."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -46,6 +59,9 @@ class MetricParams(Params):
     accept_fraction: float = spec(0.9, description='a run is accepted when at least this share '
                                   'of its samples is inside the band (our rule)', gt=0.0,
                                   lt_eq=1.0)
+    steady_after: float = spec(10.0, description='steady state starts this long after the first '
+                               'sample (steady_rmse over t >= it, transient_iae over t < it)',
+                               unit='s', gt_eq=0.0)
 
 
 def tracking_metrics(*, t: FloatArray, dt: float | FloatArray, error: FloatArray,
@@ -67,7 +83,7 @@ def tracking_metrics(*, t: FloatArray, dt: float | FloatArray, error: FloatArray
 
     Returns
     -------
-    dict of (N,) arrays keyed by :data:`METRIC_NAMES` (accepted as 0.0 / 1.0).
+    dict of (N,) arrays keyed by :data:`ALL_METRIC_NAMES` (accepted as 0.0 / 1.0).
     """
     p = params or MetricParams()
     e = np.asarray(error, dtype=np.float64)
@@ -83,6 +99,9 @@ def tracking_metrics(*, t: FloatArray, dt: float | FloatArray, error: FloatArray
     ok = (last_out >= 0) & (last_out < k - 1)
     settle[ok] = t[last_out[ok] + 1] - t[0]
     omega = cmd[:, :, 1]
+    since = np.asarray(t, dtype=np.float64) - float(t[0]) if k else np.zeros(0)
+    split = int(np.argmax(since >= p.steady_after)) if (since >= p.steady_after).any() else k
+    e_steady = e[:, split:]    # slices, not masks: a row's sums do not depend on the batch
     out = {
         'rmse': np.sqrt(np.mean(e * e, axis=1)),
         'mae': np.mean(np.abs(e), axis=1),
@@ -100,6 +119,9 @@ def tracking_metrics(*, t: FloatArray, dt: float | FloatArray, error: FloatArray
                           else np.full(n, np.nan)),
         'omega_tv': (np.abs(np.diff(omega, axis=1)).sum(axis=1) / total_time
                      if total_time > 0 else np.zeros(n)),
+        'steady_rmse': (np.sqrt(np.mean(e_steady * e_steady, axis=1)) if split < k
+                        else np.full(n, np.nan)),
+        'transient_iae': (np.abs(e[:, :split]) * w[:split]).sum(axis=1),
     }
     return out
 
@@ -117,9 +139,10 @@ def sim_metrics(result: SimResult, trajectory: Trajectory,
 
 
 def run_record(metrics: Mapping[str, FloatArray], i: int) -> dict[str, Any]:
-    """Run i of a metrics dict as a JSON-ready dict (NaN -> None, accepted -> bool)."""
+    """Run i of a metrics dict as a JSON-ready dict (NaN -> None, accepted -> bool), keyed by
+    :data:`ALL_METRIC_NAMES`."""
     out: dict[str, Any] = {}
-    for name in METRIC_NAMES:
+    for name in ALL_METRIC_NAMES:
         val = float(metrics[name][i])
         if name == 'accepted':
             out[name] = bool(val)

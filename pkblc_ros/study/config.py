@@ -70,6 +70,9 @@ class ReportParams(Params):
     rerun: bool = spec(True, description='write the Rerun recording study.rrd')
     figure_trajectory: str = spec('figure_eight', description='trajectory of Figures 1 and 2')
     figure_scenario: str = spec('noise_slip', description='scenario of Figures 1 and 2')
+    table2: bool = spec(False, description='also report the steady state and the transient '
+                        'apart (Table 2; the steady_rmse and transient_iae columns of the '
+                        'results files)')
 
 
 @dataclasses.dataclass(frozen=True)

@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from pkblc_ros.core.metrics import METRIC_NAMES
+from pkblc_ros.core.metrics import ALL_METRIC_NAMES, METRIC_NAMES, PHASE_METRIC_NAMES
 from pkblc_ros.study.config import StudyConfig
 from pkblc_ros.study.runner import RunTable, StudyResult
 
@@ -230,15 +230,22 @@ def breakdown_files(result: StudyResult, by: str) -> tuple[str, str]:
     return md, _csv(['law', by] + list(_BREAK_KEYS), body)
 
 
+def run_metric_names(config: StudyConfig) -> tuple[str, ...]:
+    """The per-run metric columns of the results files: the paper study's, plus the steady-state /
+    transient split when ``report.table2`` is on (so a v2 study's files keep their bytes)."""
+    return METRIC_NAMES + (PHASE_METRIC_NAMES if config.report.table2 else ())
+
+
 def metrics_by_law_csv(result: StudyResult) -> str:
     """Mean of every per-run metric per law (settling time over the runs that settle)."""
     cfg, tab = result.config, result.table
-    header = ['law'] + [f'{m}_mean' for m in METRIC_NAMES] + ['settled_pct']
+    names = run_metric_names(cfg)
+    header = ['law'] + [f'{m}_mean' for m in names] + ['settled_pct']
     body = []
     for spec in cfg.laws:
         mask = tab.select(law=spec.label)
         vals = []
-        for m in METRIC_NAMES:
+        for m in names:
             col = tab.column(m)[mask]
             fin = col[np.isfinite(col)]
             vals.append(fmt(fin.mean()) if fin.size else 'nan')
@@ -326,14 +333,16 @@ def comparison_files(result: StudyResult) -> tuple[str, str]:
     return md, _csv(keys, body)
 
 
-def runs_csv(table: RunTable) -> str:
-    """Per-run metrics, canonical order, shortest round-trip floats (accepted as 0/1)."""
+def runs_csv(table: RunTable, names: Sequence[str] = METRIC_NAMES) -> str:
+    """Per-run metrics ``names`` (a subset of ALL_METRIC_NAMES, in its order), canonical order,
+    shortest round-trip floats (accepted as 0/1)."""
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator='\n')
-    w.writerow(['law', 'trajectory', 'scenario', 'trial'] + list(METRIC_NAMES))
-    acc = METRIC_NAMES.index('accepted')
+    w.writerow(['law', 'trajectory', 'scenario', 'trial'] + list(names))
+    cols = [ALL_METRIC_NAMES.index(m) for m in names]
     for i in range(len(table)):
-        vals = [str(int(v)) if j == acc else fmt(v) for j, v in enumerate(table.values[i])]
+        row = table.values[i]
+        vals = [str(int(row[j])) if m == 'accepted' else fmt(row[j]) for m, j in zip(names, cols)]
         w.writerow([table.law[i], table.trajectory[i], table.scenario[i], table.trial[i]] + vals)
     return buf.getvalue()
 
@@ -382,7 +391,7 @@ def write_report(result: StudyResult, out: str | Path) -> dict[str, Path]:
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
     files: dict[str, str] = {
-        'runs.csv': runs_csv(result.table),
+        'runs.csv': runs_csv(result.table, run_metric_names(result.config)),
         'summary.md': '# Table 1\n\n' + table1_markdown(result),
         'summary.csv': table1_csv(result),
         'summary.json': summary_json(result),

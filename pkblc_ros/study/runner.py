@@ -32,7 +32,7 @@ import numpy as np
 from pkblc_ros.core.arrays import FloatArray
 from pkblc_ros.core.disturbances import Disturbances, ScenarioParams
 from pkblc_ros.core.laws import make_law
-from pkblc_ros.core.metrics import METRIC_NAMES, MetricParams, sim_metrics
+from pkblc_ros.core.metrics import ALL_METRIC_NAMES, MetricParams, sim_metrics
 from pkblc_ros.core.robot import RobotParams
 from pkblc_ros.core.sim import LoopParams, initial_pose, n_steps, simulate
 from pkblc_ros.core.trajectories import TRAJECTORIES, Trajectory
@@ -95,7 +95,8 @@ class UnitResult:
 
 @dataclasses.dataclass
 class RunTable:
-    """Per-run metrics in canonical order (law, trajectory, scenario, trial)."""
+    """Per-run metrics in canonical order (law, trajectory, scenario, trial); ``values`` has one
+    column per :data:`~pkblc_ros.core.metrics.ALL_METRIC_NAMES` entry."""
 
     law: list[str]
     trajectory: list[str]
@@ -107,7 +108,7 @@ class RunTable:
         return len(self.law)
 
     def column(self, name: str) -> FloatArray:
-        return self.values[:, METRIC_NAMES.index(name)]
+        return self.values[:, ALL_METRIC_NAMES.index(name)]
 
     def select(self, **where: str) -> np.ndarray:
         """Boolean mask of the runs matching ``law=..., trajectory=..., scenario=...``."""
@@ -224,7 +225,7 @@ def run_unit(unit: WorkUnit) -> UnitResult:
                    record='full' if keep else 'metrics', trace_rows=keep or None)
     metrics = sim_metrics(res, traj, mparams)
     values = np.column_stack([np.asarray(metrics[name], dtype=np.float64)
-                              for name in METRIC_NAMES])
+                              for name in ALL_METRIC_NAMES])
     traces: dict[int, dict[str, np.ndarray]] = {}
     if keep:
         rows_of = {'pose': None, 'cmd': None, 'error': None, 'saturated': None}
@@ -396,6 +397,6 @@ def run_study(config: StudyConfig, *, workers: int | None = None, scheduler: str
             'rows': res.rows, 'steps': res.steps, 'law_seconds': res.law_seconds,
             'wall_seconds': res.wall_seconds})
     table = RunTable(law=law, trajectory=traj, scenario=scenario, trial=trial,
-                     values=np.vstack(blocks) if blocks else np.empty((0, len(METRIC_NAMES))))
+                     values=np.vstack(blocks) if blocks else np.empty((0, len(ALL_METRIC_NAMES))))
     return StudyResult(config=config, table=table, traces=traces, timing=timing,
                        wall_seconds=time.perf_counter() - start, executor=executor)

@@ -8,7 +8,7 @@ import pytest
 
 from pkblc_ros.core.disturbances import Disturbances
 from pkblc_ros.core.laws import make_law
-from pkblc_ros.core.metrics import METRIC_NAMES, sim_metrics
+from pkblc_ros.core.metrics import ALL_METRIC_NAMES, sim_metrics
 from pkblc_ros.core.sim import initial_pose, simulate
 from pkblc_ros.study.config import load_config
 from pkblc_ros.study.runner import plan, run_study
@@ -47,7 +47,7 @@ def test_row_equals_a_single_core_run(small_config):
     row = res.table.select(law='pid', trajectory='sine', scenario='noise_slip')
     row &= np.asarray(res.table.trial) == 1
     got = res.table.values[row][0]
-    want = np.array([m[name][0] for name in METRIC_NAMES])
+    want = np.array([m[name][0] for name in ALL_METRIC_NAMES])
     assert np.array_equal(got, want, equal_nan=True)
 
 

@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 
 from pkblc_ros.core.laws import make_law
-from pkblc_ros.core.metrics import (METRIC_NAMES, MetricParams, run_record, sim_metrics,
-                                    summarize, tracking_metrics)
+from pkblc_ros.core.metrics import (ALL_METRIC_NAMES, METRIC_NAMES, MetricParams,
+                                    PHASE_METRIC_NAMES, run_record, sim_metrics, summarize,
+                                    tracking_metrics)
 from pkblc_ros.core.sim import initial_pose, LoopParams, simulate
 from pkblc_ros.core.trajectories import make_trajectory
 from pkblc_ros.errors import ConfigError
@@ -64,7 +65,7 @@ def test_sim_metrics_use_the_true_pose_and_the_path_distance():
     assert m['cross_track_rmse'][0] <= m['rmse'][0] + 1e-12   # distance to the set <= to the point
     assert m['saturated_pct'][0] >= 0.0
     rec = run_record(m, 0)
-    assert list(rec) == list(METRIC_NAMES)
+    assert list(rec) == list(ALL_METRIC_NAMES)
     assert isinstance(rec['accepted'], bool)
 
 
@@ -81,3 +82,26 @@ def test_bad_metric_params():
         MetricParams(tolerance=-0.05)
     with pytest.raises(ConfigError, match='metrics.accept_fraction with value 1.5 must be less'):
         MetricParams(accept_fraction=1.5)
+
+
+def test_steady_state_and_transient_split_at_steady_after():
+    # t = 0, 0.1, ... 0.9 s; split at 0.5 s (samples 0-4 transient, 5-9 steady)
+    err = np.array([[0.4, 0.3, 0.2, 0.1, 0.05, 0.01, 0.02, 0.0, 0.02, 0.01]])
+    m = _metrics(err, params=MetricParams(steady_after=0.5))
+    assert m['transient_iae'][0] == pytest.approx((0.4 + 0.3 + 0.2 + 0.1 + 0.05) * 0.1)
+    assert m['steady_rmse'][0] == pytest.approx(math.sqrt((0.01**2 + 2 * 0.02**2 + 0.01**2) / 5))
+    # transient + steady IAE is the whole IAE; the split is relative to the first sample
+    steady_iae = float(np.sum(err[0, 5:]) * 0.1)
+    assert m['transient_iae'][0] + steady_iae == pytest.approx(m['iae'][0])
+    shifted = tracking_metrics(t=100.0 + np.arange(10) * 0.1, dt=0.1, error=err,
+                               heading_error=np.zeros_like(err), cmd=np.zeros((1, 10, 2)),
+                               params=MetricParams(steady_after=0.5))
+    assert shifted['steady_rmse'][0] == m['steady_rmse'][0]
+    assert shifted['transient_iae'][0] == m['transient_iae'][0]
+
+
+def test_steady_state_of_a_run_shorter_than_the_transient_is_nan():
+    m = _metrics([[0.1, 0.2]], params=MetricParams(steady_after=10.0))
+    assert math.isnan(m['steady_rmse'][0])
+    assert m['transient_iae'][0] == pytest.approx(m['iae'][0])
+    assert METRIC_NAMES + PHASE_METRIC_NAMES == ALL_METRIC_NAMES
