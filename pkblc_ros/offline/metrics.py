@@ -25,20 +25,19 @@ from typing import Any
 
 import numpy as np
 
-from pkblc_ros import topics as default_topics
+from pkblc_ros import cdr, topics as default_topics
 from pkblc_ros.core.arrays import FloatArray, wrap
 from pkblc_ros.core.metrics import MetricParams, run_record, summarize, tracking_metrics
 from pkblc_ros.core.trajectories import TimedPath
 from pkblc_ros.errors import BagError, ConfigError, PkblcError
-from pkblc_ros.offline import cdr
 from pkblc_ros.offline.reader import Bag, open_bag
 
-ODOMETRY = 'nav_msgs/msg/Odometry'
+ODOMETRY = cdr.ODOMETRY.type
 PATH = 'nav_msgs/msg/Path'
-TWIST = 'geometry_msgs/msg/Twist'
-TWIST_STAMPED = 'geometry_msgs/msg/TwistStamped'
+TWIST = cdr.TWIST.type
+TWIST_STAMPED = cdr.TWIST_STAMPED.type
 MULTI_ARRAY = 'std_msgs/msg/Float64MultiArray'
-NS = 1_000_000_000
+NS = cdr.NS_PER_S
 
 
 @dataclasses.dataclass(frozen=True)
@@ -120,7 +119,7 @@ def _reference(bag: Bag, streams: _Streams, topic: str) -> tuple[TimedPath, int]
         raise BagError(f'{bag.source}: {topic} is a {msgtype}, expected {PATH}')
     try:
         fields = cdr.path(data[-1])
-        ns, x, y = fields['stamp_ns'], fields['x'], fields['y']
+        ns, x, y = fields.pose_stamp_ns, fields.x, fields.y
     except ValueError:
         msg = bag.deserialize(data[-1], msgtype)
         ns = np.array([int(p.header.stamp.sec) * NS + int(p.header.stamp.nanosec)

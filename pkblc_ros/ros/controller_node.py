@@ -47,6 +47,7 @@ from std_msgs.msg import Float64MultiArray
 
 from pkblc_ros import topics
 from pkblc_ros.core.laws import law_class, make_law
+from pkblc_ros.cdr import odometry_from_cdr
 from pkblc_ros.core.laws.base import Law, Reference
 from pkblc_ros.core.laws.pkblc import lyapunov_rate
 from pkblc_ros.core.params import Params, spec
@@ -54,9 +55,9 @@ from pkblc_ros.core.robot import RobotParams, saturate, twist_to_wheels
 from pkblc_ros.core.tracking import body_errors
 from pkblc_ros.core.trajectories import RefSample, TimedPath
 from pkblc_ros.errors import ConfigError
-from pkblc_ros.ros.conversions import (ns_to_time, odometry_from_cdr, odometry_pose,
-                                       path_to_timed_path, PathSampler, quaternion_to_yaw,
-                                       time_to_ns, tracking_message)
+from pkblc_ros.ros.conversions import (ns_to_time, odometry_pose, path_to_timed_path,
+                                       PathSampler, quaternion_to_yaw, time_to_ns,
+                                       tracking_message)
 from pkblc_ros.ros.node_main import main_for, PkblcNode, SubscriptionWaiter, TICK
 from pkblc_ros.ros.params import ParamsBinding
 from pkblc_ros.ros.raw import try_template

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import bisect
 import math
-import struct
 from collections.abc import Sequence
 
 from builtin_interfaces.msg import Time
@@ -23,12 +22,11 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 
+from pkblc_ros.cdr import NS_PER_S
 from pkblc_ros.core.arrays import FloatArray
 from pkblc_ros.core.trajectories import OMEGA_EPS, RefSample, TimedPath, Trajectory
 from pkblc_ros.errors import ConfigError
 from pkblc_ros.topics import TRACKING_FIELDS
-
-NS_PER_S = 1_000_000_000
 
 
 def yaw_to_quaternion(yaw: float) -> tuple[float, float, float, float]:
@@ -193,11 +191,10 @@ def wheel_speeds_message(left: float, right: float) -> Float64MultiArray:
 class PathSampler:
     """Fast scalar evaluation of a :class:`TimedPath` inside its span (the controller's hot path).
 
-    ``TimedPath.sample`` costs ~60 us per call through scipy for one time; this evaluates the same
-    C2 spline (the same knots, the same boundary condition, hence the same piecewise cubics)
-    with plain floats in a few microseconds, and returns the same :class:`RefSample` (section III
-    heading, speed and turn rate). Outside the span use ``TimedPath.sample`` (the controller sends
-    a zero command there anyway).
+    ``TimedPath.sample`` goes through scipy for one time; this evaluates the same C2 spline (the
+    same knots, the same boundary condition, hence the same piecewise cubics) with plain floats,
+    and returns the same :class:`RefSample` (section III heading, speed and turn rate). Outside the
+    span use ``TimedPath.sample`` (the controller sends a zero command there anyway).
     """
 
     def __init__(self, path: TimedPath) -> None:
@@ -229,74 +226,3 @@ class PathSampler:
         return RefSample(t=t, x=x, y=y, theta=math.atan2(dy, dx), v=math.sqrt(speed2),
                          omega=(dx * ddy - dy * ddx) / (speed2 + OMEGA_EPS),
                          dx=dx, dy=dy, ddx=ddx, ddy=ddy)
-
-
-CDR_LE = b'\x00\x01'
-"""The encapsulation of plain little-endian CDR (XCDR1), as rmw_fastrtps writes it."""
-CDR_TIME = struct.Struct('<iI')
-"""builtin_interfaces/Time in CDR: int32 sec, uint32 nanosec."""
-_UINT = struct.Struct('<I')
-_POSE = struct.Struct('<7d')
-_TWIST = struct.Struct('<6d')
-_BASE = 4
-
-
-def _cdr_header(raw: bytes) -> tuple[int, bytes, int] | None:
-    """Stamp (ns), frame_id bytes and the offset after a leading std_msgs/Header of a
-    little-endian CDR (XCDR1) message, or None (another encoding, too short, negative stamp).
-    Offsets are relative to the end of the 4-byte encapsulation header, as CDR aligns them."""
-    if len(raw) < 16 or raw[:2] != CDR_LE:
-        return None
-    sec, nsec = CDR_TIME.unpack_from(raw, _BASE)
-    n1 = _UINT.unpack_from(raw, _BASE + 8)[0]
-    if sec < 0 or _BASE + 12 + n1 > len(raw):
-        return None
-    return sec * NS_PER_S + nsec, raw[_BASE + 12:_BASE + 12 + max(n1 - 1, 0)], 12 + n1
-
-
-def odometry_from_cdr(raw: bytes) -> tuple[int, str, tuple[float, ...]] | None:
-    """Stamp (ns), frame_id and pose ``(x, y, z, qx, qy, qz, qw)`` of a serialized Odometry.
-
-    Reads only what the controller needs from the plain little-endian CDR (XCDR1) encoding that
-    rmw_fastrtps uses, which saves rclpy's conversion of the whole message (two covariance arrays,
-    a dozen nested objects: about 35 us per message hot, measured here). Returns None for any
-    other encoding or a buffer too short; deserialize the message then.
-    """
-    head = _cdr_header(raw)
-    if head is None:
-        return None
-    stamp_ns, frame, pos = head
-    pos = (pos + 3) & ~3                       # child_frame_id
-    if _BASE + pos + 4 > len(raw):
-        return None
-    n2 = _UINT.unpack_from(raw, _BASE + pos)[0]
-    pos = (pos + 4 + n2 + 7) & ~7
-    if _BASE + pos + _POSE.size > len(raw):
-        return None
-    pose = _POSE.unpack_from(raw, _BASE + pos)
-    try:
-        frame_id = frame.decode('utf-8')
-    except UnicodeDecodeError:
-        return None
-    return stamp_ns, frame_id, pose
-
-
-def twist_from_cdr(raw: bytes, stamped: bool) -> tuple[float, float, int | None] | None:
-    """``(linear.x, angular.z, stamp ns or None)`` of a serialized Twist or TwistStamped
-    (``stamped``), read from the little-endian CDR bytes (the simulator's command input: rclpy's
-    conversion of a TwistStamped costs about 15 us). None for any other encoding or a buffer too
-    short; deserialize the message then."""
-    stamp_ns: int | None = None
-    pos = 0
-    if stamped:
-        head = _cdr_header(raw)
-        if head is None:
-            return None
-        stamp_ns, _, pos = head
-        pos = (pos + 7) & ~7
-    elif len(raw) < 4 or raw[:2] != CDR_LE:
-        return None
-    if _BASE + pos + _TWIST.size > len(raw):
-        return None
-    t = _TWIST.unpack_from(raw, _BASE + pos)
-    return t[0], t[5], stamp_ns

@@ -46,14 +46,14 @@ from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Float64MultiArray
 
 from pkblc_ros import topics
+from pkblc_ros.cdr import twist_from_cdr
 from pkblc_ros.core.disturbances import Disturbances, make_scenario, SCENARIOS, ScenarioParams
 from pkblc_ros.core.params import Params, spec
 from pkblc_ros.core.robot import integrate_arc, RobotParams, saturate, wheels_to_twist
 from pkblc_ros.core.sim import initial_pose, LoopParams, n_steps
 from pkblc_ros.core.trajectories import make_trajectory, TRAJECTORIES
 from pkblc_ros.errors import ConfigError
-from pkblc_ros.ros.conversions import (ns_to_time, pose_covariance_6x6, seconds_to_ns,
-                                       time_to_ns, twist_from_cdr)
+from pkblc_ros.ros.conversions import ns_to_time, pose_covariance_6x6, seconds_to_ns, time_to_ns
 from pkblc_ros.ros.node_main import main_for, PkblcNode, SubscriptionWaiter, TICK
 from pkblc_ros.ros.params import ParamsBinding
 from pkblc_ros.ros.raw import RawTemplate, try_template

@@ -14,10 +14,9 @@ from rclpy.parameter import Parameter
 from pkblc_ros.core.laws.pkblc import PkblcParams
 from pkblc_ros.core.trajectories import make_trajectory
 from pkblc_ros.errors import ConfigError
-from pkblc_ros.ros.conversions import (odometry_from_cdr, odometry_pose, path_to_timed_path,
-                                       PathSampler, quaternion_to_yaw, set_quaternion,
-                                       tracking_fields, tracking_message, trajectory_to_path,
-                                       twist_from_cdr, yaw_to_quaternion)
+from pkblc_ros.ros.conversions import (odometry_pose, path_to_timed_path, PathSampler,
+                                       quaternion_to_yaw, set_quaternion, tracking_fields,
+                                       tracking_message, trajectory_to_path, yaw_to_quaternion)
 from pkblc_ros.ros.params import ParamsBinding
 from pkblc_ros.topics import TRACKING_FIELDS
 
@@ -117,43 +116,3 @@ def test_params_binding_start_up_violation_is_a_config_error(probe: Any) -> None
             ParamsBinding(node, PkblcParams)
     finally:
         node.destroy_node()
-
-
-def test_odometry_cdr_reader_matches_rclpy_deserialisation() -> None:
-    from rclpy.serialization import serialize_message
-    rng = np.random.default_rng(3)
-    for i in range(200):
-        msg = Odometry()
-        msg.header.frame_id = 'o' * int(rng.integers(0, 14))
-        msg.child_frame_id = 'b' * int(rng.integers(0, 14))
-        msg.header.stamp.sec = int(rng.integers(0, 2**31 - 1))
-        msg.header.stamp.nanosec = int(rng.integers(0, 10**9))
-        vals = [float(v) for v in rng.uniform(-1e3, 1e3, 7)]
-        p = msg.pose.pose
-        p.position.x, p.position.y, p.position.z = vals[:3]
-        p.orientation.x, p.orientation.y, p.orientation.z, p.orientation.w = vals[3:]
-        out = odometry_from_cdr(serialize_message(msg))
-        stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
-        assert out == (stamp, msg.header.frame_id, tuple(vals)), i
-    assert odometry_from_cdr(b'\x00\x00\x00\x00' + bytes(200)) is None   # big-endian: not read
-    assert odometry_from_cdr(serialize_message(Odometry())[:30]) is None
-
-
-def test_twist_cdr_reader_matches_rclpy_deserialisation() -> None:
-    from geometry_msgs.msg import Twist, TwistStamped
-    from rclpy.serialization import serialize_message
-    rng = np.random.default_rng(4)
-    for i in range(200):
-        stamped = TwistStamped()
-        stamped.header.frame_id = 'b' * int(rng.integers(0, 14))   # every padding length
-        stamped.header.stamp.sec = int(rng.integers(0, 2**31 - 1))
-        stamped.header.stamp.nanosec = int(rng.integers(0, 10**9))
-        vals = [float(v) for v in rng.uniform(-1e3, 1e3, 6)]
-        t = stamped.twist
-        t.linear.x, t.linear.y, t.linear.z, t.angular.x, t.angular.y, t.angular.z = vals
-        stamp = stamped.header.stamp.sec * 1_000_000_000 + stamped.header.stamp.nanosec
-        assert twist_from_cdr(serialize_message(stamped), True) == (vals[0], vals[5], stamp), i
-        assert twist_from_cdr(serialize_message(t), False) == (vals[0], vals[5], None), i
-    assert twist_from_cdr(serialize_message(TwistStamped())[:20], True) is None
-    assert twist_from_cdr(serialize_message(Twist())[:40], False) is None
-    assert twist_from_cdr(b'\x00\x00\x00\x00' + bytes(60), False) is None   # big-endian

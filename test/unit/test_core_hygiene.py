@@ -33,9 +33,9 @@ def test_core_sources_import_no_ros_or_message_package():
     assert offenders == []
 
 
-def test_importing_every_core_module_loads_no_ros_module():
+def test_importing_every_core_module_and_the_wire_format_loads_no_ros_module():
     mods = [f'pkblc_ros.core.{p.relative_to(CORE).with_suffix("").as_posix().replace("/", ".")}'
-            for p in sorted(CORE.rglob('*.py')) if p.name != '__init__.py']
+            for p in sorted(CORE.rglob('*.py')) if p.name != '__init__.py'] + ['pkblc_ros.cdr']
     code = ('import importlib, sys\n'
             f'for m in {mods!r}: importlib.import_module(m)\n'
             'bad = [m for m in sys.modules if m.split(".")[0] == "rclpy" or '
