@@ -1,0 +1,182 @@
+"""Path geometry of a trajectory: a dense polyline answering the arc-length and closest-point
+queries of the geometric laws and the contour error."""
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+from typing import TYPE_CHECKING
+
+import numpy as np
+import numpy.typing as npt
+from numpy.lib.stride_tricks import sliding_window_view
+from scipy.spatial import cKDTree
+
+from pkblc_ros.core.arrays import clip, FloatArray
+
+if TYPE_CHECKING:
+    from pkblc_ros.core.trajectories.base import Trajectory
+
+
+@dataclasses.dataclass(frozen=True)
+class Closest:
+    """Closest points on the path for N robots."""
+
+    index: npt.NDArray[np.intp]   # segment index (N,)
+    s: FloatArray                 # arc length of the closest point (N,)
+    point: FloatArray             # (N, 2)
+    heading: FloatArray           # path tangent angle there (N,)
+    cross_track: FloatArray       # signed lateral offset, + when left of the path (N,)
+    t: FloatArray                 # reference time at the closest point (N,)
+
+
+class PathGeometry:
+    """A dense polyline of a trajectory with arc length, time and tangent at every vertex."""
+
+    def __init__(self, t: FloatArray, points: FloatArray) -> None:
+        seg = np.diff(points, axis=0)
+        seg_len = np.hypot(seg[:, 0], seg[:, 1])
+        keep = np.concatenate(([True], seg_len > 1e-12))
+        self.t = t[keep]
+        self.points = points[keep]
+        seg = np.diff(self.points, axis=0)
+        if len(seg) == 0:
+            seg = np.array([[1e-12, 0.0]])
+            self.points = np.vstack((self.points, self.points[-1] + seg[0]))
+            self.t = np.append(self.t, self.t[-1])
+        self.seg = seg
+        self.seg_len = np.hypot(seg[:, 0], seg[:, 1])
+        self.s = np.concatenate(([0.0], np.cumsum(self.seg_len)))
+        self.seg_heading = np.arctan2(seg[:, 1], seg[:, 0])
+        self.length = float(self.s[-1])
+        self.spacing = self.length / max(len(self.seg), 1)
+        # per-segment values the queries would otherwise recompute for every candidate (each is
+        # the same elementwise expression, so the same bits)
+        self._den = np.maximum(self.seg_len ** 2, 1e-24)
+        self._len_floor = np.maximum(self.seg_len, 1e-24)
+        self._seg_dt = self.t[1:] - self.t[:-1]
+        self._cos_heading = np.cos(self.seg_heading)
+        self._sin_heading = np.sin(self.seg_heading)
+        self._windows: dict[tuple[int, int], FloatArray] = {}
+
+    @classmethod
+    def from_trajectory(cls, traj: Trajectory, spacing: float = 0.005) -> PathGeometry:
+        """Sample so that vertices are about ``spacing`` metres apart (at the top speed)."""
+        t_probe = np.linspace(traj.t_start, traj.t_end, 2001)
+        v_max = float(np.max(traj.sample(t_probe).v)) if traj.span > 0 else 0.0
+        n = int(min(max(200, math.ceil(traj.span * v_max / spacing)), 200_000)) + 1
+        t = np.linspace(traj.t_start, traj.t_end, n)
+        return cls(t, traj.positions(t))
+
+    @functools.cached_property
+    def _tree(self) -> cKDTree:
+        return cKDTree(self.points)
+
+    def _project(self, xy: FloatArray, idx: npt.NDArray[np.intp]) -> tuple[FloatArray, FloatArray]:
+        """Projection of xy (..., 2) onto segments idx (...): (u in [0, 1], squared distance)."""
+        a = self.points[idx]
+        d = self.seg[idx]
+        rel = xy - a
+        den = np.maximum(self.seg_len[idx] ** 2, 1e-24)
+        u = np.clip((rel[..., 0] * d[..., 0] + rel[..., 1] * d[..., 1]) / den, 0.0, 1.0)
+        px = a[..., 0] + u * d[..., 0] - xy[..., 0]
+        py = a[..., 1] + u * d[..., 1] - xy[..., 1]
+        return u, px * px + py * py
+
+    def _result(self, xy: FloatArray, idx: npt.NDArray[np.intp], u: FloatArray) -> Closest:
+        ax = self.points[idx, 0] + u * self.seg[idx, 0]
+        ay = self.points[idx, 1] + u * self.seg[idx, 1]
+        point = np.empty((len(idx), 2))
+        point[:, 0] = ax
+        point[:, 1] = ay
+        cross = (self._cos_heading[idx] * (xy[:, 1] - ay)
+                 - self._sin_heading[idx] * (xy[:, 0] - ax))
+        return Closest(index=idx, s=self.s[idx] + u * self.seg_len[idx], point=point,
+                       heading=self.seg_heading[idx], cross_track=cross,
+                       t=self.t[idx] + u * self._seg_dt[idx])
+
+    def _window_table(self, nb: int, na: int) -> FloatArray:
+        """(5, M, W) view: for hint segment h, row h holds (a_x, a_y, d_x, d_y, den) of segments
+        clip(h - nb .. h + na, 0, nseg - 1), W = nb + na + 1 (edge-padded, so one gather reads a
+        robot's whole window; the same candidates, in the same order, as clipping the indices)."""
+        key = (nb, na)
+        table = self._windows.get(key)
+        if table is None:
+            nseg = len(self.seg)
+            cols = np.stack((self.points[:-1, 0], self.points[:-1, 1], self.seg[:, 0],
+                             self.seg[:, 1], self._den))
+            padded = cols[:, np.clip(np.arange(-nb, nseg + na), 0, nseg - 1)]
+            table = sliding_window_view(padded, nb + na + 1, axis=1)
+            self._windows[key] = table
+        return table
+
+    def closest(self, xy: FloatArray, hint: npt.NDArray[np.intp] | None = None, *,
+                back: float = 0.1, ahead: float = 0.25) -> Closest:
+        """Closest point for each robot ``xy (N, 2)``.
+
+        With ``hint`` (segment indices from the previous step) the search is limited to the window
+        ``[s_hint - back, s_hint + ahead]`` metres, which keeps progress along a self-crossing path
+        (the figure-eight) on the right branch; without it the search is global. Per candidate
+        segment (start a, direction d): ``u = clip((p - a) . d / max(|d|^2, 1e-24), 0, 1)`` and
+        the squared distance ``|a + u d - p|^2``; the first candidate within 1e-18 of the
+        minimum wins (ties go to the earliest segment). Hints are clipped to the path's segments.
+        """
+        nseg = len(self.seg)
+        rows = np.arange(len(xy))
+        if hint is None:
+            # global: the segments around the 8 nearest vertices; ties (a closed path's start and
+            # end) go to the earliest point along the path
+            kq = min(8, len(self.points))
+            _, vert = self._tree.query(xy, k=kq)
+            vert = np.asarray(vert).reshape(len(xy), kq)
+            cand = np.concatenate((np.clip(vert - 1, 0, nseg - 1), np.clip(vert, 0, nseg - 1)),
+                                  axis=1)
+            cand.sort(axis=1)
+            u, d2 = self._project(xy[:, None, :], cand)
+            j = np.argmax(d2 <= d2.min(axis=1, keepdims=True) + 1e-18, axis=1)
+            return self._result(xy, cand[rows, j], u[rows, j])
+        nb = int(math.ceil(back / max(self.spacing, 1e-9)))
+        na = int(math.ceil(ahead / max(self.spacing, 1e-9)))
+        h = clip(np.asarray(hint), 0, nseg - 1)
+        a_x, a_y, d_x, d_y, den = self._window_table(nb, na)[:, h]
+        px, py = xy[:, 0:1], xy[:, 1:2]
+        u = clip(((px - a_x) * d_x + (py - a_y) * d_y) / den, 0.0, 1.0)
+        ex = a_x + u * d_x - px
+        ey = a_y + u * d_y - py
+        d2 = ex * ex + ey * ey
+        j = np.argmax(d2 <= d2.min(axis=1, keepdims=True) + 1e-18, axis=1)
+        idx = clip(h + (j - nb), 0, nseg - 1)
+        return self._result(xy, idx, u[rows, j])
+
+    def distance(self, xy: FloatArray) -> FloatArray:
+        """Unsigned distance from points ``(..., 2)`` to the path as a set (the contour error).
+
+        The nearest vertex (KD-tree), then the smaller squared distance to its two segments
+        (projection as in :meth:`closest`), evaluated per segment column by column."""
+        flat = xy.reshape(-1, 2)
+        _, vert = self._tree.query(flat)
+        last = len(self.seg) - 1
+        x, y = flat[:, 0], flat[:, 1]
+        d2 = np.minimum(self._seg_d2(x, y, clip(vert - 1, 0, last)),
+                        self._seg_d2(x, y, clip(vert, 0, last)))
+        return np.sqrt(d2).reshape(xy.shape[:-1])
+
+    def _seg_d2(self, x: FloatArray, y: FloatArray, idx: npt.NDArray[np.intp]) -> FloatArray:
+        """Squared distance from points (x, y) to segments idx: the values of :meth:`_project`."""
+        ax, ay = self.points[:-1, 0][idx], self.points[:-1, 1][idx]
+        dx, dy = self.seg[:, 0][idx], self.seg[:, 1][idx]
+        u = clip(((x - ax) * dx + (y - ay) * dy) / self._den[idx], 0.0, 1.0)
+        ex = ax + u * dx - x
+        ey = ay + u * dy - y
+        return ex * ex + ey * ey
+
+    def at_arclength(self, s: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Point (N, 2), tangent heading (N,) and reference time (N,) at arc length s (clamped)."""
+        sc = clip(s, 0.0, self.length)
+        idx = clip(np.searchsorted(self.s, sc, side='right') - 1, 0, len(self.seg) - 1)
+        u = (sc - self.s[idx]) / self._len_floor[idx]
+        point = np.empty((len(idx), 2))
+        point[:, 0] = self.points[idx, 0] + u * self.seg[idx, 0]
+        point[:, 1] = self.points[idx, 1] + u * self.seg[idx, 1]
+        t = self.t[idx] + u * self._seg_dt[idx]
+        return point, self.seg_heading[idx], t
