@@ -5,11 +5,20 @@ description (with unit and rule), its range (when both bounds are finite) and ``
 request is validated in the on-set callback by building the candidate dataclass (the one validation
 the study YAML also goes through): a violation is rejected with the dataclass's reason, the node
 keeps running. The accepted value is applied in the post-set callback.
+
+Integers are accepted for float parameters, as people type them (``-p rate_hz:=500`` at start-up,
+``ros2 param set /controller pkblc.k_y 30`` at run time): the value is coerced to a double, then
+validated as any other. The parameters stay statically typed (``ros2 param describe`` says
+``double``); at run time the coercion is a pre-set callback (one per node, before rclpy's type
+check), at start-up a declaration whose override is an integer is made again with the float.
+Every other wrong type is refused with rclpy's reason (``expected 'Type.DOUBLE' got
+'Type.STRING'``).
 """
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping
+import weakref
+from collections.abc import Callable, Container, Mapping
 from typing import Any, Generic, TypeVar
 
 from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
@@ -43,6 +52,60 @@ def descriptor(info: FieldInfo, *, read_only: bool = False) -> ParameterDescript
             desc.integer_range = [IntegerRange(from_value=int(math.ceil(lo)),
                                                to_value=int(math.floor(hi)), step=0)]
     return desc
+
+
+def coerce_integers(params: list[Parameter], float_names: Container[str]) -> list[Parameter]:
+    """``params`` with every integer value of a name in ``float_names`` made a double."""
+    out = []
+    for p in params:
+        if p.name in float_names and p.type_ == Parameter.Type.INTEGER:
+            p = Parameter(p.name, Parameter.Type.DOUBLE, float(p.value))
+        out.append(p)
+    return out
+
+
+class _FloatCoercion:
+    """The node's one pre-set callback (rclpy concatenates what each pre-set callback returns,
+    so several would repeat the list): integers for the float parameters of every binding."""
+
+    def __init__(self) -> None:
+        self.names: set[str] = set()
+
+    def __call__(self, params: list[Parameter]) -> list[Parameter]:
+        return coerce_integers(params, self.names)
+
+
+_COERCIONS: weakref.WeakKeyDictionary[Node, _FloatCoercion] = weakref.WeakKeyDictionary()
+
+
+def _coercion(node: Node) -> _FloatCoercion:
+    hook = _COERCIONS.get(node)
+    if hook is None:
+        hook = _COERCIONS[node] = _FloatCoercion()
+        node.add_pre_set_parameters_callback(hook)
+    return hook
+
+
+def declare_float_tolerant(node: Node, name: str, default: Any,
+                           desc: ParameterDescriptor) -> Parameter:
+    """``node.declare_parameter`` that takes an integer start-up value for a float parameter.
+
+    rclpy applies the override at declaration and refuses an INTEGER for a DOUBLE; the override
+    is then read through a dynamically typed declaration (undeclared at once) and the parameter
+    declared again, ignoring the override, with the value as a float. Any other type error is
+    raised as rclpy raises it.
+    """
+    try:
+        return node.declare_parameter(name, default, desc)
+    except InvalidParameterTypeException:
+        if not isinstance(default, float):
+            raise
+        probe = node.declare_parameter(name, None, ParameterDescriptor(dynamic_typing=True))
+        value = probe.value
+        node.undeclare_parameter(name)
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise
+        return node.declare_parameter(name, float(value), desc, ignore_override=True)
 
 
 def _default(info: FieldInfo, value: Any) -> Any:
@@ -89,8 +152,8 @@ class ParamsBinding(Generic[P]):
             name = self.param_name(info.name)
             default = _default(info, defaults.get(info.name, info.default))
             try:
-                param = node.declare_parameter(
-                    name, default, descriptor(info, read_only=info.name in read_only))
+                param = declare_float_tolerant(
+                    node, name, default, descriptor(info, read_only=info.name in read_only))
             except InvalidParameterTypeException as err:
                 raise ConfigError(
                     f'parameter {name} must be of type {info.kind.__name__} '
@@ -99,7 +162,8 @@ class ParamsBinding(Generic[P]):
                 raise ConfigError(f'parameter {name}: {err}') from err
             values[info.name] = param.value
         self.value: P = cls.from_mapping(values)
-        self._pending: P | None = None
+        _coercion(node).names.update(
+            self.param_name(i.name) for i in infos if i.kind is float)
         node.add_on_set_parameters_callback(self._validate)
         node.add_post_set_parameters_callback(self._apply)
 

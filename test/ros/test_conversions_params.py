@@ -12,6 +12,7 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 
 from pkblc_ros.core.laws.pkblc import PkblcParams
+from pkblc_ros.core.robot import RobotParams
 from pkblc_ros.core.trajectories import make_trajectory
 from pkblc_ros.errors import ConfigError
 from pkblc_ros.ros.conversions import (odometry_pose, path_to_timed_path, PathSampler,
@@ -103,9 +104,9 @@ def test_params_binding_declares_validates_and_applies(probe: Any) -> None:
 def test_params_binding_start_up_violation_is_a_config_error(probe: Any) -> None:
     node = Node('bad_overrides', context=probe.context,
                 parameter_overrides=[Parameter('pkblc.k_theta0', value=-2.0),
-                                     Parameter('pkblc.k_y', value=3)])
+                                     Parameter('pkblc.k_y', value='fast')])
     try:
-        with pytest.raises(ConfigError, match='pkblc.k_y must be of type float'):
+        with pytest.raises(ConfigError, match="pkblc.k_y must be of type float .*'fast'"):
             ParamsBinding(node, PkblcParams)
     finally:
         node.destroy_node()
@@ -114,5 +115,54 @@ def test_params_binding_start_up_violation_is_a_config_error(probe: Any) -> None
     try:
         with pytest.raises(ConfigError, match='pkblc.k_theta0 with value -2.0'):
             ParamsBinding(node, PkblcParams)
+    finally:
+        node.destroy_node()
+    node = Node('bool_for_float', context=probe.context,
+                parameter_overrides=[Parameter('pkblc.k_y', value=True)])
+    try:
+        with pytest.raises(ConfigError, match='pkblc.k_y must be of type float'):
+            ParamsBinding(node, PkblcParams)
+    finally:
+        node.destroy_node()
+
+
+def test_integers_are_taken_for_floats_at_start_up_and_at_run_time(probe: Any) -> None:
+    """`-p rate_hz:=500`, `ros2 param set ... pkblc.k_y 30`: coerced, then validated; the
+    parameter stays a double; other wrong types are refused with rclpy's reason."""
+    node = Node('int_overrides', context=probe.context,
+                parameter_overrides=[Parameter('pkblc.k_y', value=30),
+                                     Parameter('robot.v_max', value=2)])
+    try:
+        gains = ParamsBinding(node, PkblcParams)
+        robot = ParamsBinding(node, RobotParams, prefix='robot',
+                              read_only=('wheel_radius',))   # two bindings: one pre-set hook
+        assert gains.value.k_y == 30.0 and isinstance(gains.value.k_y, float)
+        assert robot.value.v_max == 2.0
+        got = node.get_parameter('pkblc.k_y')
+        assert got.type_ == Parameter.Type.DOUBLE and got.value == 30.0
+        assert node.describe_parameter('pkblc.k_y').type == Parameter.Type.DOUBLE.value
+        res = node.set_parameters([Parameter('pkblc.k_y', value=40),
+                                   Parameter('robot.v_max', value=3)])
+        assert all(r.successful for r in res), res
+        assert gains.value.k_y == 40.0 and robot.value.v_max == 3.0
+        assert node.get_parameter('pkblc.k_y').type_ == Parameter.Type.DOUBLE
+        atomic = node.set_parameters_atomically([Parameter('pkblc.k_x0', value=2),
+                                                 Parameter('robot.omega_max', value=4)])
+        assert atomic.successful and gains.value.k_x0 == 2.0 and robot.value.omega_max == 4.0
+        neg = node.set_parameters([Parameter('pkblc.k_y', value=-3)])[0]
+        assert not neg.successful and neg.reason == ('pkblc.k_y with value -3.0 must be greater '
+                                                     'than 0.0')
+        for value in ('30', True, [1.0, 2.0]):
+            bad = node.set_parameters([Parameter('pkblc.k_y', value=value)])[0]
+            assert not bad.successful and 'Wrong parameter type' in bad.reason, bad
+        assert gains.value.k_y == 40.0
+    finally:
+        node.destroy_node()
+    node = Node('int_read_only', context=probe.context,
+                parameter_overrides=[Parameter('robot.wheel_radius', value=1)])
+    try:   # a read-only float given as an integer at start-up
+        robot = ParamsBinding(node, RobotParams, prefix='robot', read_only=('wheel_radius',))
+        assert robot.value.wheel_radius == 1.0
+        assert node.get_parameter('robot.wheel_radius').type_ == Parameter.Type.DOUBLE
     finally:
         node.destroy_node()
