@@ -5,32 +5,35 @@ Every pose of the nav_msgs/Path is stamped with the time the robot should be the
 (``trajectory`` and its parameters ``<trajectory>.<field>``, sampled every ``spacing`` seconds: one
 pose per control step lets the controller's C2 spline reproduce the analytic reference to ~1e-9)
 or a file of timed waypoints (``file``: CSV with columns ``t,x,y`` or YAML
-``waypoints: [[t, x, y], ...]``).
+``waypoints: [[t, x, y], ...]``, read by :func:`pkblc_ros.waypoints.load_waypoints`; a bad file is
+one line with its name and line, exit 2). A path beyond the robot's limits (``robot.*``: speed,
+turn rate, wheel speed) is published with a warning naming the worst point of each.
 
 ``start``: ``now`` (the node's clock + ``delay``), ``first_odom`` (the stamp of the first odometry
 message + ``delay``) or ``zero`` (time ``delay``: sim time of a lock-step run).
 """
 from __future__ import annotations
 
-import csv
 import dataclasses
 from collections.abc import Sequence
-from pathlib import Path as FilePath
 from typing import Any
 
 from nav_msgs.msg import Odometry, Path
 import numpy as np
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-import yaml
 
 from pkblc_ros import topics
 from pkblc_ros.core.params import Params, spec
+from pkblc_ros.core.plans import describe_excesses, limit_excesses
+from pkblc_ros.core.robot import RobotParams
 from pkblc_ros.core.trajectories import make_trajectory, TimedPath, Trajectory, TRAJECTORIES
-from pkblc_ros.errors import ConfigError
 from pkblc_ros.ros.conversions import (seconds_to_ns, time_to_ns, trajectory_to_path,
                                        waypoints_to_path)
 from pkblc_ros.ros.node_main import main_for, PkblcNode
 from pkblc_ros.ros.params import ParamsBinding
+from pkblc_ros.waypoints import load_waypoints
+
+__all__ = ['load_waypoints', 'ReferenceNode', 'ReferenceNodeParams', 'main']
 
 
 @dataclasses.dataclass(frozen=True)
@@ -53,53 +56,6 @@ class ReferenceNodeParams(Params):
     frame_id: str = spec('odom', description='frame of the path', read_only=True)
 
 
-def load_waypoints(path: str) -> TimedPath:
-    """A TimedPath from a CSV (``t,x,y`` header or three columns) or YAML waypoint file."""
-    file = FilePath(path)
-    if not file.is_file():
-        raise ConfigError(f'waypoint file {path!r} does not exist')
-    rows: list[list[float]] = []
-    try:
-        if file.suffix.lower() in ('.yaml', '.yml'):
-            data = yaml.safe_load(file.read_text())
-            wps = data.get('waypoints') if isinstance(data, dict) else data
-            if not isinstance(wps, list):
-                raise ConfigError(f'{path}: expected a list under "waypoints"')
-            for wp in wps:
-                if isinstance(wp, dict):
-                    rows.append([float(wp['t']), float(wp['x']), float(wp['y'])])
-                else:
-                    rows.append([float(v) for v in list(wp)[:3]])
-        else:
-            with file.open(newline='') as fh:
-                reader = csv.reader(fh)
-                header: list[str] | None = None
-                for rec in reader:
-                    if not rec or rec[0].lstrip().startswith('#'):
-                        continue
-                    if header is None and not _is_number(rec[0]):
-                        header = [h.strip().lower() for h in rec]
-                        continue
-                    if header is not None:
-                        rows.append([float(rec[header.index(c)]) for c in ('t', 'x', 'y')])
-                    else:
-                        rows.append([float(v) for v in rec[:3]])
-    except (KeyError, ValueError, IndexError, TypeError, yaml.YAMLError) as err:
-        raise ConfigError(f'{path}: cannot read timed waypoints ({err})') from err
-    if any(len(r) != 3 for r in rows):
-        raise ConfigError(f'{path}: every waypoint needs t, x, y')
-    arr = np.array(rows, dtype=np.float64).reshape(-1, 3)
-    return TimedPath(arr[:, 0], arr[:, 1], arr[:, 2])
-
-
-def _is_number(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
-
-
 class ReferenceNode(PkblcNode):
     """The reference node (see the module docstring)."""
 
@@ -115,6 +71,11 @@ class ReferenceNode(PkblcNode):
             shape = ParamsBinding(self, cls, prefix=cfg.trajectory,
                                   read_only=tuple(f.name for f in cls.fields())).value
             self.source = make_trajectory(cfg.trajectory, shape.as_dict())
+        robot = ParamsBinding(self, RobotParams, prefix='robot',
+                              read_only=tuple(f.name for f in RobotParams.fields())).value
+        excesses = limit_excesses(self.source, robot)
+        if excesses:
+            self.get_logger().warning(describe_excesses(excesses))
         latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL,
                              history=HistoryPolicy.KEEP_LAST)

@@ -42,11 +42,11 @@ def test_waypoint_files_csv_and_yaml(tmp_path: Path) -> None:
     assert q.waypoints[:, 0].tolist() == [0.0, 1.0, 2.5]
     bad = tmp_path / 'bad.csv'
     bad.write_text('t,x,y\n0,0,0\n0,1,1\n')
-    with pytest.raises(ConfigError, match='strictly increasing'):
+    with pytest.raises(ConfigError, match='bad.csv:3: column t: 0 is not after 0'):
         load_waypoints(str(bad))
-    with pytest.raises(ConfigError, match='does not exist'):
+    with pytest.raises(ConfigError, match='no such waypoint file'):
         load_waypoints(str(tmp_path / 'missing.yaml'))
     broken = tmp_path / 'broken.yaml'
     broken.write_text('waypoints:\n  - {t: 0.0, x: 0.0}\n')
-    with pytest.raises(ConfigError, match='cannot read timed waypoints'):
+    with pytest.raises(ConfigError, match='broken.yaml:2:5: waypoint needs t, x, y'):
         load_waypoints(str(broken))
