@@ -9,8 +9,8 @@ command, no allocation), and once a period (1 s) it takes a :class:`HealthRecord
   below ``odom_rate_warn``.
 - ``reference``: ERROR when the path is stale (``reference_timeout``); otherwise OK, with its state
   (none, waiting, tracking, ended) and the time left.
-- ``command``: the current zero-command reason; ERROR for a fault (odometry missing, stale or
-  rejected, a stale reference), OK for a benign reason, WARN for any other.
+- ``command``: the current zero-command reason; ERROR for a fault (odometry missing or stale, a
+  stale or rejected reference), OK for a benign reason, WARN for any other.
 - ``limits``: WARN when at least ``saturation_warn`` of the period's commands were saturated, or
   ``rate_limit_warn`` of them rate-limited.
 - ``tracking``: WARN when the period's largest position error is above ``error_warn``, ERROR above
@@ -44,9 +44,9 @@ INACTIVE = 'inactive'
 BENIGN_REASONS = frozenset({NO_PATH, NOT_STARTED, ENDED, PAUSED, INACTIVE})
 """Zero-command reasons that are not faults: the command is zero on purpose."""
 
-FAULT_WORDS = ('odometry', 'stale')
-"""A zero-command reason naming one of these (no odometry yet, odometry is stale, rejected
-odometry, reference path is stale) is a fault: ERROR."""
+FAULT_WORDS = ('odometry', 'stale', 'rejected')
+"""A zero-command reason naming one of these (no odometry yet, odometry is stale, reference path
+is stale, the latest reference path was rejected) is a fault: ERROR."""
 
 
 @dataclasses.dataclass(frozen=True)

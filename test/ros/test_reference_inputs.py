@@ -41,7 +41,8 @@ def test_each_malformed_waypoint_file_exits_2_with_one_line(tmp_path: Path) -> N
         assert len(lines) == 1 and lines[0].startswith(expected), (name, lines)
 
 
-def test_a_path_beyond_the_robot_is_published_with_a_warning(tmp_path: Path, probe: object) -> None:
+def test_a_path_beyond_the_robot_is_published_with_a_warning(tmp_path: Path,
+                                                             probe: object) -> None:
     fast = tmp_path / 'fast.csv'
     rows = [(float(t), 0.5 * t if t < 4 else 50.0 + 0.5 * t, 0.0) for t in range(11)]
     fast.write_text('t,x,y\n' + ''.join(f'{t},{x},{y}\n' for t, x, y in rows))

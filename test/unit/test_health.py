@@ -52,7 +52,7 @@ def test_a_robot_tracking_well_is_ok_everywhere() -> None:
     ({'max_error': math.nan, 'commands': 0}, 'tracking', OK),
 ])
 def test_each_item_changes_level_at_its_threshold(change: dict[str, object], item: str,
-                                                   level: int) -> None:
+                                                  level: int) -> None:
     got = levels(dataclasses.replace(TRACKING, **change))   # type: ignore[arg-type]
     assert got[item] == level
     assert all(v == OK for k, v in got.items() if k not in (item, 'command', 'reference'))
@@ -93,6 +93,7 @@ def test_counters_count_and_reset() -> None:
 def test_reason_levels() -> None:
     assert reason_level('') == OK and reason_level('no reference path') == OK
     assert reason_level('odometry rejected') == ERROR
+    assert reason_level('the latest reference path was rejected') == ERROR
 
 
 def test_zero_command_log_says_once_what_stopped_and_what_cleared() -> None:
