@@ -1,12 +1,12 @@
 """A controller's health: cheap counters on the hot path, then OK / WARN / ERROR per item.
 
-The controller counts as it runs (:class:`HealthCounters`: integer increments and one maximum per
-command, no allocation), and once a period (1 s) it takes a :class:`HealthRecord` and calls
+The controller counts as it runs (integer counters and the period's largest position error: no
+allocation on the hot path), and once a period (1 s) it fills a :class:`HealthRecord` and calls
 :func:`assess`, which decides the level of each item from :class:`DiagnosticsParams`:
 
 - ``odometry``: ERROR when none came yet or the latest is older than ``odom_timeout`` (the
-  command is zero); WARN when it is older than ``odom_age_warn`` or the rate over the period is
-  below ``odom_rate_warn``.
+  command is zero); WARN when it is older than ``odom_age_warn`` or its rate is below
+  ``odom_rate_warn``.
 - ``reference``: ERROR when the path is stale (``reference_timeout``); otherwise OK, with its state
   (none, waiting, tracking, ended) and the time left.
 - ``command``: the current zero-command reason; ERROR for a fault (odometry missing or stale, a
@@ -59,8 +59,8 @@ class DiagnosticsParams(Params):
                          gt=0.0, read_only=True)
     hardware_id: str = spec('', description='hardware_id of every status (the robot)',
                             read_only=True)
-    odom_rate_warn: float = spec(10.0, description='WARN when odometry arrives slower than this '
-                                 'over a period; 0 = never', unit='Hz', gt_eq=0.0)
+    odom_rate_warn: float = spec(10.0, description='WARN when odometry arrives slower than '
+                                 'this; 0 = never', unit='Hz', gt_eq=0.0)
     odom_age_warn: float = spec(0.1, description='WARN when the latest odometry is older than '
                                 'this (ERROR beyond odom_timeout, where the command is zero)',
                                 unit='s', gt=0.0)
@@ -80,48 +80,14 @@ class DiagnosticsParams(Params):
         return []
 
 
-class HealthCounters:
-    """What the hot path counts between two diagnostics (no allocation per call)."""
-
-    __slots__ = ('odometry', 'commands', 'saturated', 'rate_limited', 'max_error', 'last_error')
-
-    def __init__(self) -> None:
-        self.odometry = 0
-        self.commands = 0
-        self.saturated = 0
-        self.rate_limited = 0
-        self.max_error = math.nan
-        self.last_error = math.nan
-
-    def command(self, saturated: bool, rate_limited: bool, error: float) -> None:
-        """One tracking command: its saturation and rate-limit flags and position error (m)."""
-        self.commands += 1
-        if saturated:
-            self.saturated += 1
-        if rate_limited:
-            self.rate_limited += 1
-        if not error <= self.max_error:    # NaN max: the first error of the period
-            self.max_error = error
-        self.last_error = error
-
-    def reset(self) -> None:
-        """Start a new period (the odometry count too; the last error is kept)."""
-        self.odometry = 0
-        self.commands = 0
-        self.saturated = 0
-        self.rate_limited = 0
-        self.max_error = math.nan
-
-
 @dataclasses.dataclass(frozen=True)
 class HealthRecord:
     """The controller's state over one diagnostics period.
 
     Attributes
     ----------
-    window : length of the period (s).
     odom_age : time since the latest odometry arrived (s); ``inf`` when none came yet.
-    odom_count : odometry messages received in the period.
+    odom_rate : the odometry's arrival rate (Hz; NaN when unknown).
     odom_timeout : the controller's odometry timeout (s).
     has_path : a reference path is held.
     tau : the current reference time (s, the path's clock; NaN when unknown).
@@ -134,9 +100,8 @@ class HealthRecord:
     last_error : the latest position error (m; NaN before the first tracking command).
     """
 
-    window: float
     odom_age: float
-    odom_count: int
+    odom_rate: float
     odom_timeout: float
     has_path: bool
     tau: float
@@ -181,14 +146,14 @@ def assess(rec: HealthRecord, params: DiagnosticsParams) -> list[HealthItem]:
     ``tracking``) from one period's record; the rules are in the module docstring."""
     items = []
     # odometry
-    rate = rec.odom_count / rec.window if rec.window > 0.0 else math.nan
+    rate = rec.odom_rate
     if math.isinf(rec.odom_age):
         level, msg = ERROR, 'no odometry yet'
     elif rec.odom_age > rec.odom_timeout:
         level, msg = ERROR, f'stale: {rec.odom_age:.2f} s old (timeout {rec.odom_timeout:g} s)'
     elif rec.odom_age > params.odom_age_warn:
         level, msg = WARN, f'late: {rec.odom_age:.3f} s old (warn {params.odom_age_warn:g} s)'
-    elif params.odom_rate_warn > 0.0 and rate < params.odom_rate_warn:
+    elif params.odom_rate_warn > 0.0 and not rate >= params.odom_rate_warn:
         level, msg = WARN, f'slow: {rate:.1f} Hz (warn below {params.odom_rate_warn:g} Hz)'
     else:
         level, msg = OK, f'{rate:.1f} Hz'

@@ -12,7 +12,7 @@ from pkblc_ros.ros.conversions import (path_to_timed_path, quaternion_to_yaw, ti
                                        trajectory_to_path)
 from pkblc_ros.ros.reporting import diagnostic_array, local_plan
 
-REC = HealthRecord(window=1.0, odom_age=0.01, odom_count=50, odom_timeout=0.25, has_path=True,
+REC = HealthRecord(odom_age=0.01, odom_rate=50.0, odom_timeout=0.25, has_path=True,
                    tau=3.0, t_start=0.0, t_end=60.0, reference_stale=False, zero_reason='',
                    commands=50, saturated=0, rate_limited=0, max_error=0.5, last_error=0.4)
 

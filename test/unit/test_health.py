@@ -1,5 +1,5 @@
-"""Diagnostics levels from a controller's record, the counters, the zero-command log lines and the
-per-reason warning throttle."""
+"""Diagnostics levels from a controller's record, the zero-command log lines and the per-reason
+warning throttle."""
 from __future__ import annotations
 
 import dataclasses
@@ -7,13 +7,13 @@ import math
 
 import pytest
 
-from pkblc_ros.core.health import (assess, DiagnosticsParams, ERROR, HealthCounters,
-                                   HealthRecord, OK, PAUSED, reason_level, WARN, ZeroCommandLog)
+from pkblc_ros.core.health import (assess, DiagnosticsParams, ERROR, HealthRecord, OK, PAUSED,
+                                   reason_level, WARN, ZeroCommandLog)
 from pkblc_ros.errors import ConfigError
 from pkblc_ros.ros.logs import ReasonThrottle
 
 P = DiagnosticsParams()
-TRACKING = HealthRecord(window=1.0, odom_age=0.01, odom_count=50, odom_timeout=0.25,
+TRACKING = HealthRecord(odom_age=0.01, odom_rate=50.0, odom_timeout=0.25,
                         has_path=True, tau=3.0, t_start=0.0, t_end=60.0, reference_stale=False,
                         zero_reason='', commands=50, saturated=0, rate_limited=0, max_error=0.02,
                         last_error=0.01)
@@ -33,10 +33,11 @@ def test_a_robot_tracking_well_is_ok_everywhere() -> None:
 
 
 @pytest.mark.parametrize('change, item, level', [
-    ({'odom_age': math.inf, 'odom_count': 0}, 'odometry', ERROR),
-    ({'odom_age': 0.3, 'odom_count': 0}, 'odometry', ERROR),     # beyond odom_timeout 0.25
+    ({'odom_age': math.inf, 'odom_rate': math.nan}, 'odometry', ERROR),
+    ({'odom_age': 0.3}, 'odometry', ERROR),                      # beyond odom_timeout 0.25
     ({'odom_age': 0.15}, 'odometry', WARN),                      # beyond odom_age_warn 0.1
-    ({'odom_count': 5}, 'odometry', WARN),                       # 5 Hz < 10 Hz
+    ({'odom_rate': 5.0}, 'odometry', WARN),                      # 5 Hz < 10 Hz
+    ({'odom_rate': math.nan}, 'odometry', WARN),                 # a rate unknown
     ({'reference_stale': True, 'zero_reason': 'reference path is stale'}, 'reference', ERROR),
     ({'zero_reason': 'reference path is stale'}, 'command', ERROR),
     ({'zero_reason': 'odometry is stale'}, 'command', ERROR),
@@ -71,23 +72,11 @@ def test_reference_states() -> None:
 
 def test_thresholds_are_parameters() -> None:
     loose = DiagnosticsParams(error_warn=0.5, error_error=2.0, odom_rate_warn=0.0)
-    rec = dataclasses.replace(TRACKING, max_error=1.5, odom_count=1)
+    rec = dataclasses.replace(TRACKING, max_error=1.5, odom_rate=1.0)
     assert levels(rec, loose)['tracking'] == WARN and levels(rec, loose)['odometry'] == OK
     with pytest.raises(ConfigError, match='error_error with value 0.1 must be greater than or '
                                           'equal to diagnostics.error_warn'):
         DiagnosticsParams(error_error=0.1)
-
-
-def test_counters_count_and_reset() -> None:
-    c = HealthCounters()
-    c.command(True, False, 0.2)
-    c.command(False, True, 0.5)
-    c.command(True, True, 0.1)
-    assert (c.commands, c.saturated, c.rate_limited) == (3, 2, 2)
-    assert c.max_error == 0.5 and c.last_error == 0.1
-    c.reset()
-    assert (c.commands, c.saturated, c.rate_limited) == (0, 0, 0) and math.isnan(c.max_error)
-    assert c.last_error == 0.1
 
 
 def test_reason_levels() -> None:
