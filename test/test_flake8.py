@@ -9,6 +9,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
 def test_flake8_is_clean():
-    out = subprocess.run([sys.executable, '-m', 'flake8', 'pkblc_ros', 'test', 'scripts', 'launch',
-                          'setup.py'], cwd=ROOT, capture_output=True, text=True, timeout=300)
+    out = subprocess.run([sys.executable, '-m', 'flake8', 'pkblc_ros', 'test', 'scripts',
+                          'benchmarks', 'launch', 'setup.py'], cwd=ROOT, capture_output=True,
+                         text=True, timeout=300)
     assert out.returncode == 0, out.stdout + out.stderr

@@ -2,13 +2,11 @@
 
 ``pkblc-study run config/study_paper.yaml --out results/paper --docs docs/study.md`` rewrites the
 page from the run's tables; the figures are copied next to it (``docs/figures/study_*.png``). The
-block between ``<!-- bench:begin -->`` and ``<!-- bench:end -->`` belongs to
-``scripts/bench_study.py`` and is kept as it is.
+study's benchmark figures live in ``docs/benchmarks.md`` (``benchmarks/bench_study.py``).
 """
 from __future__ import annotations
 
 import os
-import re
 import shutil
 from pathlib import Path
 from typing import Any
@@ -20,8 +18,10 @@ from pkblc_ros.study import report
 from pkblc_ros.study.figures import FIGURES
 from pkblc_ros.study.runner import StudyResult
 
-BENCH_BEGIN, BENCH_END = '<!-- bench:begin -->', '<!-- bench:end -->'
-_BENCH_RE = re.compile(re.escape(BENCH_BEGIN) + r'.*?' + re.escape(BENCH_END), re.S)
+BENCH = ('## Compute time\n\nThis run\'s own wall-clock figures are in its `timing.csv`; the '
+         'study\'s compute time per law, wall time, memory and throughput beside their ceilings '
+         'are in [benchmarks.md](benchmarks.md) (`python -m benchmarks.bench_study --docs '
+         'docs/benchmarks.md`).\n')
 GEOMETRIC = ('pure_pursuit', 'adaptive_pure_pursuit', 'stanley')
 
 
@@ -99,8 +99,6 @@ def _mpc_note(result: StudyResult) -> str:
     if 'mpc_grid' not in rows:
         return ''
     r = rows['mpc_grid']
-    timing = {t['law']: t['law_us_per_robot_step'] for t in report.timing_by_law(result)}
-    rank = sorted(timing, key=lambda k: -timing[k]).index('mpc_grid') + 1
     tv = {lab: _mean(result, lab, 'omega_tv') for lab in result.config.law_labels}
     tv_rank = sorted(tv, key=lambda k: -tv[k]).index('mpc_grid') + 1
     return (f'Because it follows the clock, its mean RMSE here is {r["rmse_mean"]:.4f} m against '
@@ -108,9 +106,8 @@ def _mpc_note(result: StudyResult) -> str:
             'its MPC\'s cost or horizon, so we cannot tell why it scored like the geometric laws; '
             'one explanation consistent with that is a cost on the path rather than on the '
             f'clock. Its command is quantised to the '
-            f'grid (omega total variation: rank {tv_rank} of {len(tv)}, highest first) and it '
-            f'costs {timing["mpc_grid"]:.1f} us per robot-step (rank {rank} of {len(timing)}, '
-            f'most expensive first, in this run; its cost grows with n_v x n_omega x horizon).')
+            f'grid (omega total variation: rank {tv_rank} of {len(tv)}, highest first) and its '
+            'cost grows with n_v x n_omega x horizon (figures in benchmarks.md).')
 
 
 def _slip_note(result: StudyResult) -> str:
@@ -123,14 +120,6 @@ def _slip_note(result: StudyResult) -> str:
                       for k in sorted(per, key=lambda k: per[k]))
     return (f'Mean RMSE under noise_slip: {parts}; the best there is '
             f'{report.display_name(cfg, best)}.')
-
-
-def _timing(result: StudyResult) -> str:
-    rows = report.timing_by_law(result)
-    body = [[report.display_name(result.config, r['law']), f'{r["law_us_per_robot_step"]:.2f}',
-             f'{r["law_seconds"]:.2f}', f'{r["wall_seconds"]:.2f}'] for r in rows]
-    return report._md_table(['Controller', 'law time per robot-step (us)', 'law time (s)',
-                             'batch wall time (s)'], body)
 
 
 def _breakdown_md(result: StudyResult, by: str) -> str:
@@ -229,14 +218,7 @@ problems, where a multi-threaded BLAS is about 4x slower). Trials scale to thous
 
 {fig_md}
 
-## Compute time of this run
-
-Law time inside `law.step` (wall clock, {result.executor}; not reproducible, kept out of the metric
-tables, see `timing.csv`):
-
-{_timing(result)}
-{bench}
-'''
+{bench}'''
 
 
 def write_page(result: StudyResult, out: Path, page: Path) -> Path:
@@ -253,22 +235,5 @@ def write_page(result: StudyResult, out: Path, page: Path) -> Path:
             dst = fig_dir / f'study_{name}'
             shutil.copyfile(src, dst)
             figures[title] = os.path.relpath(dst, page.parent)
-    bench = (f'{BENCH_BEGIN}\n## Benchmark\n\nRun `scripts/bench_study.py --docs {page}` to fill '
-             f'this section.\n{BENCH_END}')
-    if page.exists():
-        m = _BENCH_RE.search(page.read_text(encoding='utf-8'))
-        if m:
-            bench = m.group(0)
-    page.write_text(render(result, figures, bench), encoding='utf-8')
+    page.write_text(render(result, figures, BENCH), encoding='utf-8')
     return page
-
-
-def replace_bench(page: Path, text: str) -> None:
-    """Put ``text`` between the bench markers of an existing page (or append the block)."""
-    block = f'{BENCH_BEGIN}\n{text.rstrip()}\n{BENCH_END}'
-    body = page.read_text(encoding='utf-8') if page.exists() else ''
-    if _BENCH_RE.search(body):
-        body = _BENCH_RE.sub(lambda _: block, body)
-    else:
-        body = body.rstrip() + '\n\n' + block + '\n'
-    page.write_text(body, encoding='utf-8')

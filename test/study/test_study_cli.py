@@ -128,7 +128,6 @@ def test_comparisons_are_paired_and_seeded(tmp_path, small_data):
 
 
 def test_results_page_is_generated_from_the_run(tmp_path, small_config):
-    from pkblc_ros.study.docpage import replace_bench
     out, page = tmp_path / 'o', tmp_path / 'docs' / 'study.md'
     argv = ['run', str(small_config), '--out', str(out), '--quiet', '--workers', '1',
             '--no-rerun', '--docs', str(page)]
@@ -138,6 +137,4 @@ def test_results_page_is_generated_from_the_run(tmp_path, small_config):
     assert table in text                                   # the very table the command wrote
     assert (page.parent / 'figures' / 'study_fig3_rmse.png').exists()
     assert '](figures/study_fig1_trajectories.png)' in text
-    replace_bench(page, '## Benchmark\n\nmeasured: 1.23 s')
-    assert cli.main(argv) == 0
-    assert 'measured: 1.23 s' in page.read_text()           # the bench block survives a rerun
+    assert '](benchmarks.md)' in text                      # its timings live there

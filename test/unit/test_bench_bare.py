@@ -1,7 +1,7 @@
-"""The bare numpy ceilings of scripts/bench_core.py are the core laws, not cheaper stand-ins.
+"""The bare numpy ceilings of benchmarks/bare.py are the core laws, not cheaper stand-ins.
 
-The study benchmark divides the study's throughput by that of hand-written numpy loops, one per
-law (``bench_core.BARE``). The ratio is only honest if each loop computes exactly what the core
+The benchmarks divide a throughput by that of hand-written numpy loops, one per law
+(``benchmarks.bare.BARE``). The ratio is only honest if each loop computes exactly what the core
 computes: here, in the ideal case (no noise, no slip), every bare loop must end at the final poses
 of ``simulate(make_law(name), ...)`` from the same initial poses. The loops repeat the core's
 floating-point operations in the same order, so the poses agree bit for bit; the test allows
@@ -14,28 +14,15 @@ within the default robot's limits from these starts (test_the_far_robots_saturat
 """
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
-
 import numpy as np
 import pytest
 
+from benchmarks.bare import BARE
 from pkblc_ros.core.laws import LAW_NAMES, make_law
 from pkblc_ros.core.sim import initial_pose, LoopParams, n_steps, simulate
 from pkblc_ros.core.trajectories import make_trajectory
 
-ROOT = Path(__file__).resolve().parents[2]
 TOL = 1e-9
-
-
-def _bench_core():
-    spec = importlib.util.spec_from_file_location('bench_core', ROOT / 'scripts' / 'bench_core.py')
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-BENCH = _bench_core()
 
 
 def _poses(trajectory):
@@ -47,7 +34,7 @@ def _poses(trajectory):
 
 
 def test_every_law_has_a_bare_ceiling():
-    assert set(BENCH.BARE) == set(LAW_NAMES)
+    assert set(BARE) == set(LAW_NAMES)
 
 
 @pytest.mark.parametrize('trajectory', ['figure_eight', 'circle', 'sine'])
@@ -57,7 +44,7 @@ def test_bare_loop_is_the_core_law(law, trajectory):
     pose0 = _poses(traj)
     steps = n_steps(traj, 0.02)
     core = simulate(make_law(law), traj, pose0, dt=0.02, steps=steps, record='none')
-    rate, bare = BENCH.BARE[law](len(pose0), steps, False, trajectory, 0.02, pose0)
+    rate, bare = BARE[law](len(pose0), steps, False, trajectory, 0.02, pose0)
     assert rate > 0.0
     assert bare.shape == core.final_pose.shape
     assert np.abs(bare - core.final_pose).max() <= TOL
@@ -82,7 +69,7 @@ def test_the_far_robots_saturate(law):
 def test_noisy_bare_loop_runs(law):
     """With noise and slip the loop runs the same law on disturbed poses and commands: finite,
     and not the ideal run."""
-    rate, pose = BENCH.BARE[law](4, 50, True)
-    _, ideal = BENCH.BARE[law](4, 50, False)
+    rate, pose = BARE[law](4, 50, True)
+    _, ideal = BARE[law](4, 50, False)
     assert rate > 0.0 and pose.shape == (4, 3) and np.isfinite(pose).all()
     assert np.abs(pose - ideal).min() > 0.0

@@ -1,4 +1,3 @@
-#!/usr/bin/env python3
 """Benchmarks of the bag tools, each beside the bare library ceiling measured in the same run.
 
 1. recorder: the highest offered rate (msgs/s of nav_msgs/Odometry, raw CDR published by a
@@ -8,9 +7,10 @@
    it reads per second, open to result), next to rosbags' raw read (``AnyReader.messages`` of
    the same topics, no decoding).
 
-Targets (issue 5): record >= 5 000 msgs/s without loss; metrics >= 100 000 msgs/s.
+Targets: record >= 5 000 msgs/s without loss; metrics >= 100 000 msgs/s.
 
-    scripts/bench_bags.py [--rates 2000,5000,10000,20000] [--seconds 2] [--steps 20000]
+    python -m benchmarks.bench_bags [--rates 2000,5000,10000,20000] [--seconds 2] [--steps 20000]
+                                    [--docs docs/benchmarks.md]
 """
 from __future__ import annotations
 
@@ -24,6 +24,7 @@ import tempfile
 import time
 from pathlib import Path
 
+from benchmarks import docpage
 
 QUEUE_DEPTH = 1000
 
@@ -124,15 +125,17 @@ def metrics_bench(steps: int, work: Path) -> dict[str, float]:
             'raw_read_rate': raw_rate, 'raw_messages': n_raw}
 
 
-def main() -> int:
+def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--rates', default='2000,5000,10000,20000')
     ap.add_argument('--seconds', type=float, default=2.0)
     ap.add_argument('--steps', type=int, default=20000)
     ap.add_argument('--json', metavar='FILE')
+    ap.add_argument('--docs', metavar='PAGE', help='write the section "bags" of this page')
     ap.add_argument('--queue-depth', type=int, default=0,
                     help="the recorder's queue_depth (default: its own default)")
-    args = ap.parse_args()
+    args = ap.parse_args(argv)
+    host = docpage.machine()
     global QUEUE_DEPTH
     if args.queue_depth:
         QUEUE_DEPTH = args.queue_depth
@@ -171,6 +174,19 @@ def main() -> int:
     if args.json:
         Path(args.json).write_text(json.dumps({'recorder': rows, 'mcap_ceiling': ceiling,
                                                'sustained': best, 'metrics': m}, indent=1))
+    print()
+    recorded = [docpage.Row(f'recorder, nav_msgs/Odometry {len(msgs[0])} B, zstd: the highest '
+                            'offered rate with no message lost', best, ceiling, 'msgs/s',
+                            '`mcap.Writer.add_message` of the same bytes')] if best else []
+    docpage.publish(args.docs, 'bags', 'Recorder and bag metrics against the bare libraries',
+                    'benchmarks.bench_bags', host, recorded + [
+                        docpage.Row(f'`pkblc-bag metrics`, {m["messages"]} messages, open to '
+                                    'result', m['metrics_rate'], m['raw_read_rate'], 'msgs/s',
+                                    "rosbags' raw read of the same topics, no decoding")],
+                    f'Offered rates {args.rates} msgs/s for {args.seconds:g} s each (no row when '
+                    'every rate lost messages); the metrics '
+                    f'on a synthetic lock-step run of {args.steps} control steps. Targets: '
+                    'record >= 5 000 msgs/s without loss; metrics >= 100 000 msgs/s.')
     return 0
 
 

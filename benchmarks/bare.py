@@ -1,21 +1,20 @@
-#!/usr/bin/env python3
-"""Benchmark of the core: per-law step cost and closed-loop throughput beside bare numpy ceilings.
+"""Bare numpy ceilings: one hand-written closed loop per law (:data:`BARE`).
 
-Prints, per law, the cost of one control step for N = 1 (microseconds, median), the simulator's
-throughput for N = 1, 100, 10 000 (robot-steps per second) and, measured in the same run, that
-law's bare numpy ceiling: the same law written out by hand as one numpy loop with the unicycle (no
-framework, no validation, no histories; ``BARE`` below, proven to be the same law by
-test/unit/test_bench_bare.py), with the ratios ceiling / simulator. Figures, never assertions:
-run it on a quiet machine.
-
-    python scripts/bench_core.py [--steps 400] [--laws pkblc,lqr] [--quick]
+Each function here is the unicycle of the protocol (saturation of v, omega and the wheel
+speeds, exact arc integration) with ONE law written out by hand in plain numpy: no Law objects,
+no Reference / PathGeometry classes, no validation, no histories. The maths and the default
+gains are the core law's (``make_law(name).params``, read once before the loop); what the core
+computes once per reference (the LQR gain schedule through its DARE, the path polyline of the
+geometric laws) is computed here once before the timed loop too. ``noisy`` adds measurement
+noise (sigma 0.02) and per-step wheel slip (per-robot mean U(0.05, 0.25), jitter 0.05, clip to
+[0, 0.9]) drawn from one generator; the normalised sinc is ``core.arrays.sinc`` (np.sinc bit
+for bit, without its Python-level overhead). The benchmarks divide a throughput by that of
+these loops; test/unit/test_bench_bare.py checks that in the ideal case every loop ends at the
+core simulator's final poses (the same law, not a cheaper one).
 """
 from __future__ import annotations
 
-import argparse
 import math
-import statistics
-import sys
 import time
 from typing import Any
 
@@ -23,28 +22,13 @@ import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 
 from pkblc_ros.core.arrays import sinc
-from pkblc_ros.core.disturbances import Disturbances, make_scenario
-from pkblc_ros.core.laws import LAW_NAMES, make_law, Reference
+from pkblc_ros.core.laws import make_law
 from pkblc_ros.core.laws.lqr import lqr_designs
 from pkblc_ros.core.laws.mpc_grid import grid_offsets
 from pkblc_ros.core.robot import RobotParams
-from pkblc_ros.core.sim import initial_pose, LoopParams, simulate
+from pkblc_ros.core.sim import initial_pose, LoopParams
 from pkblc_ros.core.trajectories import make_trajectory
 
-# ---------------------------------------------------------------------------------------------
-# Bare numpy ceilings: one hand-written closed loop per law.
-#
-# Each function below is the unicycle of the protocol (saturation of v, omega and the wheel
-# speeds, exact arc integration) with ONE law written out by hand in plain numpy: no Law objects,
-# no Reference / PathGeometry classes, no validation, no histories. The maths and the default
-# gains are the core law's (``make_law(name).params``, read once before the loop); what the core
-# computes once per reference (the LQR gain schedule through its DARE, the path polyline of the
-# geometric laws) is computed here once before the timed loop too. ``noisy`` adds measurement
-# noise (sigma 0.02) and per-step wheel slip (per-robot mean U(0.05, 0.25), jitter 0.05, clip to
-# [0, 0.9]) drawn from one generator; the normalised sinc is ``core.arrays.sinc`` (np.sinc bit
-# for bit, without its Python-level overhead). test/unit/test_bench_bare.py checks that in the
-# ideal case every loop ends at the core simulator's final poses (same law, not a cheaper one).
-# ---------------------------------------------------------------------------------------------
 
 BareRun = tuple[float, np.ndarray]
 """(robot-steps per second of the timed loop, final poses (N, 3))."""
@@ -600,74 +584,3 @@ def bare_loop(n: int, steps: int, noisy: bool, dt: float = 0.02, *, law: str = '
               trajectory: str = 'figure_eight') -> float:
     """Robot-steps per second of the bare ceiling of ``law`` (default: unicycle + P-KBLC)."""
     return BARE[law](n, steps, noisy, trajectory, dt)[0]
-
-
-def sim_rate(law_name: str, n: int, steps: int, scenario: str) -> float:
-    traj = make_trajectory('figure_eight')
-    law = make_law(law_name)
-    pose0 = initial_pose(traj, LoopParams(), n)
-    dist = (Disturbances(make_scenario(scenario), trajectory='figure_eight', trials=range(n))
-            if scenario != 'ideal' else None)
-    t0 = time.perf_counter()
-    simulate(law, traj, pose0, disturbances=dist, steps=steps, record='none')
-    return n * steps / (time.perf_counter() - t0)
-
-
-def step_cost_us(law_name: str, n: int = 1, repeats: int = 300) -> float:
-    traj = make_trajectory('figure_eight')
-    law = make_law(law_name)
-    pose = initial_pose(traj, LoopParams(), n)
-    state = law.init_state(n)
-    samples = []
-    for j in range(repeats):
-        t = 5.0 + 0.02 * j
-        ref = Reference.of(traj, t)
-        t0 = time.perf_counter()
-        _, state = law.step(t, pose, ref, state, 0.02)
-        samples.append(time.perf_counter() - t0)
-    return 1e6 * statistics.median(samples[repeats // 10:]) / n
-
-
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument('--steps', type=int, default=2000,
-                    help='steps per throughput run (2000 = a 40 s protocol run)')
-    ap.add_argument('--laws', default=','.join(LAW_NAMES))
-    ap.add_argument('--quick', action='store_true', help='N = 10 000 only for pkblc')
-    args = ap.parse_args(argv)
-    laws = [s for s in args.laws.split(',') if s]
-    steps = args.steps
-    print(f'numpy {np.__version__}, python {sys.version.split()[0]}, {steps} steps per run')
-    print('bare = that law\'s hand-written numpy loop (BARE), same N and steps, same run; '
-          'ratio = bare / simulator')
-    print()
-    head = (f'{"law":<22} {"step N=1 [us]":>14} {"N=1 [steps/s]":>14} {"N=100":>12} '
-            f'{"N=10k ideal":>12} {"bare":>12} {"ratio":>6} {"N=10k n+s":>12} {"bare":>12} '
-            f'{"ratio":>6}')
-    print(head)
-    print('-' * len(head))
-    for name in laws:
-        cost = step_cost_us(name)
-        r1 = sim_rate(name, 1, steps, 'ideal')
-        r100 = sim_rate(name, 100, steps, 'ideal')
-        big = (name == 'pkblc') or not args.quick
-        n_big, s_big = (10_000, steps) if name != 'mpc_grid' else (1_000, 100)
-        cells = []
-        for scenario, noisy in (('ideal', False), ('noise_slip', True)):
-            if big:
-                rate = sim_rate(name, n_big, s_big, scenario)
-                ceiling = BARE[name](n_big, s_big, noisy)[0]
-                cells.append(f'{rate:>12,.0f} {ceiling:>12,.0f} {ceiling / rate:>6.2f}')
-            else:
-                cells.append(f'{"-":>12} {"-":>12} {"-":>6}')
-        tag = '' if n_big == 10_000 else ' (N=1k, 100 steps)'
-        print(f'{name:<22} {cost:>14.1f} {r1:>14,.0f} {r100:>12,.0f} {cells[0]} {cells[1]}{tag}')
-    if 'mpc_grid' in laws:
-        per = step_cost_us('mpc_grid', n=1000, repeats=40)
-        print(f'\nmpc_grid batched (N = 1000): {per:.1f} us per robot-step (target < 60)')
-    print('\nratio = bare ceiling of the same law / simulator throughput (target: <= 2)')
-    return 0
-
-
-if __name__ == '__main__':
-    sys.exit(main())

@@ -1,9 +1,8 @@
-#!/usr/bin/env python3
 """ROS benchmark: lock-step closed-loop steps/s and real-time odometry-to-command latency, beside a
 bare rclpy ping-pong between two processes measured in the same run (the ceiling).
 
-    .venv-3.11/bin/python scripts/bench_ros.py [--steps 2000] [--repeats 3] [--seconds 8]
-                                               [--json FILE]
+    python -m benchmarks.bench_ros [--steps 2000] [--repeats 3] [--seconds 8] [--json FILE]
+                                   [--docs docs/benchmarks.md]
 
 * ping-pong: std_msgs/Float64 echoed by a second process (SingleThreadedExecutor.spin), the
   pinger waits for each echo with ``spin_once()``: round trips per second; measured before and
@@ -18,7 +17,7 @@ bare rclpy ping-pong between two processes measured in the same run (the ceiling
   round trip at that cadence (between messages both processes sleep, and on this VM a process
   woken from idle runs its first hundreds of microseconds several times slower than a hot one).
 
-Targets (issue 4): lock-step >= 1000 steps/s and >= half the ping-pong ceiling; latency median
+Targets: lock-step >= 1000 steps/s and >= half the ping-pong ceiling; latency median
 < 1 ms and p99 < 3 ms at 200 Hz. Figures depend on the machine's load: run it on an idle box.
 """
 from __future__ import annotations
@@ -35,8 +34,9 @@ import tempfile
 import time
 from pathlib import Path
 
+from benchmarks import docpage
+
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
 
 
 def _stop(proc: subprocess.Popen, timeout: float) -> None:
@@ -90,8 +90,8 @@ def ping_pong(n: int, pace_hz: float = 0.0) -> dict:
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.node import Node
     from std_msgs.msg import Float64
-    proc = subprocess.Popen([sys.executable, __file__, '--echo'], stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL)
+    proc = subprocess.Popen([sys.executable, '-m', 'benchmarks.bench_ros', '--echo'], cwd=ROOT,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
     try:
@@ -253,6 +253,7 @@ def main(argv: list[str] | None = None) -> int:
                    help='lock-step runs, each followed by a ping-pong (default 3; medians)')
     p.add_argument('--seconds', type=float, default=8.0, help='latency run length per rate')
     p.add_argument('--json', metavar='FILE', help='write the figures as JSON')
+    p.add_argument('--docs', metavar='PAGE', help='write the section "ros" of this page')
     p.add_argument('--echo', action='store_true', help=argparse.SUPPRESS)
     args = p.parse_args(argv)
     _env()
@@ -260,6 +261,7 @@ def main(argv: list[str] | None = None) -> int:
         echo()
         return 0
     load = os.getloadavg()[0]
+    host = docpage.machine()
     # interleaved, so that a burst of load on the shared box hits both sides: the median of each
     pps = [ping_pong(args.round_trips)['rate']]
     runs = []
@@ -290,6 +292,24 @@ def main(argv: list[str] | None = None) -> int:
         Path(args.json).write_text(json.dumps(
             {'load_average': load, 'ping_pong': pps, 'lockstep': runs,
              'latency': lat, 'paced_ping_pong': paced}, indent=1))
+    rows = [docpage.Row(f'lock-step closed loop, 3 processes ({ls["steps"]} steps, median of '
+                        f'{len(each)} runs)', sps, ceiling, 'steps/s',
+                        'bare rclpy ping-pong between two processes (round trips/s)')]
+    for r in lat:
+        f = paced[r['rate_hz']]
+        for key, what in (('median_ms', 'median'), ('p99_ms', 'p99')):
+            rows.append(docpage.Row(
+                f'odometry-to-command latency at {r["rate_hz"]:.0f} Hz, {what} '
+                f'({r["samples"]} commands)', r[key], f[key], 'ms',
+                'the ping-pong paced at the same rate', higher=False, digits=3))
+    print()
+    docpage.publish(args.docs, 'ros', 'ROS 2 nodes against a bare rclpy ping-pong',
+                    'benchmarks.bench_ros', host, rows,
+                    'Lock-step: `pkblc-bringup --mode lockstep` (P-KBLC, figure-eight, noise and '
+                    'slip). Latency: a real-time `controller` process driven by a robot in this '
+                    'process (best-effort Odometry at the control rate), from the odometry\'s '
+                    'publication to the command\'s arrival. Targets: lock-step >= 1000 steps/s '
+                    'and >= 0.5 x the ping-pong; at 200 Hz median < 1 ms, p99 < 3 ms.')
     return 0
 
 
