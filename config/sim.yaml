@@ -1,4 +1,4 @@
-# kinematic_sim parameters (STUDY_PROTOCOL defaults). scenario.* override the named scenario;
+# kinematic_sim parameters (docs/protocol.md defaults). scenario.* override the named scenario;
 # <trajectory>.* shape the trajectory (its name also keys the random streams).
 kinematic_sim:
   ros__parameters:

@@ -1,4 +1,4 @@
-# The paper's Monte Carlo study, made exact (STUDY_PROTOCOL.md v2). Every value is a key here;
+# The paper's Monte Carlo study, made exact (docs/protocol.md v2). Every value is a key here;
 # `pkblc-study run config/study_paper.yaml --out results/paper` runs it and prints Table 1.
 study:
   name: paper

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The main job on a fresh machine: bootstrap the venv, then
-#   1. the paper's Monte Carlo study (STUDY_PROTOCOL.md: 8 laws x 5 trajectories x 3 scenarios x 8
+#   1. the paper's Monte Carlo study (docs/protocol.md: 8 laws x 5 trajectories x 3 scenarios x 8
 #      trials): prints Table 1 beside the paper's, writes results/paper/ (per-run metrics, summary,
 #      breakdowns, paired comparisons, Figures 1-3, study.rrd, the config and versions used);
 #   2. one closed loop over ROS 2 (reference, controller, kinematic_sim and the MCAP recorder as

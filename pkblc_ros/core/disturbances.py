@@ -1,4 +1,4 @@
-"""Measurement noise and wheel slip (STUDY_PROTOCOL 'Scenarios'), from seeded per-trial streams.
+"""Measurement noise and wheel slip (docs/protocol.md 'Scenarios'), from seeded per-trial streams.
 
 Every realisation is keyed by ``(base_seed, trajectory, trial)`` and is identical for every law
 (common random numbers), whatever the batch it is run in: robot i of a batch draws from its own

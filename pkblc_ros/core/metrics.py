@@ -1,4 +1,4 @@
-"""Every metric of STUDY_PROTOCOL.md, one definition, used by the study and the bag tools.
+"""Every metric of docs/protocol.md, one definition, used by the study and the bag tools.
 
 Per run (samples k = 0..K-1, TRUE pose against the timed reference)::
 

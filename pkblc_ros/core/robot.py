@@ -21,7 +21,7 @@ from pkblc_ros.core.params import Params, spec
 
 @dataclasses.dataclass(frozen=True)
 class RobotParams(Params):
-    """Differential-drive geometry and actuator limits (STUDY_PROTOCOL 'Robot and loop')."""
+    """Differential-drive geometry and actuator limits (docs/protocol.md 'Robot and loop')."""
 
     PREFIX = 'robot'
 

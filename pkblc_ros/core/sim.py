@@ -1,4 +1,4 @@
-"""Closed-loop simulation of STUDY_PROTOCOL.md's order of operations, vectorised over N robots.
+"""Closed-loop simulation of the order of operations of docs/protocol.md, vectorised over N robots.
 
 One Python loop over time; every robot of the batch (trials x scenarios x gain sets) is a row. Per
 step k, with t_k = k dt (computed, never accumulated):
@@ -36,7 +36,7 @@ Record = Literal['full', 'metrics', 'none']
 
 @dataclasses.dataclass(frozen=True)
 class LoopParams(Params):
-    """Control loop and initial condition (STUDY_PROTOCOL 'Robot and loop', 'Initial pose')."""
+    """Control loop and initial condition (docs/protocol.md 'Robot and loop', 'Initial pose')."""
 
     PREFIX = 'loop'
 

@@ -1,7 +1,7 @@
 """Metrics of a recorded run, through the same :func:`pkblc_ros.core.metrics.tracking_metrics` as
 the Monte Carlo study (one definition of every metric).
 
-Alignment (STUDY_PROTOCOL's order of operations, read back from the topics):
+Alignment (the order of operations of docs/protocol.md, read back from the topics):
 
 * the timed reference is the last ``reference/path`` message, a :class:`TimedPath` whose time is
   relative to the first pose's stamp (integer nanoseconds, as the controller builds it);

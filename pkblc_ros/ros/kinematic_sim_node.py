@@ -1,6 +1,6 @@
 """kinematic_sim: the core robot model and the protocol's disturbance streams behind ROS topics.
 
-Per step k (STUDY_PROTOCOL's order of operations, t_k = k dt computed, never accumulated)::
+Per step k (the order of operations of docs/protocol.md, t_k = k dt computed, never accumulated)::
 
     measured_k = Disturbances.measure(k, true_k)           -> odom (stamp t_k), ground_truth/odom
     cmd_k      = saturate(command received for step k)    (the robot model's limits)

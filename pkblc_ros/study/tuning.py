@@ -1,6 +1,6 @@
 """The protocol's gain tuning: one documented, deterministic procedure for every law.
 
-Objective (STUDY_PROTOCOL 'Laws and their default gains'): the minimum mean RMSE over a training
+Objective (docs/protocol.md 'Laws and their default gains'): the minimum mean RMSE over a training
 subset (by default circle and figure_eight under ideal and noise, with their own seed), subject to
 a control-energy budget: for every training (trajectory, scenario), the mean E_u of the law must
 not exceed ``budget_factor`` (1.5) times the reference's own ``E_ref = sum (v_d^2 + omega_d^2) dt``

@@ -1,4 +1,4 @@
-"""The algorithm never imports ROS (STYLE.md rule 1)."""
+"""The algorithm never imports ROS (docs/style.md rule 1)."""
 from __future__ import annotations
 
 import ast

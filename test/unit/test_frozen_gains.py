@@ -22,7 +22,7 @@ def test_params_defaults_are_the_frozen_tuned_gains(law):
 
 
 def test_tuning_starts_from_the_documented_starting_gains_not_from_its_own_output():
-    """Re-running `pkblc-study tune` must start where the protocol says (STUDY_PROTOCOL.md)."""
+    """Re-running `pkblc-study tune` must start where the protocol says (docs/protocol.md)."""
     start = _yaml('tuning.yaml')['laws']['pkblc']['start']
     assert start == {'k_x0': 1.5, 'k_theta0': 8.0}   # with the defaults k_x1 = 1, k_y = 25, ...
     assert law_class('pkblc').Params().k_x1 == 1.0 and law_class('pkblc').Params().k_y == 25.0

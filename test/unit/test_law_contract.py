@@ -1,4 +1,4 @@
-"""The one law contract (DESIGN.md), checked for every registered law."""
+"""The one law contract (docs/design.md), checked for every registered law."""
 from __future__ import annotations
 
 import copy

@@ -13,7 +13,7 @@ They follow the PATH GEOMETRY (:class:`~pkblc_ros.core.trajectories.PathGeometry
   (circle, ellipse: start and end coincide, and a global search may pick the end).
 * **Reference speed at the closest point**: ``v_c = v_d(t_c)``, the trajectory's speed at the time
   ``t_c`` of the closest point.
-* **Optional along-track timing term** (beyond the classic laws, STUDY_PROTOCOL 'Laws')::
+* **Optional along-track timing term** (beyond the classic laws, docs/protocol.md 'Laws')::
 
       v = v_c + k_s (s_clock(t) - s_c)
 

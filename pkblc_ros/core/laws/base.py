@@ -1,4 +1,4 @@
-"""The one contract every tracking law honours (DESIGN.md 'The law contract').
+"""The one contract every tracking law honours (docs/design.md 'The law contract').
 
 A law is a class bound to its frozen, self-validating ``Params`` and the robot model::
 
