@@ -37,6 +37,7 @@
   <exec_depend>python3-rerun-sdk-pip</exec_depend>
 
   <test_depend>ament_flake8</test_depend>
+  <test_depend>python3-mypy</test_depend>
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-hypothesis</test_depend>
 

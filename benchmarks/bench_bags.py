@@ -91,7 +91,10 @@ def record_at(rate: float, seconds: float, msgs: list[bytes], work: Path,
     log.close()
     node.destroy_node()
     with open_bag(bag) as b:
-        stats = b.recording_stats['/odom']
+        recorded = b.recording_stats
+        if recorded is None:
+            raise SystemExit(f'{bag}: the recorder wrote no statistics')
+        stats = recorded['/odom']
         logs = [t for _, _, t, _ in b.raw(['/odom'])]
     span = (logs[-1] - logs[0]) * 1e-9 if len(logs) > 1 else float('nan')
     return {'target': rate, 'offered': offered, 'received': stats['received'],

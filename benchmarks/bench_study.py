@@ -101,6 +101,8 @@ def run_study(config: Path, out: Path, workers: int, extra: list[str]) -> dict:
     if proc.returncode != 0:
         raise SystemExit(f'study failed ({proc.returncode}): {stderr.strip()}')
     m = re.search(r'(\d+) runs in ([0-9.]+) s', stdout)
+    if m is None:
+        raise SystemExit(f'the study printed no run count: {stdout[-500:]}')
     runs, study_s = int(m.group(1)), float(m.group(2))
     timing = list(csv.DictReader((out / 'timing.csv').open()))
     robot_steps = sum(int(t['rows']) * int(t['steps']) for t in timing)

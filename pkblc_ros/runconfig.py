@@ -71,7 +71,7 @@ class RunConfig:
         return {
             'law': self.law, 'gains': self.law_params.as_dict(),
             'trajectory': self.trajectory_name,
-            'trajectory_params': self.trajectory.as_dict()  # type: ignore[attr-defined]
+            'trajectory_params': self.trajectory.as_dict()
             if isinstance(self.trajectory, Params) else {},
             'scenario': self.scenario_name, 'scenario_params': self.scenario.as_dict(),
             'robot': self.robot.as_dict(), 'loop': self.loop.as_dict(),

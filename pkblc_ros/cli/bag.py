@@ -15,6 +15,7 @@ import argparse
 import csv
 import json
 import sys
+from typing import NoReturn
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -26,7 +27,7 @@ PROG = 'pkblc-bag'
 
 
 class _Parser(argparse.ArgumentParser):
-    def error(self, message: str) -> None:   # one line, exit 2 (argparse prints usage too)
+    def error(self, message: str) -> NoReturn:   # one line, exit 2 (argparse prints usage too)
         print(f'{self.prog}: error: {message}', file=sys.stderr)
         raise SystemExit(2)
 

@@ -26,7 +26,7 @@ import tempfile
 import time
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, IO
+from typing import Any, IO, NoReturn
 
 import numpy as np
 import yaml
@@ -84,7 +84,7 @@ def recorder_extra(output: str, metadata: dict[str, Any], *, ready_dir: str,
 class _Parser(argparse.ArgumentParser):
     """Usage errors as one line on stderr and exit status 2."""
 
-    def error(self, message: str) -> None:  # type: ignore[override]
+    def error(self, message: str) -> NoReturn:
         print(f'{self.prog}: error: {message}', file=sys.stderr)
         raise SystemExit(2)
 

@@ -82,9 +82,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(_table(record, cfg.metrics.tolerance))
     if args.plot:
         from pkblc_ros.viz.plots import plot_run
-        err = result.position_error()[0]
+        error = result.position_error()[0]
         out = plot_run(args.plot, t=result.t, ref_xy=result.ref[:, :2],
-                       runs={cfg.law: (result.pose[0, :, :2], err, result.cmd[0])},
+                       runs={cfg.law: (result.pose[0, :, :2], error, result.cmd[0])},
                        tolerance=cfg.metrics.tolerance,
                        title=f'{cfg.law}: {cfg.trajectory_name} / {cfg.scenario_name} '
                              f'(RMSE {record["rmse"]:.4f} m)')

@@ -70,7 +70,7 @@ def saturate(cmd: FloatArray, robot: RobotParams) -> tuple[FloatArray, BoolArray
     raw = cmd
     finite = None
     if not np.isfinite(cmd).all():
-        finite = np.isfinite(cmd).all(axis=1)
+        finite = np.isfinite(cmd[:, 0]) & np.isfinite(cmd[:, 1])
         raw = np.where(finite[:, None], cmd, 0.0)
     lo, hi = _limits(robot)
     out = clip(raw, lo, hi)                              # [v, omega] clipped

@@ -18,7 +18,7 @@ from __future__ import annotations
 import dataclasses
 import time
 from collections.abc import Sequence
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 
@@ -120,7 +120,7 @@ def reference_table(trajectory: Trajectory, dt: float, k: int) -> RefSample:
     return trajectory.sample(t)
 
 
-def _errors_and_v(law: Law, table: RefSample, meas: FloatArray, errors: FloatArray,
+def _errors_and_v(law: Law[Any], table: RefSample, meas: FloatArray, errors: FloatArray,
                   v_out: FloatArray) -> None:
     """Fill ``errors (M, K, 3)`` and ``v_out (M, K)`` from the measured poses ``meas (M, K, 3)``:
     body_errors and the law's Lyapunov function, elementwise, so evaluating them once over all
@@ -140,7 +140,7 @@ def _errors_and_v(law: Law, table: RefSample, meas: FloatArray, errors: FloatArr
         v_out[:] = np.asarray(v_lyap).reshape(m, k)
 
 
-def simulate(law: Law, trajectory: Trajectory, pose0: FloatArray, *,
+def simulate(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
              disturbances: DisturbanceSource | None = None, robot: RobotParams | None = None,
              dt: float = 0.02, steps: int | None = None, record: Record = 'metrics',
              trace_rows: Sequence[int] | None = None) -> SimResult:
@@ -180,7 +180,7 @@ def simulate(law: Law, trajectory: Trajectory, pose0: FloatArray, *,
     clock = time.perf_counter
     for k in range(k_total):
         sample = rows[k]
-        if keep:
+        if hist_pose is not None:
             hist_pose[:, k] = pose
         meas = disturbances.measure(k, pose) if disturbances is not None else pose
         ref = Reference(t=sample.t, sample=sample, trajectory=trajectory)
@@ -193,15 +193,15 @@ def simulate(law: Law, trajectory: Trajectory, pose0: FloatArray, *,
             prev = cmd
         if told:
             state = law.commanded(state, cmd)
-        if keep:
+        if hist_cmd is not None and hist_sat is not None:
             hist_cmd[:, k] = cmd
             hist_sat[:, k] = sat
-        if full:
+        if hist_meas is not None and hist_raw is not None:
             hist_meas[:, k] = meas if sel is None else meas[sel]
             hist_raw[:, k] = raw if sel is None else raw[sel]
         exe = disturbances.actuate(k, cmd) if disturbances is not None else cmd
         pose = integrate_arc(pose, exe, dt)
-    if full:
+    if hist_meas is not None and hist_err is not None and hist_v is not None:
         _errors_and_v(law, table, hist_meas, hist_err, hist_v)
     ref_arr = np.stack([np.asarray(table.x), np.asarray(table.y), np.asarray(table.theta),
                         np.asarray(table.v), np.asarray(table.omega)], axis=1)

@@ -246,7 +246,7 @@ def load_run(path: str | Path, topics: BagTopics | None = None) -> BagRun:
     else:
         src = odom if odom is not None else truth
         assert src is not None
-        stamps = src['stamp_ns']
+        stamps = np.asarray(src['stamp_ns'], dtype=np.int64)
         has_odom = np.ones(len(stamps), dtype=bool)
         notes.append('no tracking topic: one sample per odometry message')
     if truth is not None:
@@ -313,8 +313,8 @@ def load_run(path: str | Path, topics: BagTopics | None = None) -> BagRun:
             # the command computed from odometry i is the last one logged before odometry i+1
             o_logs = np.asarray(odom_logs, dtype=np.int64)
             nxt = np.append(o_logs[1:], np.iinfo(np.int64).max)
-            by_stamp = {int(s): i for i, s in enumerate(odom['stamp_ns'])}
-            ii = np.array([by_stamp.get(int(s), -1) for s in stamps])
+            odom_index = {int(s): i for i, s in enumerate(odom['stamp_ns'])}
+            ii = np.array([odom_index.get(int(s), -1) for s in stamps])
             k = np.searchsorted(np.asarray(cmd_logs, dtype=np.int64),
                                 nxt[np.maximum(ii, 0)], side='left') - 1
             cmd = np.zeros((len(stamps), 2))

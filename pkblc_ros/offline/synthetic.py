@@ -114,7 +114,8 @@ def run_messages(result: SimResult, trajectory: Trajectory, *, start_ns: int = N
     """(topic, log_time, CDR) of robot 0 of a ``record='full'`` result, in publication order."""
     from pkblc_ros.topics import TRACKING_FIELDS
     s = ser or Serializer()
-    if result.pose_meas is None or result.errors is None or result.cmd_raw is None:
+    if (result.pose_meas is None or result.errors is None or result.cmd_raw is None
+            or result.pose is None or result.cmd is None or result.saturated is None):
         raise ValueError('synthetic bags need a simulation recorded with record="full"')
     label = ','.join(TRACKING_FIELDS)
     log = log_start_ns

@@ -23,7 +23,7 @@ import json
 import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, cast, IO
 
 import yaml
 from mcap.writer import CompressionType, Writer
@@ -268,7 +268,7 @@ class BagWriter:
     def _open_file(self) -> None:
         name = f'{self.path.name}_{len(self._done)}.mcap'
         stream = _DirectFile(self.path / name)
-        writer = Writer(stream, chunk_size=self.params.chunk_size,
+        writer = Writer(cast(IO[Any], stream), chunk_size=self.params.chunk_size,
                         compression=_COMPRESSION[self.params.compression])
         writer.start(profile=PROFILE, library=LIBRARY)
         if self.run_description:

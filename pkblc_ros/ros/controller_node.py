@@ -43,6 +43,8 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.qos_overriding_options import QoSOverridingOptions
 from rclpy.serialization import deserialize_message
+from rclpy.subscription import Subscription
+from rclpy.timer import Timer
 from std_msgs.msg import Float64MultiArray
 
 from pkblc_ros import topics
@@ -239,8 +241,8 @@ class Controller(PkblcNode):
         self._odom_qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT,
                                     durability=DurabilityPolicy.VOLATILE,
                                     history=HistoryPolicy.KEEP_LAST)
-        self._odom_sub = None
-        self._timer = None
+        self._odom_sub: Subscription | None = None
+        self._timer: Timer | None = None
         self._last_odom_step = 0.0
         if not self.lockstep:
             self._subscribe_odom()
@@ -345,7 +347,8 @@ class Controller(PkblcNode):
             # the step runs now, and the timer is re-phased so that it only steps (from the
             # latest odometry) when the next odometry is more than a period late
             self._last_odom_step = now
-            self._timer.reset()
+            if self._timer is not None:
+                self._timer.reset()
             self._step(now)
 
     def _on_timer(self) -> None:
@@ -383,6 +386,7 @@ class Controller(PkblcNode):
         if tau > path.t_end:
             self._zero('reference has ended', cmd_ns, odom_ns)
             return
+        assert self.sampler is not None   # set with the path
         sample = self.sampler.sample(tau)
         ref = Reference(t=tau, sample=sample, trajectory=path)
         p = self._pose
@@ -495,6 +499,7 @@ class Controller(PkblcNode):
     def _write_report(self, path: str) -> None:
         """The run's ~/tracking rows (the zero command at exit is not one) and counters, as
         JSON, written atomically (a temporary file renamed)."""
+        assert self._report_inputs is not None   # called only when there are rows
         inputs = np.frombuffer(self._report_inputs, dtype=np.float64)
         rows = tracking_rows(inputs.reshape(-1, len(TRACKING_INPUTS)),
                              dict(enumerate(self._laws)))

@@ -86,7 +86,7 @@ def odometry_pose(msg: Odometry) -> tuple[float, float, float] | None:
     return float(p.x), float(p.y), quaternion_to_yaw(q.x, q.y, q.z, q.w)
 
 
-def pose_covariance_6x6(diag_xy_theta: Sequence[float]) -> list[float]:
+def pose_covariance_6x6(diag_xy_theta: Sequence[float] | FloatArray) -> list[float]:
     """Row-major 6x6 covariance (x, y, z, roll, pitch, yaw) from the planar diagonal.
 
     z, roll and pitch are fixed for a planar robot: their variance is reported as 0.

@@ -42,6 +42,7 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy)
 from rclpy.qos_overriding_options import QoSOverridingOptions
 from rclpy.serialization import deserialize_message
+from rclpy.timer import Timer
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Float64MultiArray
 
@@ -208,7 +209,7 @@ class KinematicSim(PkblcNode):
         self.loop_s = 0.0
         self.wait_s = 0.0   # lock-step: time spent waiting for commands (the rest is this node's)
         self._last_exec = np.zeros((1, 2))
-        self._timer = None
+        self._timer: Timer | None = None
         self._path_origin: int | None = None
         if cfg.sync_to_reference:
             latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,

@@ -27,7 +27,7 @@ import json
 import sys
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
@@ -197,7 +197,8 @@ class Recorder(PkblcNode):
         def callback(data: bytes, info: dict[str, Any], topic: str = topic) -> None:
             self._on_message(topic, data, info)
             self._drain(topic)
-        self._subs[topic] = self.create_subscription(cls, topic, callback,
+        # raw=True: rclpy calls back with the bytes and the message info (its hint says a message)
+        self._subs[topic] = self.create_subscription(cls, topic, cast(Any, callback),
                                                      self._qos(topic, best_effort), raw=True)
         if best_effort:
             self._best_effort.add(topic)

@@ -22,7 +22,7 @@ import dataclasses
 import difflib
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 import yaml
 
@@ -162,7 +162,7 @@ class StudyConfig:
         if changes:
             out = dataclasses.replace(out, study=out.study.replace(**changes))
         if laws is not None:
-            picked = []
+            picked: list[LawSpec] = []
             for label in laws:
                 if label not in out.law_labels:
                     raise ConfigError(f'unknown law {label!r} in --laws; this study has: '
@@ -239,7 +239,10 @@ def _mapping(value: Any, where: str) -> dict[str, Any]:
     return dict(value)
 
 
-def _params(cls: type[Params], value: Any, where: str) -> Params:
+P = TypeVar('P', bound=Params)
+
+
+def _params(cls: type[P], value: Any, where: str) -> P:
     data = _mapping(value, where)
     valid = [f.name for f in cls.fields()]
     unknown_keys(f'{where}.', data, valid)
@@ -375,11 +378,11 @@ def config_from_mapping(data: Any, *, base_dir: str | Path = '.', source: str = 
     unknown_keys('', top, SECTIONS)
     gains, gains_source = _gains_table(top.get('gains'), Path(base_dir))
     cfg = StudyConfig(
-        study=_params(StudyParams, top.get('study'), 'study'),  # type: ignore[arg-type]
-        robot=_params(RobotParams, top.get('robot'), 'robot'),  # type: ignore[arg-type]
-        loop=_params(LoopParams, top.get('loop'), 'loop'),  # type: ignore[arg-type]
-        metrics=_params(MetricParams, top.get('metrics'), 'metrics'),  # type: ignore[arg-type]
-        report=_params(ReportParams, top.get('report'), 'report'),  # type: ignore[arg-type]
+        study=_params(StudyParams, top.get('study'), 'study'),
+        robot=_params(RobotParams, top.get('robot'), 'robot'),
+        loop=_params(LoopParams, top.get('loop'), 'loop'),
+        metrics=_params(MetricParams, top.get('metrics'), 'metrics'),
+        report=_params(ReportParams, top.get('report'), 'report'),
         trajectories=_trajectories(top.get('trajectories')),
         scenarios=_scenarios(top.get('scenarios')),
         laws=_laws(top.get('laws'), gains, gains_source or 'gains'),

@@ -68,11 +68,11 @@ def _observations(result: StudyResult) -> list[str]:
         out.append('Geometric laws, timed error against distance to the path: '
                    + '; '.join(parts) + '.')
     tv = {lab: _mean(result, lab, 'omega_tv') for lab in cfg.law_labels}
-    order = sorted(tv, key=tv.get)  # type: ignore[arg-type]
+    order = sorted(tv, key=lambda label: tv[label])
     out.append('Control smoothness (total variation of omega per second, mean over runs): '
                + ', '.join(f'{name[lab]} {tv[lab]:.3f} rad/s^2' for lab in order) + '.')
     sat = {lab: _mean(result, lab, 'saturated_pct') for lab in cfg.law_labels}
-    worst = max(sat, key=sat.get)  # type: ignore[arg-type]
+    worst = max(sat, key=lambda label: sat[label])
     out.append(f'Most saturated law: {name[worst]} ({sat[worst]:.2f} % of steps).')
     return out
 

@@ -35,7 +35,7 @@ from pkblc_ros.core.laws import make_law
 from pkblc_ros.core.metrics import ALL_METRIC_NAMES, MetricParams, sim_metrics
 from pkblc_ros.core.robot import RobotParams
 from pkblc_ros.core.sim import LoopParams, initial_pose, n_steps, simulate
-from pkblc_ros.core.trajectories import TRAJECTORIES, Trajectory
+from pkblc_ros.core.trajectories import make_trajectory, Trajectory
 from pkblc_ros.errors import ConfigError
 from pkblc_ros.study.config import StudyConfig
 
@@ -193,7 +193,7 @@ def _trajectory(kind: str, params: dict[str, Any]) -> Trajectory:
     with _CACHE_LOCK:
         traj = _TRAJ_CACHE.get(key)
         if traj is None:
-            traj = TRAJECTORIES[kind].from_mapping(params)  # type: ignore[assignment]
+            traj = make_trajectory(kind, params)
             _TRAJ_CACHE[key] = traj
     return traj
 
@@ -220,7 +220,7 @@ def run_unit(unit: WorkUnit) -> UnitResult:
     keep = [i for i, (_, j) in enumerate(unit.rows) if j == unit.keep_trial]
     n = len(unit.rows)
     res = simulate(law, traj, initial_pose(traj, loop, n),
-                   disturbances=dist,  # type: ignore[arg-type]  (same duck type)
+                   disturbances=dist,
                    robot=robot, dt=loop.dt, steps=unit.steps,
                    record='full' if keep else 'metrics', trace_rows=keep or None)
     metrics = sim_metrics(res, traj, mparams)

@@ -100,10 +100,8 @@ def load_tuning(path: str | Path, *, laws: Sequence[str] | None = None) -> Tunin
     if not isinstance(study_path, str):
         raise ConfigError(f'{p}: study must be the path of a study config')
     study = load_config(base_dir / study_path)
-    train: TrainParams = _params(TrainParams, top.get('train'),  # type: ignore[assignment]
-                                 'train')
-    search: SearchParams = _params(SearchParams, top.get('search'),  # type: ignore[assignment]
-                                   'search')
+    train = _params(TrainParams, top.get('train'), 'train')
+    search = _params(SearchParams, top.get('search'), 'search')
     if search.min_step >= search.initial_step:
         raise ConfigError('search.min_step must be less than search.initial_step')
     trajs = _names(train.trajectories, study.trajectory_names, 'train.trajectories')
@@ -200,7 +198,7 @@ class Evaluator:
         self._cache: dict[tuple[tuple[str, Any], ...], Evaluation] = {}
 
     def evaluate(self, candidates: Sequence[Params]) -> list[Evaluation]:
-        todo = []
+        todo: list[tuple[tuple[tuple[str, Any], ...], Params]] = []
         for c in candidates:
             key = tuple(sorted(c.as_dict().items()))
             if key not in self._cache and key not in [k for k, _ in todo]:

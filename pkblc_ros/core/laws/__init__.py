@@ -28,17 +28,17 @@ LAW_NAMES: tuple[str, ...] = tuple(_MODULES)
 """Every registered law, in the paper's order of presentation."""
 
 
-def law_class(name: str) -> type[Law]:
+def law_class(name: str) -> type[Law[Any]]:
     """The law class registered under ``name``."""
     entry = _MODULES.get(name)
     if entry is None:
         raise ConfigError(f'unknown law {name!r}; valid laws: {", ".join(LAW_NAMES)}')
     module = importlib.import_module(entry[0])
-    cls: type[Law] = getattr(module, entry[1])
+    cls: type[Law[Any]] = getattr(module, entry[1])
     return cls
 
 
 def make_law(name: str, params: Params | Mapping[str, Any] | None = None,
-             robot: RobotParams | None = None) -> Law:
+             robot: RobotParams | None = None) -> Law[Any]:
     """Instantiate a registered law with validated params (mapping or Params)."""
     return law_class(name)(params, robot)

@@ -28,6 +28,7 @@ These laws have no exact feedforward (``has_feedforward = False``) and are not m
 from __future__ import annotations
 
 import dataclasses
+from typing import TypeVar
 
 import numpy as np
 import numpy.typing as npt
@@ -80,7 +81,10 @@ def body_point(pose: FloatArray, point: FloatArray) -> tuple[FloatArray, FloatAr
     return c * dx + s * dy, c * dy - s * dx
 
 
-class PathFollower(Law):
+PF = TypeVar('PF', bound=PathFollowerParams)
+
+
+class PathFollower(Law[PF]):
     """Base of the geometric laws: progress state, closest point, speed, lookahead."""
 
     has_feedforward = False
@@ -96,7 +100,7 @@ class PathFollower(Law):
         fresh = segment < 0
         if not fresh.any():
             return geometry.closest(xy, segment)
-        if self.params.initial_search == 'clock':  # type: ignore[attr-defined]
+        if self.params.initial_search == 'clock':
             hint = np.where(fresh, _clock_segment(geometry, t, len(xy)), segment)
             return geometry.closest(xy, hint)
         first = geometry.closest(xy)
@@ -110,7 +114,7 @@ class PathFollower(Law):
         geometry = ref.geometry
         cl = self.closest(t, pose, geometry, state['segment'])
         v_ref, omega_ref = ref.trajectory.speed_and_turn_rate(cl.t)
-        k_s = self.params.k_s  # type: ignore[attr-defined]
+        k_s = self.params.k_s
         if k_s > 0.0:
             s_clock = np.interp(t, geometry.t, geometry.s)
             v = v_ref + k_s * (s_clock - cl.s)

@@ -21,7 +21,7 @@ import numpy as np
 
 from pkblc_ros.core.arrays import clip, FloatArray
 from pkblc_ros.core.laws._geometric import PathFollowerParams
-from pkblc_ros.core.laws.pure_pursuit import PurePursuit
+from pkblc_ros.core.laws.pure_pursuit import Pursuit
 from pkblc_ros.core.params import spec
 
 
@@ -47,12 +47,12 @@ class AdaptivePurePursuitParams(PathFollowerParams):
         return []
 
 
-class AdaptivePurePursuit(PurePursuit):
+class AdaptivePurePursuit(Pursuit[AdaptivePurePursuitParams]):
     """Pure pursuit with L_d = clip(L_0 + k_v |v|, L_min, L_max)."""
 
     name = 'adaptive_pure_pursuit'
     Params = AdaptivePurePursuitParams
 
     def lookahead_distance(self, v: FloatArray) -> FloatArray:
-        p: AdaptivePurePursuitParams = self.params  # type: ignore[assignment]
+        p = self.params
         return clip(p.lookahead_0 + p.k_v * np.abs(v), p.lookahead_min, p.lookahead_max)

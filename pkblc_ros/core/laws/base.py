@@ -16,12 +16,12 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Mapping
-from typing import Any, ClassVar
+from typing import Any, cast, ClassVar, Generic, TypeVar
 
 import numpy as np
 
 from pkblc_ros.core.arrays import FloatArray
-from pkblc_ros.core.params import Params  # noqa: F401 (re-exported for annotations)
+from pkblc_ros.core.params import Params
 from pkblc_ros.core.robot import RobotParams
 from pkblc_ros.core.trajectories import PathGeometry, RefSample, Trajectory
 
@@ -51,8 +51,13 @@ class Reference:
                    trajectory=trajectory)
 
 
-class Law:
-    """Base class: subclasses set ``name``, ``Params``, the flags, and implement ``step``."""
+P = TypeVar('P', bound=Params)
+"""A law's parameters class."""
+
+
+class Law(Generic[P]):
+    """Base class, generic in its parameters (``class Pkblc(Law[PkblcParams])``): subclasses set
+    ``name``, ``Params`` (the class of ``P``), the flags, and implement ``step``."""
 
     name: ClassVar[str] = ''
     Params: ClassVar[type[Params]]
@@ -61,14 +66,14 @@ class Law:
     model_based: ClassVar[bool] = True
     """Follows the timed reference (not only the path geometry)."""
 
-    def __init__(self, params: Params | Mapping[str, Any] | None = None,
+    def __init__(self, params: P | Mapping[str, Any] | None = None,
                  robot: RobotParams | None = None) -> None:
-        if params is None or isinstance(params, Mapping):
-            params = self.Params.from_mapping(params or {})
-        if not isinstance(params, self.Params):
+        made = (self.Params.from_mapping(params or {})
+                if params is None or isinstance(params, Mapping) else params)
+        if not isinstance(made, self.Params):
             raise TypeError(
-                f'{self.name} needs {self.Params.__name__}, got {type(params).__name__}')
-        self.params = params
+                f'{self.name} needs {self.Params.__name__}, got {type(made).__name__}')
+        self.params: P = cast(P, made)   # Params is the class of P
         self.robot = robot if robot is not None else RobotParams()
 
     def init_state(self, n: int) -> State:

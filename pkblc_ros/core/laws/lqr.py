@@ -52,6 +52,7 @@ from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 from scipy.linalg import expm
 
 from pkblc_ros.core.arrays import FloatArray
@@ -103,10 +104,11 @@ def discretize(a: FloatArray, b: FloatArray, dt: float) -> tuple[FloatArray, Flo
     return phi[:n, :n], phi[:n, n:]
 
 
-def _mm(a: FloatArray, b: FloatArray) -> FloatArray:
+def _mm(a: npt.NDArray[np.floating[Any]], b: npt.NDArray[np.floating[Any]]) -> FloatArray:
     """Stacked matrix product by broadcasting (fixed summation order: bitwise the same result for
     a matrix whatever the batch it is in, unlike BLAS)."""
-    return (a[..., :, :, None] * b[..., None, :, :]).sum(axis=-2)
+    out: FloatArray = (a[..., :, :, None] * b[..., None, :, :]).sum(axis=-2)
+    return out
 
 
 def solve_dare(a_d: FloatArray, b_d: FloatArray, q: FloatArray, r: FloatArray, *,
@@ -200,7 +202,7 @@ def lqr_designs(v_d: Any, omega_d: Any, dt: float, params: LqrParams) -> list[De
                     (params.r_v, params.r_omega))
 
 
-class Lqr(Law):
+class Lqr(Law[LqrParams]):
     """Discrete LQR on the linearised body-frame error, gain scheduled on (v_d, omega_d)."""
 
     name = 'lqr'
@@ -209,7 +211,7 @@ class Lqr(Law):
     model_based = True
     _scheduled: tuple[int, float] | None = None
 
-    def __init__(self, params: Params | Mapping[str, Any] | None = None,
+    def __init__(self, params: LqrParams | Mapping[str, Any] | None = None,
                  robot: RobotParams | None = None) -> None:
         super().__init__(params, robot)
         self._flat: dict[tuple[float, float, float], FloatArray] = {}
@@ -228,11 +230,11 @@ class Lqr(Law):
             return
         table = reference_table(trajectory, dt, steps)
         lqr_designs(np.asarray(table.v).tolist(), np.asarray(table.omega).tolist(), dt,
-                    self.params)  # type: ignore[arg-type]
+                    self.params)
 
     def _gains(self, v_d: np.ndarray, omega_d: np.ndarray, dt: float, n: int) -> FloatArray:
         """Gain entries for every robot, (6, N) or (6,) when the reference is shared."""
-        p: LqrParams = self.params  # type: ignore[assignment]
+        p = self.params
         if v_d.ndim == 0 and omega_d.ndim == 0:
             key = (float(v_d), float(omega_d), float(dt))
             gains = self._flat.get(key)

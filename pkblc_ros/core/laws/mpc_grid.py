@@ -100,7 +100,7 @@ def grid_offsets(n: int, span: float, power: float) -> FloatArray:
     return span * np.sign(u) * np.abs(u) ** power
 
 
-class MpcGrid(Law):
+class MpcGrid(Law[MpcGridParams]):
     """Grid-search MPC over constant (v, omega) candidates, vectorised over candidates, robots."""
 
     name = 'mpc_grid'
@@ -108,10 +108,10 @@ class MpcGrid(Law):
     has_feedforward = False
     model_based = True
 
-    def __init__(self, params: Params | Mapping[str, Any] | None = None,
+    def __init__(self, params: MpcGridParams | Mapping[str, Any] | None = None,
                  robot: RobotParams | None = None) -> None:
         super().__init__(params, robot)
-        p: MpcGridParams = self.params  # type: ignore[assignment]
+        p = self.params
         self._dv = grid_offsets(p.n_v, p.v_span, p.grid_power)
         self._dw = grid_offsets(p.n_omega, p.omega_span, p.grid_power)
         self._effort = (p.w_v * self._dv * self._dv)[:, None] + (
@@ -125,7 +125,7 @@ class MpcGrid(Law):
     def cost(self, t: float, pose: FloatArray, ref: Reference,
              dt: float) -> tuple[FloatArray, FloatArray, FloatArray]:
         """J (N, n_v, n_omega) and the candidates v (N or 1, n_v), omega (N or 1, n_omega)."""
-        p: MpcGridParams = self.params  # type: ignore[assignment]
+        p = self.params
         r = ref.sample
         v_d = np.atleast_1d(np.asarray(r.v, dtype=np.float64))
         w_d = np.atleast_1d(np.asarray(r.omega, dtype=np.float64))
@@ -159,7 +159,7 @@ class MpcGrid(Law):
 
     def step(self, t: float, pose: FloatArray, ref: Reference, state: State,
              dt: float) -> tuple[FloatArray, State]:
-        p: MpcGridParams = self.params  # type: ignore[assignment]
+        p = self.params
         total, v_c, w_c = self.cost(t, pose, ref, dt)
         n = pose.shape[0]
         best = np.argmin(total.reshape(n, p.n_v * p.n_omega), axis=1)

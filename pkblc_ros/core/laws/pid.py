@@ -71,7 +71,7 @@ def _columns(*cols: FloatArray) -> FloatArray:
     return out
 
 
-class Pid(Law):
+class Pid(Law[PidParams]):
     """Kinematic PID with feedforward, conditional-integration anti-windup and filtered D."""
 
     name = 'pid'
@@ -86,7 +86,7 @@ class Pid(Law):
     def _command(self, r_v: FloatArray, r_omega: FloatArray, e: tuple[FloatArray, ...],
                  i_x: FloatArray, i_y: FloatArray, d_x: FloatArray,
                  d_th: FloatArray) -> FloatArray:
-        p: PidParams = self.params  # type: ignore[assignment]
+        p = self.params
         e_x, e_y, e_th = e
         v = r_v * np.cos(e_th) + (p.k_px * e_x + p.k_ix * i_x + p.k_dx * d_x)
         omega = r_omega + (p.k_py * e_y + p.k_ptheta * e_th + p.k_iy * i_y + p.k_dtheta * d_th)
@@ -94,7 +94,7 @@ class Pid(Law):
 
     def step(self, t: float, pose: FloatArray, ref: Reference, state: State,
              dt: float) -> tuple[FloatArray, State]:
-        p: PidParams = self.params  # type: ignore[assignment]
+        p = self.params
         r = ref.sample
         e = body_errors(pose, r)
         e_x, e_y, e_th = e

@@ -68,7 +68,7 @@ def lyapunov_rate(e_x: FloatArray, e_theta: FloatArray, v_d: FloatArray,
     return -k_x * e_x * e_x - v_d * (k_th / params.k_y) * s * s
 
 
-class Pkblc(Law):
+class Pkblc(Law[PkblcParams]):
     """P-KBLC (nominal and gain-scheduled)."""
 
     name = 'pkblc'
@@ -76,7 +76,7 @@ class Pkblc(Law):
 
     def step(self, t: float, pose: FloatArray, ref: Reference, state: State,
              dt: float) -> tuple[FloatArray, State]:
-        p: PkblcParams = self.params  # type: ignore[assignment]
+        p = self.params
         r = ref.sample
         e_x, e_y, e_th = body_errors(pose, r)
         k_x = p.k_x0 + p.k_x1 * np.abs(e_x)
@@ -86,5 +86,5 @@ class Pkblc(Law):
         return stack_cmd(v, omega), state
 
     def lyapunov(self, errors: tuple[FloatArray, FloatArray, FloatArray]) -> FloatArray:
-        k_y = self.params.k_y  # type: ignore[attr-defined]
+        k_y = self.params.k_y
         return lyapunov(errors[0], errors[1], errors[2], k_y)

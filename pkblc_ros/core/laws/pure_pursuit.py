@@ -25,7 +25,7 @@ import dataclasses
 import numpy as np
 
 from pkblc_ros.core.arrays import FloatArray
-from pkblc_ros.core.laws._geometric import body_point, PathFollower, PathFollowerParams
+from pkblc_ros.core.laws._geometric import body_point, PathFollower, PathFollowerParams, PF
 from pkblc_ros.core.laws.base import Reference, State, stack_cmd
 from pkblc_ros.core.params import spec
 
@@ -52,15 +52,12 @@ def pursuit_curvature(pose: FloatArray, goal: FloatArray, lookahead: FloatArray)
     return 2.0 * y_l / np.maximum(x_l * x_l + y_l * y_l, floor * floor)
 
 
-class PurePursuit(PathFollower):
-    """Classic pure pursuit with a fixed lookahead distance."""
-
-    name = 'pure_pursuit'
-    Params = PurePursuitParams
+class Pursuit(PathFollower[PF]):
+    """Pure pursuit's step, whatever rule sets the lookahead distance."""
 
     def lookahead_distance(self, v: FloatArray) -> FloatArray:
-        """L_d for the commanded speed v (constant here)."""
-        return np.full(v.shape, self.params.lookahead)  # type: ignore[attr-defined]
+        """L_d for the commanded speed v."""
+        raise NotImplementedError
 
     def step(self, t: float, pose: FloatArray, ref: Reference, state: State,
              dt: float) -> tuple[FloatArray, State]:
@@ -69,3 +66,14 @@ class PurePursuit(PathFollower):
         goal = self.lookahead_point(ref.geometry, prog.closest, dist)
         omega = prog.v * pursuit_curvature(pose, goal, dist)
         return stack_cmd(prog.v, omega), new_state
+
+
+class PurePursuit(Pursuit[PurePursuitParams]):
+    """Classic pure pursuit with a fixed lookahead distance."""
+
+    name = 'pure_pursuit'
+    Params = PurePursuitParams
+
+    def lookahead_distance(self, v: FloatArray) -> FloatArray:
+        """L_d for the commanded speed v (constant here)."""
+        return np.full(v.shape, self.params.lookahead)

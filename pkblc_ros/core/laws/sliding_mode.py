@@ -75,7 +75,7 @@ def surfaces(e_x: FloatArray, e_y: FloatArray, e_theta: FloatArray,
     return e_x, e_theta + np.arctan(k_0 * e_y)
 
 
-class SlidingMode(Law):
+class SlidingMode(Law[SlidingModeParams]):
     """Boundary-layer sliding-mode tracking law (velocity level)."""
 
     name = 'sliding_mode'
@@ -85,7 +85,7 @@ class SlidingMode(Law):
 
     def step(self, t: float, pose: FloatArray, ref: Reference, state: State,
              dt: float) -> tuple[FloatArray, State]:
-        p: SlidingModeParams = self.params  # type: ignore[assignment]
+        p = self.params
         r = ref.sample
         e_x, e_y, e_th = body_errors(pose, r)
         s_1, s_2 = surfaces(e_x, e_y, e_th, p.k_0)

@@ -62,7 +62,7 @@ class StanleyParams(PathFollowerParams):
                        unit='1', gt_eq=0.0)
 
 
-class Stanley(PathFollower):
+class Stanley(PathFollower[StanleyParams]):
     """Stanley law for a unicycle: heading + arctan cross-track correction as a turn rate."""
 
     name = 'stanley'
@@ -70,7 +70,7 @@ class Stanley(PathFollower):
 
     def step(self, t: float, pose: FloatArray, ref: Reference, state: State,
              dt: float) -> tuple[FloatArray, State]:
-        p: StanleyParams = self.params  # type: ignore[assignment]
+        p = self.params
         prog, new_state = self.progress(t, pose, ref, state)
         cl = prog.closest
         v = prog.v
