@@ -193,7 +193,7 @@ def make_plan(args: argparse.Namespace, work: str, extras: Sequence[Extra]) -> P
                       sets=sets)
     dt = cfg.loop.dt
     lockstep = args.mode == 'lockstep'
-    traj_params = cfg.trajectory.as_dict()  # type: ignore[attr-defined]
+    traj_params = cfg.describe()['trajectory_params']
     shape = {f'{cfg.trajectory_name}.{k}': v for k, v in traj_params.items()}
     report = str(Path(work) / 'sim_report.json')
     steps = args.steps

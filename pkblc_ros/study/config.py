@@ -32,7 +32,7 @@ from pkblc_ros.core.metrics import MetricParams
 from pkblc_ros.core.params import Params, spec
 from pkblc_ros.core.robot import RobotParams
 from pkblc_ros.core.sim import LoopParams
-from pkblc_ros.core.trajectories import TRAJECTORIES
+from pkblc_ros.core.trajectories import Trajectory, TRAJECTORIES
 from pkblc_ros.errors import ConfigError
 
 SECTIONS = ('study', 'robot', 'loop', 'metrics', 'trajectories', 'scenarios', 'gains', 'laws',
@@ -82,6 +82,12 @@ class TrajectorySpec:
     name: str
     type: str
     params: Params
+
+    @property
+    def trajectory(self) -> Trajectory:
+        """``params`` as the trajectory it is (every registered trajectory class is both)."""
+        assert isinstance(self.params, Trajectory)
+        return self.params
 
 
 @dataclasses.dataclass(frozen=True)

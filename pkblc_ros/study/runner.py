@@ -137,7 +137,7 @@ def plan(config: StudyConfig, *, keep: bool = True) -> list[WorkUnit]:
         for traj in config.trajectories:
             rows = [(si, j) for si in range(len(scenarios)) for j in range(st.trials)]
             n_batches = math.ceil(len(rows) / st.batch_rows)
-            steps = n_steps(traj.params, config.loop.dt)  # type: ignore[arg-type]
+            steps = n_steps(traj.trajectory, config.loop.dt)
             for chunk in np.array_split(np.arange(len(rows)), n_batches):
                 units.append(WorkUnit(
                     index=len(units), law_label=law.label, law=law.law,
@@ -388,9 +388,10 @@ def run_study(config: StudyConfig, *, workers: int | None = None, scheduler: str
             trial.append(j)
         blocks.append(res.metrics)
         for i, tr in res.traces.items():
+            assert res.t is not None and res.ref is not None   # a unit with traces keeps them
             si = unit.rows[i][0]
             traces[(unit.law_label, unit.trajectory, scen[si])] = {
-                't': res.t, 'ref': res.ref, **tr}  # type: ignore[dict-item]
+                't': res.t, 'ref': res.ref, **tr}
         timing.append({
             'law': unit.law_label, 'trajectory': unit.trajectory,
             'scenarios': ','.join(sorted({scen[si] for si, _ in unit.rows}, key=scen.index)),

@@ -168,7 +168,7 @@ def reference_energy(config: StudyConfig) -> dict[str, float]:
     dt = config.loop.dt
     out = {}
     for t in config.trajectories:
-        table = reference_table(t.params, dt, n_steps(t.params, dt))  # type: ignore[arg-type]
+        table = reference_table(t.trajectory, dt, n_steps(t.trajectory, dt))
         v, w = np.asarray(table.v), np.asarray(table.omega)
         out[t.name] = float(np.sum((v * v + w * w) * dt))
     return out
