@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import re
-import subprocess
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -13,10 +12,15 @@ UPPER = re.compile(r'(?<![\w./-])([A-Z_]{4,}\.md)\b')               # README.md,
 GENERATED = ('results/', '/tmp/', 'tmp/')                           # outputs, not sources
 
 
+SKIP = {'.git', 'build', 'install', 'log', 'results', '__pycache__', '.hypothesis',
+        '.mypy_cache', '.pytest_cache'}
+
+
 def _tracked() -> list[Path]:
-    out = subprocess.run(['git', 'ls-files'], cwd=ROOT, capture_output=True, text=True,
-                         check=True).stdout.split()
-    return [ROOT / f for f in out if Path(f).suffix in SOURCES and (ROOT / f).is_file()]
+    """The repository's own files (a clean clone, a worktree or an exported tree alike)."""
+    return [p for p in ROOT.rglob('*') if p.is_file() and p.suffix in SOURCES
+            and not any(part in SKIP or part.startswith('.venv')
+                        for part in p.relative_to(ROOT).parts)]
 
 
 def _named(files: list[Path]) -> list[tuple[Path, str, list[Path]]]:
@@ -49,7 +53,8 @@ def test_every_markdown_file_named_exists() -> None:
 
 def test_the_check_sees_a_missing_file(tmp_path: Path) -> None:
     page = tmp_path / 'page.md'
-    page.write_text('See [the notes](NOTES.md), docs/absent.md and DESIGN_NOTES.md.\n')
+    md = '.md'   # split, so that this file names none of them itself
+    page.write_text(f'See [the notes](NOTES{md}), docs/absent{md} and DESIGN_NOTES{md}.\n')
     names = {name for _, name, where in _named([page])
              if not any(p.resolve().is_file() for p in where)}
-    assert names == {'NOTES.md', 'docs/absent.md', 'DESIGN_NOTES.md'}
+    assert names == {f'NOTES{md}', f'docs/absent{md}', f'DESIGN_NOTES{md}'}
