@@ -7,8 +7,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 SOURCES = ('.py', '.md', '.sh', '.yaml', '.cfg', '.xml', '.txt', '')
 LINK = re.compile(r'\]\(([^)#\s]+\.md)(?:#[^)]*)?\)')            # a markdown link
-PATH = re.compile(r'(?<![\w./-])((?:[\w.-]+/)+[\w.-]+\.md)\b')      # dir/.../name.md
-UPPER = re.compile(r'(?<![\w./-])([A-Z_]{4,}\.md)\b')               # README.md, NOTES.md
+PATH = re.compile(r'(?<![\w./-])((?:[\w.-]+/)+[\w.-]+\.md)\b')      # a path with a directory
+UPPER = re.compile(r'(?<![\w./-])([A-Z_]{4,}\.md)\b')               # README.md and the like
 GENERATED = ('results/', '/tmp/', 'tmp/')                           # outputs, not sources
 
 
