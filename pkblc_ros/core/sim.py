@@ -26,6 +26,7 @@ from pkblc_ros.core.arrays import BoolArray, FloatArray, as_batch
 from pkblc_ros.core.disturbances import DisturbanceSource
 from pkblc_ros.core.laws.base import Law, Reference
 from pkblc_ros.core.params import Params, spec
+from pkblc_ros.core.plant import PlantParams, SensorStreams, simulate_plant
 from pkblc_ros.core.robot import integrate_arc, rate_limit, RobotParams, saturate
 from pkblc_ros.core.tracking import body_errors
 from pkblc_ros.core.trajectories import RefSample, Trajectory
@@ -72,6 +73,9 @@ class SimResult:
     ``errors (N, K, 3)`` [e_x, e_y, e_theta] from the measured pose and ``V (N, K)`` (NaN when the
     law defines none); when the run was asked for ``trace_rows``, these four hold only those rows,
     in that order (first axis ``len(trace_rows)``), and ``trace_rows`` says which.
+    With the v3 plant (``plant.active``) and ``record='full'``, ``cmd_exec`` holds the executed
+    (ground) twist of the traced rows, and the extras of a step where the law was not called
+    (k < d_s) are NaN.
     ``final_pose (N, 3)`` is the pose after the last step. ``law_seconds`` is the wall time spent
     inside ``law.step``.
     """
@@ -89,6 +93,7 @@ class SimResult:
     errors: FloatArray | None = None
     V: FloatArray | None = None
     trace_rows: tuple[int, ...] | None = None
+    cmd_exec: FloatArray | None = None
 
     @property
     def n(self) -> int:
@@ -111,7 +116,7 @@ class SimResult:
             self, pose=pick(self.pose), cmd=pick(self.cmd), saturated=pick(self.saturated),
             final_pose=self.final_pose[i:i + 1], pose_meas=pick(self.pose_meas, j),
             cmd_raw=pick(self.cmd_raw, j), errors=pick(self.errors, j), V=pick(self.V, j),
-            trace_rows=None)
+            cmd_exec=pick(self.cmd_exec, j), trace_rows=None)
 
 
 def reference_table(trajectory: Trajectory, dt: float, k: int) -> RefSample:
@@ -143,13 +148,22 @@ def _errors_and_v(law: Law[Any], table: RefSample, meas: FloatArray, errors: Flo
 def simulate(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
              disturbances: DisturbanceSource | None = None, robot: RobotParams | None = None,
              dt: float = 0.02, steps: int | None = None, record: Record = 'metrics',
-             trace_rows: Sequence[int] | None = None) -> SimResult:
+             trace_rows: Sequence[int] | None = None, plant: PlantParams | None = None,
+             sensors: SensorStreams | None = None) -> SimResult:
     """Run the closed loop of ``law`` on ``trajectory`` for the robots ``pose0 (N, 3)``.
 
     ``trace_rows`` (with ``record='full'``) keeps the per-step extras (measured pose, raw
     command, errors, V) of those rows only: the same values, without evaluating them for every
-    robot of a large batch.
+    robot of a large batch. ``plant`` (protocol v3, :mod:`pkblc_ros.core.plant`) runs the
+    realistic plant chain when any of its keys is on (``sensors``: the gyro and fix streams, needed
+    by the EKF); otherwise this is the v2 loop, bit for bit.
     """
+    if plant is not None and plant.active:
+        k_plant = n_steps(trajectory, dt) if steps is None else int(steps)
+        return simulate_plant(  # type: ignore[return-value]
+            law, trajectory, pose0, plant=plant, sensors=sensors, disturbances=disturbances,
+            robot=robot if robot is not None else law.robot, dt=dt, k_total=k_plant,
+            record=record, trace_rows=trace_rows)
     pose = as_batch(pose0, 3, 'pose0').copy()
     n = pose.shape[0]
     if disturbances is not None and disturbances.n != n:

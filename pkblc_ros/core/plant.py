@@ -1,0 +1,362 @@
+"""The realistic plant of STUDY_PROTOCOL v3: delays, wheel lag, true geometry, encoders, gyro, fix.
+
+One place for the whole chain, used by the study, ``pkblc-sim`` and the simulator node. Every
+value is a key of :class:`PlantParams` (config group ``plant``); with every key at its default the
+simulator runs the v2 loop unchanged (:func:`PlantParams.active` is False), so a run is bit for
+bit a v2 run. When any key is on, step k replaces v2 steps 4 to 9 by (protocol v3)::
+
+    4'. k >= d_s: the law is called at t_{k-d_s} with the reference at t_{k-d_s} and the
+        measurement taken at step k-d_s; k < d_s: raw command (0, 0), the law is not called
+    5'. law -> raw command;  6'. saturation (v2 step 6)
+    6b. rate limit (robot.accel_v, robot.accel_omega; core.robot.rate_limit) -> (v_k, omega_k)
+    7'. E_u += (v_k^2 + omega_k^2) dt (recorded command)
+    7b. the wheels get (v_{k-d_a}, omega_{k-d_a}) ((0, 0) for k < d_a), as wheel speeds with the
+        nominal r, L: phi*_R = (2v + L omega) / (2r), phi*_L = (2v - L omega) / (2r)
+    7c. lag: phi[k] = a phi[k-1] + (1 - a) phi*, a = exp(-dt / lag_tau) (0 when off), phi[-1] = 0
+    8'. ground motion with the true geometry r_R = r (1 + e_r), r_L = r (1 - e_r),
+        L_t = L (1 + e_L): v_e = (r_R phi_R + r_L phi_L) / 2, omega_e = (r_R phi_R - r_L phi_L) / L_t,
+        then slip (v2 step 8: encoders see the wheel, not the ground)
+    9'. exact arc integration (v2 step 9)
+
+With no lag and the nominal geometry, step 7b-8' hands the command to the ground as it is (the
+wheel round trip is the identity in exact arithmetic), so a pure delay shifts the executed
+commands by exactly d_a steps.
+
+The measurement of step k is, by ``odometry``: ``pose`` the true pose + the scenario's noise (v2
+step 3); ``encoders`` the dead-reckoned pose from quantised wheel ticks (nominal r, L, starts at
+the true initial pose, no white noise). With ``estimator: ekf`` it is the estimate of the batched
+EKF (:mod:`pkblc_ros.core.ekf`), which runs on the robot: it integrates the encoders' distance
+and the gyro's rate of every step without delay and takes the 1 Hz absolute fix, which arrives
+``d_s`` steps late, by re-running from its buffered state at the fix's stamp. The law then sees
+that estimate through the sensing delay like any other measurement.
+
+Gyro: omega_g[k] = omega_exec[k] + b + N(0, gyro_sigma^2), b ~ N(0, gyro_bias_sigma^2) once per
+trial. Fix: every ``fix_period`` the true pose + N(0, fix_sigma_xy^2) m, N(0, fix_sigma_theta^2)
+rad. Both come from their own seeded streams keyed by (seed, trajectory, trial), like the noise and
+the slip, so every law sees the same realisation.
+
+Predictor (``predictor: model``): the measured pose of step k-d_s is integrated forward over the
+loop delay d_s + d_a with the commands that will be executed meanwhile (the command history,
+nominal model), and the law is called at t_{k+d_a} with that pose: it acts on the pose the robot
+will have when its command lands.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from collections.abc import Sequence
+
+import numpy as np
+
+from pkblc_ros.core.arrays import as_batch, FloatArray, sinc
+from pkblc_ros.core.disturbances import _Chunked, DisturbanceSource, stream_seed
+from pkblc_ros.core.laws.base import Law, Reference
+from pkblc_ros.core.params import Params, spec
+from pkblc_ros.core.robot import integrate_arc, rate_limit, RobotParams, saturate
+from pkblc_ros.core.trajectories import Trajectory
+from pkblc_ros.errors import ConfigError, ShapeError
+
+GYRO_STREAM, FIX_STREAM = 2, 3
+"""Stream numbers of the gyro and the fix (after the noise's 0 and the slip's 1)."""
+
+
+@dataclasses.dataclass(frozen=True)
+class PlantParams(Params):
+    """Protocol v3's plant keys (every one off by default: a v2 run)."""
+
+    PREFIX = 'plant'
+
+    sensing_delay: float = spec(0.0, description='the law sees the measurement of '
+                                'round(sensing_delay / dt) steps ago', unit='s', gt_eq=0.0)
+    actuation_delay: float = spec(0.0, description='the wheels execute the command of '
+                                  'round(actuation_delay / dt) steps ago', unit='s', gt_eq=0.0)
+    lag_tau: float = spec(0.0, description='first-order lag of each wheel speed (0 = off)',
+                          unit='s', gt_eq=0.0)
+    odometry: str = spec('pose', description='measured pose: pose (true pose + noise) or '
+                         'encoders (dead reckoning from wheel ticks)', one_of=('pose', 'encoders'))
+    encoder_ticks: int = spec(4096, description='encoder ticks per wheel revolution (0 = '
+                              'infinite resolution)', gt_eq=0)
+    radius_error: float = spec(0.0, description='true r_R = r (1 + e), r_L = r (1 - e)', gt=-1.0,
+                               lt=1.0)
+    separation_error: float = spec(0.0, description='true L_t = L (1 + e)', gt=-1.0)
+    gyro_sigma: float = spec(0.005, description='std of the gyro noise per sample', unit='rad/s',
+                             gt_eq=0.0)
+    gyro_bias_sigma: float = spec(0.002, description='std of the per-trial gyro bias',
+                                  unit='rad/s', gt_eq=0.0)
+    fix_period: float = spec(1.0, description='period of the absolute fix', unit='s', gt=0.0)
+    fix_sigma_xy: float = spec(0.03, description='std of the fix position noise', unit='m',
+                               gt_eq=0.0)
+    fix_sigma_theta: float = spec(0.02, description='std of the fix heading noise', unit='rad',
+                                  gt_eq=0.0)
+    estimator: str = spec('none', description='what the law is fed: none (the odometry) or ekf',
+                          one_of=('none', 'ekf'))
+    ekf_ds_sigma: float = spec(1e-4, description='EKF: std of each step\'s encoder distance',
+                               unit='m', gt=0.0)
+    ekf_ds_rel: float = spec(0.05, description='EKF: relative std of each step\'s encoder '
+                             'distance (slip jitter)', gt_eq=0.0)
+    ekf_scale_sigma: float = spec(0.15, description='EKF: prior std of the ground / encoder '
+                                  'distance scale (slip, radius error)', gt=0.0)
+    ekf_scale_walk: float = spec(0.001, description='EKF: random walk of the distance scale',
+                                 unit='1/sqrt(s)', gt_eq=0.0)
+    ekf_bias_walk: float = spec(1e-5, description='EKF: random walk of the gyro bias',
+                                unit='rad/s/sqrt(s)', gt_eq=0.0)
+    predictor: str = spec('none', description='delay predictor: none or model (integrate the '
+                          'measured pose over the loop delay with the command history)',
+                          one_of=('none', 'model'))
+
+    def _check(self) -> list[str]:
+        if self.estimator == 'ekf' and self.odometry != 'encoders':
+            return ['plant.estimator ekf needs plant.odometry encoders (it fuses the encoders, '
+                    'the gyro and the fix)']
+        return []
+
+    @property
+    def active(self) -> bool:
+        """True when any key differs from v2 (the rate limit is the robot's, not counted)."""
+        return (self.sensing_delay > 0.0 or self.actuation_delay > 0.0 or self.lag_tau > 0.0
+                or self.odometry != 'pose' or self.radius_error != 0.0
+                or self.separation_error != 0.0 or self.estimator != 'none'
+                or self.predictor != 'none')
+
+    def delay_steps(self, dt: float) -> tuple[int, int]:
+        """(d_s, d_a) = (round(sensing_delay / dt), round(actuation_delay / dt))."""
+        return int(round(self.sensing_delay / dt)), int(round(self.actuation_delay / dt))
+
+    def fix_steps(self, dt: float) -> int:
+        """Steps between two fixes, round(fix_period / dt), at least 1."""
+        return max(1, int(round(self.fix_period / dt)))
+
+
+class SensorStreams:
+    """The gyro and fix noise of a batch of trials, from their own seeded per-trial streams."""
+
+    def __init__(self, plant: PlantParams, *, trajectory: str, trials: Sequence[int],
+                 base_seed: int = 0) -> None:
+        self.plant = plant
+        self.trials = [int(j) for j in trials]
+        gyro = [np.random.default_rng(stream_seed(base_seed, trajectory, j, GYRO_STREAM))
+                for j in self.trials]
+        fix = [np.random.default_rng(stream_seed(base_seed, trajectory, j, FIX_STREAM))
+               for j in self.trials]
+        self.bias = np.array([g.standard_normal() for g in gyro]) * plant.gyro_bias_sigma
+        sg = plant.gyro_sigma
+        self._gyro = _Chunked(gyro, 1, lambda raw: np.multiply(raw, sg, out=raw))
+        sf = np.array([plant.fix_sigma_xy, plant.fix_sigma_xy, plant.fix_sigma_theta])
+        self._fix = _Chunked(fix, 3, lambda raw: np.multiply(raw, sf, out=raw))
+
+    @property
+    def n(self) -> int:
+        return len(self.trials)
+
+    def gyro(self, k: int, omega: FloatArray) -> FloatArray:
+        """omega_g[k] = omega + b + N(0, gyro_sigma^2), ``(N,)``."""
+        return omega + self.bias + self._gyro.at(k)[:, 0]
+
+    def fix(self, index: int, pose: FloatArray) -> FloatArray:
+        """Fix number ``index`` of the true pose ``(N, 3)``: pose + noise."""
+        return pose + self._fix.at(index)
+
+
+def integrate_increment(pose: FloatArray, ds: FloatArray, dth: FloatArray) -> FloatArray:
+    """Exact arc of a travelled distance ``ds`` and turn ``dth`` (each ``(N,)``): h = dth / 2,
+    x += ds sinc(h) cos(theta + h), y += ds sinc(h) sin(theta + h), theta += dth."""
+    h = 0.5 * dth
+    c = ds * sinc(h / np.pi)
+    mid = pose[:, 2] + h
+    out = np.empty_like(pose)
+    np.add(pose[:, 0], c * np.cos(mid), out=out[:, 0])
+    np.add(pose[:, 1], c * np.sin(mid), out=out[:, 1])
+    np.add(pose[:, 2], dth, out=out[:, 2])
+    return out
+
+
+class Encoders:
+    """Wheel angles, quantised counts and the dead-reckoned pose (nominal r, L)."""
+
+    def __init__(self, pose0: FloatArray, plant: PlantParams, robot: RobotParams) -> None:
+        n = pose0.shape[0]
+        self.pose = pose0.copy()
+        self.angle = np.zeros((n, 2))             # [left, right], rad
+        self.counts = np.zeros((n, 2))
+        self.ticks = plant.encoder_ticks
+        self.r = robot.wheel_radius
+        self.sep = robot.wheel_separation
+
+    def advance(self, wheels: FloatArray, dt: float) -> tuple[FloatArray, FloatArray]:
+        """Turn the wheels at ``wheels (N, 2)`` [left, right] rad/s over dt; return this step's
+        odometry increments (ds, dth) and move the odometry pose by them."""
+        if self.ticks:
+            self.angle = self.angle + wheels * dt
+            counts = np.floor(self.angle * (self.ticks / (2.0 * np.pi)))
+            d_angle = (counts - self.counts) * (2.0 * np.pi / self.ticks)
+            self.counts = counts
+        else:
+            d_angle = wheels * dt
+            self.angle = self.angle + d_angle
+        ds = self.r * (d_angle[:, 1] + d_angle[:, 0]) * 0.5
+        dth = self.r * (d_angle[:, 1] - d_angle[:, 0]) / self.sep
+        self.pose = integrate_increment(self.pose, ds, dth)
+        return ds, dth
+
+
+def predict_pose(pose: FloatArray, commands: Sequence[FloatArray], dt: float) -> FloatArray:
+    """The delay predictor: ``pose (N, 3)`` moved by each command ``(N, 2)`` in turn over dt
+    (the nominal model: exact arcs of the commanded twist)."""
+    out = pose
+    for cmd in commands:
+        out = integrate_arc(out, cmd, dt)
+    return out
+
+
+def simulate_plant(law: Law, trajectory: Trajectory, pose0: FloatArray, *, plant: PlantParams,
+                   sensors: SensorStreams | None, disturbances: DisturbanceSource | None,
+                   robot: RobotParams, dt: float, k_total: int, record: str,
+                   trace_rows: Sequence[int] | None) -> object:
+    """The closed loop with the v3 plant chain (see the module docstring); called by
+    :func:`pkblc_ros.core.sim.simulate` when ``plant.active``. Returns a ``SimResult``."""
+    from pkblc_ros.core.ekf import BatchEkf
+    from pkblc_ros.core.sim import _errors_and_v, reference_table, SimResult
+    pose = as_batch(pose0, 3, 'pose0').copy()
+    n = pose.shape[0]
+    if disturbances is not None and disturbances.n != n:
+        raise ShapeError(f'disturbances are for {disturbances.n} robots, pose0 has {n}')
+    use_ekf = plant.estimator == 'ekf'
+    if use_ekf and sensors is None:
+        raise ConfigError('plant.estimator ekf needs the gyro and fix streams (SensorStreams)')
+    if sensors is not None and sensors.n != n:
+        raise ShapeError(f'sensor streams are for {sensors.n} robots, pose0 has {n}')
+    d_s, d_a = plant.delay_steps(dt)
+    predict = plant.predictor == 'model'
+    lead = d_a if predict else 0
+    table = reference_table(trajectory, dt, k_total + lead)
+    rows = table.rows()
+    full = record == 'full'
+    keep = record != 'none'
+    rows_t = tuple(int(i) for i in trace_rows) if (full and trace_rows is not None) else None
+    if rows_t is not None and not all(0 <= i < n for i in rows_t):
+        raise ShapeError(f'trace_rows {rows_t} are not rows of a batch of {n}')
+    sel = None if rows_t is None else np.asarray(rows_t, dtype=np.intp)
+    nf = n if rows_t is None else len(rows_t)
+    hist_pose = np.empty((n, k_total, 3)) if keep else None
+    hist_cmd = np.empty((n, k_total, 2)) if keep else None
+    hist_sat = np.empty((n, k_total), dtype=bool) if keep else None
+    hist_meas = np.full((nf, k_total, 3), np.nan) if full else None
+    hist_raw = np.empty((nf, k_total, 2)) if full else None
+    hist_exec = np.empty((nf, k_total, 2)) if full else None
+    hist_err = np.full((nf, k_total, 3), np.nan) if full else None
+    hist_v = np.full((nf, k_total), np.nan) if full else None
+    state = law.init_state(n)
+    limited = robot.rate_limited
+    prev = np.zeros((n, 2))
+    told = type(law).commanded is not Law.commanded
+    zero_cmd = np.zeros((n, 2))
+    # rings: measurements of the last d_s + 1 steps, commands of the last d_s + d_a + 1 steps
+    meas_ring = np.zeros((d_s + 1, n, 3))
+    depth = d_s + d_a + 1
+    cmd_ring = np.zeros((depth, n, 2))
+    a = math.exp(-dt / plant.lag_tau) if plant.lag_tau > 0.0 else 0.0
+    direct = (a == 0.0 and plant.radius_error == 0.0 and plant.separation_error == 0.0)
+    r, sep = robot.wheel_radius, robot.wheel_separation
+    r_right, r_left = r * (1.0 + plant.radius_error), r * (1.0 - plant.radius_error)
+    sep_true = sep * (1.0 + plant.separation_error)
+    wheels = np.zeros((n, 2))
+    encoders = Encoders(pose, plant, robot) if plant.odometry == 'encoders' else None
+    ekf = BatchEkf(pose, plant, dt, history=d_s + 1) if use_ekf else None
+    fix_every = plant.fix_steps(dt)
+    fix_ring: dict[int, FloatArray] = {}
+    meas_pose = plant.odometry == 'pose'
+    used = np.full(k_total, -1, dtype=np.intp)     # reference row the law saw at step k
+    law_time = 0.0
+    clock = time.perf_counter
+    for k in range(k_total):
+        if keep:
+            hist_pose[:, k] = pose
+        # the robot's sensing at step k (before its motion)
+        if ekf is not None:
+            if k % fix_every == 0:
+                fix_ring[k] = sensors.fix(k // fix_every, pose)  # type: ignore[union-attr]
+            j = k - d_s
+            if j >= 0 and j in fix_ring:
+                ekf.correct(j, k, fix_ring.pop(j))
+            m = ekf.pose(k)
+        elif encoders is not None:
+            m = encoders.pose
+        elif disturbances is not None and meas_pose:
+            m = disturbances.measure(k, pose)
+        else:
+            m = pose
+        meas_ring[k % (d_s + 1)] = m
+        called = k >= d_s
+        if called:
+            j = k - d_s
+            seen = meas_ring[j % (d_s + 1)]
+            if predict:
+                seen = predict_pose(seen, [cmd_ring[i % depth] for i in range(j - d_a, k)], dt)
+                j = k + d_a
+            used[k] = j
+            sample = rows[j]
+            ref = Reference(t=sample.t, sample=sample, trajectory=trajectory)
+            t0 = clock()
+            raw, state = law.step(sample.t, seen, ref, state, dt)
+            law_time += clock() - t0
+        else:
+            seen = None
+            raw = zero_cmd
+        cmd, sat = saturate(raw, robot)
+        if limited:
+            cmd, _ = rate_limit(cmd, prev, robot, dt)
+            prev = cmd
+        if told and called:
+            state = law.commanded(state, cmd)
+        cmd_ring[k % depth] = cmd
+        if keep:
+            hist_cmd[:, k] = cmd
+            hist_sat[:, k] = sat
+        if full:
+            if seen is not None:
+                hist_meas[:, k] = seen if sel is None else seen[sel]
+            hist_raw[:, k] = raw if sel is None else raw[sel]
+        wheel_cmd = cmd_ring[(k - d_a) % depth] if k >= d_a else zero_cmd
+        if direct:
+            twist = wheel_cmd
+            if encoders is not None:
+                wheels = np.stack(((2.0 * wheel_cmd[:, 0] - sep * wheel_cmd[:, 1]) / (2.0 * r),
+                                   (2.0 * wheel_cmd[:, 0] + sep * wheel_cmd[:, 1]) / (2.0 * r)),
+                                  axis=1)
+        else:
+            target = np.stack(((2.0 * wheel_cmd[:, 0] - sep * wheel_cmd[:, 1]) / (2.0 * r),
+                               (2.0 * wheel_cmd[:, 0] + sep * wheel_cmd[:, 1]) / (2.0 * r)),
+                              axis=1)
+            wheels = a * wheels + (1.0 - a) * target
+            twist = np.stack(((r_right * wheels[:, 1] + r_left * wheels[:, 0]) * 0.5,
+                              (r_right * wheels[:, 1] - r_left * wheels[:, 0]) / sep_true),
+                             axis=1)
+        exe = disturbances.actuate(k, twist) if disturbances is not None else twist
+        if full:
+            hist_exec[:, k] = exe if sel is None else exe[sel]
+        pose = integrate_arc(pose, exe, dt)
+        if encoders is not None:
+            ds, _ = encoders.advance(wheels, dt)
+            if ekf is not None:
+                ekf.predict(k, ds, sensors.gyro(k, exe[:, 1]))  # type: ignore[union-attr]
+    if full:
+        idx = np.flatnonzero(used >= 0)
+        if idx.size and nf:
+            at = used[idx]
+            tab = dataclasses.replace(table, x=np.asarray(table.x)[at],
+                                      y=np.asarray(table.y)[at],
+                                      theta=np.asarray(table.theta)[at])
+            sub_err = np.empty((nf, idx.size, 3))
+            sub_v = np.full((nf, idx.size), np.nan)
+            _errors_and_v(law, tab, np.ascontiguousarray(hist_meas[:, idx]), sub_err, sub_v)
+            hist_err[:, idx] = sub_err
+            hist_v[:, idx] = sub_v
+    t_arr = np.asarray(table.t)[:k_total]
+    ref_arr = np.stack([np.asarray(table.x)[:k_total], np.asarray(table.y)[:k_total],
+                        np.asarray(table.theta)[:k_total], np.asarray(table.v)[:k_total],
+                        np.asarray(table.omega)[:k_total]], axis=1)
+    return SimResult(dt=dt, t=t_arr, ref=ref_arr, pose=hist_pose, cmd=hist_cmd,
+                     saturated=hist_sat, final_pose=pose, law_seconds=law_time,
+                     pose_meas=hist_meas, cmd_raw=hist_raw, errors=hist_err, V=hist_v,
+                     trace_rows=rows_t, cmd_exec=hist_exec)
