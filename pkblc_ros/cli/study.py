@@ -99,10 +99,19 @@ def _run(args: argparse.Namespace) -> int:
         from pkblc_ros.study import rerun_log
         rerun_log.write_recording(result, out / 'study.rrd')
     if args.docs:
-        from pkblc_ros.study import docpage
-        docpage.write_page(result, out, Path(args.docs))
+        if config.report.table2:
+            from pkblc_ros.study import realistic_page
+            realistic_page.write_page(result, out, Path(args.docs))
+        else:
+            from pkblc_ros.study import docpage
+            docpage.write_page(result, out, Path(args.docs))
     if not args.quiet:
         print(report.table1_markdown(result), end='')
+        if config.report.table2:
+            from pkblc_ros.study import table2
+            t1, src = table2.load_table1(result)
+            print('\nTable 2: steady state and transient apart\n')
+            print(table2.table2_markdown(result, t1, src), end='')
         runs = len(result.table)
         print(f'{runs} runs in {result.wall_seconds:.2f} s ({result.executor}); results in {out}')
     return 0

@@ -14,7 +14,8 @@ bit a v2 run. When any key is on, step k replaces v2 steps 4 to 9 by (protocol v
         nominal r, L: phi*_R = (2v + L omega) / (2r), phi*_L = (2v - L omega) / (2r)
     7c. lag: phi[k] = a phi[k-1] + (1 - a) phi*, a = exp(-dt / lag_tau) (0 when off), phi[-1] = 0
     8'. ground motion with the true geometry r_R = r (1 + e_r), r_L = r (1 - e_r),
-        L_t = L (1 + e_L): v_e = (r_R phi_R + r_L phi_L) / 2, omega_e = (r_R phi_R - r_L phi_L) / L_t,
+        L_t = L (1 + e_L): v_e = (r_R phi_R + r_L phi_L) / 2,
+        omega_e = (r_R phi_R - r_L phi_L) / L_t,
         then slip (v2 step 8: encoders see the wheel, not the ground)
     9'. exact arc integration (v2 step 9)
 
@@ -209,27 +210,67 @@ def predict_pose(pose: FloatArray, commands: Sequence[FloatArray], dt: float) ->
     return out
 
 
-def simulate_plant(law: Law, trajectory: Trajectory, pose0: FloatArray, *, plant: PlantParams,
-                   sensors: SensorStreams | None, disturbances: DisturbanceSource | None,
+@dataclasses.dataclass(frozen=True)
+class PlantBlock:
+    """Consecutive rows ``rows`` of a batch that share one plant, one robot (its rate limits) and,
+    for the EKF, one set of gyro / fix streams (``sensors``, of those rows' trials)."""
+
+    rows: slice
+    plant: PlantParams
+    robot: RobotParams
+    sensors: SensorStreams | None = None
+
+
+def _wheel_targets(cmd: FloatArray, r: float, sep: float) -> FloatArray:
+    """Nominal wheel speeds [left, right] of the command (protocol v3 step 7b)."""
+    two_v = 2.0 * cmd[:, 0]
+    lw = sep * cmd[:, 1]
+    return np.stack(((two_v - lw) / (2.0 * r), (two_v + lw) / (2.0 * r)), axis=1)
+
+
+def simulate_plant(law: Law, trajectory: Trajectory, pose0: FloatArray, *,
+                   blocks: Sequence[PlantBlock], disturbances: DisturbanceSource | None,
                    robot: RobotParams, dt: float, k_total: int, record: str,
                    trace_rows: Sequence[int] | None) -> object:
     """The closed loop with the v3 plant chain (see the module docstring); called by
-    :func:`pkblc_ros.core.sim.simulate` when ``plant.active``. Returns a ``SimResult``."""
+    :func:`pkblc_ros.core.sim.simulate` when a plant key is on. ``blocks`` cover the batch in
+    order; rows of different blocks may have different delays, lags, geometry, odometry and
+    estimator (the law is called once per distinct (sensing delay, predictor lead) per step, on
+    those rows: the law contract makes a sub-batch equal the rows of the batch). ``robot`` is the
+    saturation; each block's robot gives its rate limits. Returns a ``SimResult``."""
     from pkblc_ros.core.ekf import BatchEkf
     from pkblc_ros.core.sim import _errors_and_v, reference_table, SimResult
     pose = as_batch(pose0, 3, 'pose0').copy()
     n = pose.shape[0]
     if disturbances is not None and disturbances.n != n:
         raise ShapeError(f'disturbances are for {disturbances.n} robots, pose0 has {n}')
-    use_ekf = plant.estimator == 'ekf'
-    if use_ekf and sensors is None:
-        raise ConfigError('plant.estimator ekf needs the gyro and fix streams (SensorStreams)')
-    if sensors is not None and sensors.n != n:
-        raise ShapeError(f'sensor streams are for {sensors.n} robots, pose0 has {n}')
-    d_s, d_a = plant.delay_steps(dt)
-    predict = plant.predictor == 'model'
-    lead = d_a if predict else 0
-    table = reference_table(trajectory, dt, k_total + lead)
+    start = 0
+    for b in blocks:
+        if b.rows.start != start or b.rows.step not in (None, 1) or b.rows.stop <= start:
+            raise ShapeError('plant blocks must be consecutive, non-empty and cover the batch')
+        start = b.rows.stop
+        m = b.rows.stop - b.rows.start
+        if b.plant.estimator == 'ekf' and b.sensors is None:
+            raise ConfigError('plant.estimator ekf needs the gyro and fix streams '
+                              '(SensorStreams)')
+        if b.sensors is not None and b.sensors.n != m:
+            raise ShapeError(f'sensor streams are for {b.sensors.n} robots, the block has {m}')
+    if start != n:
+        raise ShapeError(f'plant blocks cover {start} rows, pose0 has {n}')
+    ds_row = np.zeros(n, dtype=np.intp)
+    da_row = np.zeros(n, dtype=np.intp)
+    lead_row = np.full(n, -1, dtype=np.intp)          # d_a with the predictor, -1 without
+    for b in blocks:
+        d_s, d_a = b.plant.delay_steps(dt)
+        ds_row[b.rows], da_row[b.rows] = d_s, d_a
+        lead_row[b.rows] = d_a if b.plant.predictor == 'model' else -1
+    groups: dict[tuple[int, int], list[int]] = {}
+    for i in range(n):
+        groups.setdefault((int(ds_row[i]), int(lead_row[i])), []).append(i)
+    calls = [(d_s, lead, np.asarray(idx, dtype=np.intp)) for (d_s, lead), idx in groups.items()]
+    whole = len(calls) == 1
+    d_s_max, lead_max = int(ds_row.max()), max(0, int(lead_row.max()))
+    table = reference_table(trajectory, dt, k_total + lead_max)
     rows = table.rows()
     full = record == 'full'
     keep = record != 'none'
@@ -241,122 +282,167 @@ def simulate_plant(law: Law, trajectory: Trajectory, pose0: FloatArray, *, plant
     hist_pose = np.empty((n, k_total, 3)) if keep else None
     hist_cmd = np.empty((n, k_total, 2)) if keep else None
     hist_sat = np.empty((n, k_total), dtype=bool) if keep else None
-    hist_meas = np.full((nf, k_total, 3), np.nan) if full else None
+    hist_meas = np.full((n, k_total, 3), np.nan) if full else None
     hist_raw = np.empty((nf, k_total, 2)) if full else None
     hist_exec = np.empty((nf, k_total, 2)) if full else None
-    hist_err = np.full((nf, k_total, 3), np.nan) if full else None
-    hist_v = np.full((nf, k_total), np.nan) if full else None
+    used = np.full((n, k_total), -1, dtype=np.intp)   # reference row the law saw at step k
     state = law.init_state(n)
-    limited = robot.rate_limited
+    limiters = [b for b in blocks if b.robot.rate_limited]
     prev = np.zeros((n, 2))
     told = type(law).commanded is not Law.commanded
     zero_cmd = np.zeros((n, 2))
-    # rings: measurements of the last d_s + 1 steps, commands of the last d_s + d_a + 1 steps
-    meas_ring = np.zeros((d_s + 1, n, 3))
-    depth = d_s + d_a + 1
+    meas_depth = d_s_max + 1
+    meas_ring = np.zeros((meas_depth, n, 3))
+    depth = int((ds_row + da_row).max()) + 1
     cmd_ring = np.zeros((depth, n, 2))
-    a = math.exp(-dt / plant.lag_tau) if plant.lag_tau > 0.0 else 0.0
-    direct = (a == 0.0 and plant.radius_error == 0.0 and plant.separation_error == 0.0)
+    every = np.arange(n)
+    a_row = np.zeros((n, 1))
+    r_right = np.empty(n)
+    r_left = np.empty(n)
+    sep_true = np.empty(n)
+    direct = np.ones(n, dtype=bool)
     r, sep = robot.wheel_radius, robot.wheel_separation
-    r_right, r_left = r * (1.0 + plant.radius_error), r * (1.0 - plant.radius_error)
-    sep_true = sep * (1.0 + plant.separation_error)
+    encoders: list[tuple[slice, Encoders, BatchEkf | None, SensorStreams | None]] = []
+    ekfs: list[tuple[slice, BatchEkf, SensorStreams, int, int, dict[int, FloatArray]]] = []
+    pose_rows = np.zeros(n, dtype=bool)
+    for b in blocks:
+        pl = b.plant
+        a = math.exp(-dt / pl.lag_tau) if pl.lag_tau > 0.0 else 0.0
+        a_row[b.rows] = a
+        r_right[b.rows] = b.robot.wheel_radius * (1.0 + pl.radius_error)
+        r_left[b.rows] = b.robot.wheel_radius * (1.0 - pl.radius_error)
+        sep_true[b.rows] = b.robot.wheel_separation * (1.0 + pl.separation_error)
+        direct[b.rows] = a == 0.0 and pl.radius_error == 0.0 and pl.separation_error == 0.0
+        if pl.odometry == 'encoders':
+            enc = Encoders(pose[b.rows], pl, b.robot)
+            ekf = None
+            if pl.estimator == 'ekf' and b.sensors is not None:
+                d_s, _ = pl.delay_steps(dt)
+                ekf = BatchEkf(pose[b.rows], pl, dt, history=d_s + 1)
+                ekfs.append((b.rows, ekf, b.sensors, d_s, pl.fix_steps(dt), {}))
+            encoders.append((b.rows, enc, ekf, b.sensors))
+        else:
+            pose_rows[b.rows] = True
+    any_pose = bool(pose_rows.any())
+    all_direct = bool(direct.all())
     wheels = np.zeros((n, 2))
-    encoders = Encoders(pose, plant, robot) if plant.odometry == 'encoders' else None
-    ekf = BatchEkf(pose, plant, dt, history=d_s + 1) if use_ekf else None
-    fix_every = plant.fix_steps(dt)
-    fix_ring: dict[int, FloatArray] = {}
-    meas_pose = plant.odometry == 'pose'
-    used = np.full(k_total, -1, dtype=np.intp)     # reference row the law saw at step k
     law_time = 0.0
     clock = time.perf_counter
     for k in range(k_total):
         if keep:
             hist_pose[:, k] = pose
         # the robot's sensing at step k (before its motion)
-        if ekf is not None:
-            if k % fix_every == 0:
-                fix_ring[k] = sensors.fix(k // fix_every, pose)  # type: ignore[union-attr]
-            j = k - d_s
-            if j >= 0 and j in fix_ring:
-                ekf.correct(j, k, fix_ring.pop(j))
-            m = ekf.pose(k)
-        elif encoders is not None:
-            m = encoders.pose
-        elif disturbances is not None and meas_pose:
+        if any_pose and disturbances is not None:
             m = disturbances.measure(k, pose)
         else:
-            m = pose
-        meas_ring[k % (d_s + 1)] = m
-        called = k >= d_s
-        if called:
+            m = pose.copy()
+        for sl, enc, _, _ in encoders:
+            m[sl] = enc.pose
+        for sl, ekf, sensors, d_s, fix_every, pending in ekfs:
+            if k % fix_every == 0:
+                pending[k] = sensors.fix(k // fix_every, pose[sl])
             j = k - d_s
-            seen = meas_ring[j % (d_s + 1)]
-            if predict:
-                seen = predict_pose(seen, [cmd_ring[i % depth] for i in range(j - d_a, k)], dt)
+            if j >= 0 and j in pending:
+                ekf.correct(j, k, pending.pop(j))
+            m[sl] = ekf.pose(k)
+        meas_ring[k % meas_depth] = m
+        raw = zero_cmd.copy() if not whole else zero_cmd
+        for d_s, lead, idx in calls:
+            if k < d_s:
+                continue
+            j = k - d_s
+            seen = meas_ring[j % meas_depth]
+            if not whole:
+                seen = seen[idx]
+            if lead >= 0:                      # the predictor, over d_s + d_a = d_s + lead
+                d_a = lead
+                hist = [cmd_ring[i % depth] if whole else cmd_ring[i % depth][idx]
+                        for i in range(j - d_a, k)]
+                seen = predict_pose(seen, hist, dt)
                 j = k + d_a
-            used[k] = j
             sample = rows[j]
             ref = Reference(t=sample.t, sample=sample, trajectory=trajectory)
+            sub = state if whole else {key: v[idx] for key, v in state.items()}
             t0 = clock()
-            raw, state = law.step(sample.t, seen, ref, state, dt)
+            out, sub = law.step(sample.t, seen, ref, sub, dt)
             law_time += clock() - t0
-        else:
-            seen = None
-            raw = zero_cmd
+            if whole:
+                raw, state = out, sub
+            else:
+                raw[idx] = out
+                state = {key: v.copy() for key, v in state.items()}
+                for key, v in sub.items():
+                    state[key][idx] = v
+            if full:
+                hist_meas[idx, k] = seen
+            used[idx, k] = j
         cmd, sat = saturate(raw, robot)
-        if limited:
-            cmd, _ = rate_limit(cmd, prev, robot, dt)
+        if limiters:
+            cmd = cmd.copy() if cmd is raw else cmd
+            for b in limiters:
+                cmd[b.rows], _ = rate_limit(cmd[b.rows], prev[b.rows], b.robot, dt)
             prev = cmd
-        if told and called:
-            state = law.commanded(state, cmd)
+        if told:
+            called = used[:, k] >= 0
+            if called.all():
+                state = law.commanded(state, cmd)
+            elif called.any():
+                idx = np.flatnonzero(called)
+                sub = law.commanded({key: v[idx] for key, v in state.items()}, cmd[idx])
+                state = {key: v.copy() for key, v in state.items()}
+                for key, v in sub.items():
+                    state[key][idx] = v
         cmd_ring[k % depth] = cmd
         if keep:
             hist_cmd[:, k] = cmd
             hist_sat[:, k] = sat
         if full:
-            if seen is not None:
-                hist_meas[:, k] = seen if sel is None else seen[sel]
             hist_raw[:, k] = raw if sel is None else raw[sel]
-        wheel_cmd = cmd_ring[(k - d_a) % depth] if k >= d_a else zero_cmd
-        if direct:
+        wheel_cmd = cmd_ring[(k - da_row) % depth, every]
+        wheel_cmd[da_row > k] = 0.0
+        if all_direct and not encoders:
             twist = wheel_cmd
-            if encoders is not None:
-                wheels = np.stack(((2.0 * wheel_cmd[:, 0] - sep * wheel_cmd[:, 1]) / (2.0 * r),
-                                   (2.0 * wheel_cmd[:, 0] + sep * wheel_cmd[:, 1]) / (2.0 * r)),
-                                  axis=1)
         else:
-            target = np.stack(((2.0 * wheel_cmd[:, 0] - sep * wheel_cmd[:, 1]) / (2.0 * r),
-                               (2.0 * wheel_cmd[:, 0] + sep * wheel_cmd[:, 1]) / (2.0 * r)),
-                              axis=1)
-            wheels = a * wheels + (1.0 - a) * target
+            target = _wheel_targets(wheel_cmd, r, sep)
+            wheels = a_row * wheels + (1.0 - a_row) * target
             twist = np.stack(((r_right * wheels[:, 1] + r_left * wheels[:, 0]) * 0.5,
                               (r_right * wheels[:, 1] - r_left * wheels[:, 0]) / sep_true),
                              axis=1)
+            if direct.any():
+                twist[direct] = wheel_cmd[direct]
         exe = disturbances.actuate(k, twist) if disturbances is not None else twist
         if full:
             hist_exec[:, k] = exe if sel is None else exe[sel]
         pose = integrate_arc(pose, exe, dt)
-        if encoders is not None:
-            ds, _ = encoders.advance(wheels, dt)
-            if ekf is not None:
-                ekf.predict(k, ds, sensors.gyro(k, exe[:, 1]))  # type: ignore[union-attr]
+        for sl, enc, ekf_, sensors_ in encoders:
+            ds, _ = enc.advance(wheels[sl], dt)
+            if ekf_ is not None and sensors_ is not None:
+                ekf_.predict(k, ds, sensors_.gyro(k, exe[sl, 1]))
+    hist_err = np.full((nf, k_total, 3), np.nan) if full else None
+    hist_v = np.full((nf, k_total), np.nan) if full else None
+    meas_out = None
     if full:
-        idx = np.flatnonzero(used >= 0)
-        if idx.size and nf:
-            at = used[idx]
+        pick = every if sel is None else sel
+        meas_out = hist_meas[pick]
+        for out_i, i in enumerate(pick):
+            idx = np.flatnonzero(used[i] >= 0)
+            if not idx.size:
+                continue
+            at = used[i, idx]
             tab = dataclasses.replace(table, x=np.asarray(table.x)[at],
                                       y=np.asarray(table.y)[at],
                                       theta=np.asarray(table.theta)[at])
-            sub_err = np.empty((nf, idx.size, 3))
-            sub_v = np.full((nf, idx.size), np.nan)
-            _errors_and_v(law, tab, np.ascontiguousarray(hist_meas[:, idx]), sub_err, sub_v)
-            hist_err[:, idx] = sub_err
-            hist_v[:, idx] = sub_v
+            sub_err = np.empty((1, idx.size, 3))
+            sub_v = np.full((1, idx.size), np.nan)
+            _errors_and_v(law, tab, np.ascontiguousarray(meas_out[out_i:out_i + 1, idx]),
+                          sub_err, sub_v)
+            hist_err[out_i, idx] = sub_err[0]
+            hist_v[out_i, idx] = sub_v[0]
     t_arr = np.asarray(table.t)[:k_total]
     ref_arr = np.stack([np.asarray(table.x)[:k_total], np.asarray(table.y)[:k_total],
                         np.asarray(table.theta)[:k_total], np.asarray(table.v)[:k_total],
                         np.asarray(table.omega)[:k_total]], axis=1)
     return SimResult(dt=dt, t=t_arr, ref=ref_arr, pose=hist_pose, cmd=hist_cmd,
                      saturated=hist_sat, final_pose=pose, law_seconds=law_time,
-                     pose_meas=hist_meas, cmd_raw=hist_raw, errors=hist_err, V=hist_v,
+                     pose_meas=meas_out, cmd_raw=hist_raw, errors=hist_err, V=hist_v,
                      trace_rows=rows_t, cmd_exec=hist_exec)

@@ -26,7 +26,7 @@ from pkblc_ros.core.arrays import BoolArray, FloatArray, as_batch
 from pkblc_ros.core.disturbances import DisturbanceSource
 from pkblc_ros.core.laws.base import Law, Reference
 from pkblc_ros.core.params import Params, spec
-from pkblc_ros.core.plant import PlantParams, SensorStreams, simulate_plant
+from pkblc_ros.core.plant import PlantBlock, PlantParams, SensorStreams, simulate_plant
 from pkblc_ros.core.robot import integrate_arc, rate_limit, RobotParams, saturate
 from pkblc_ros.core.tracking import body_errors
 from pkblc_ros.core.trajectories import RefSample, Trajectory
@@ -148,7 +148,8 @@ def _errors_and_v(law: Law[Any], table: RefSample, meas: FloatArray, errors: Flo
 def simulate(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
              disturbances: DisturbanceSource | None = None, robot: RobotParams | None = None,
              dt: float = 0.02, steps: int | None = None, record: Record = 'metrics',
-             trace_rows: Sequence[int] | None = None, plant: PlantParams | None = None,
+             trace_rows: Sequence[int] | None = None,
+             plant: PlantParams | Sequence[PlantBlock] | None = None,
              sensors: SensorStreams | None = None) -> SimResult:
     """Run the closed loop of ``law`` on ``trajectory`` for the robots ``pose0 (N, 3)``.
 
@@ -156,19 +157,24 @@ def simulate(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
     command, errors, V) of those rows only: the same values, without evaluating them for every
     robot of a large batch. ``plant`` (protocol v3, :mod:`pkblc_ros.core.plant`) runs the
     realistic plant chain when any of its keys is on (``sensors``: the gyro and fix streams, needed
-    by the EKF); otherwise this is the v2 loop, bit for bit.
+    by the EKF), or, as a list of :class:`~pkblc_ros.core.plant.PlantBlock`, a different plant per
+    block of rows; with every key off this is the v2 loop, bit for bit.
     """
-    if plant is not None and plant.active:
-        k_plant = n_steps(trajectory, dt) if steps is None else int(steps)
-        return simulate_plant(  # type: ignore[return-value]
-            law, trajectory, pose0, plant=plant, sensors=sensors, disturbances=disturbances,
-            robot=robot if robot is not None else law.robot, dt=dt, k_total=k_plant,
-            record=record, trace_rows=trace_rows)
+    robot = robot if robot is not None else law.robot
+    if plant is not None:
+        if isinstance(plant, PlantParams):
+            blocks = [PlantBlock(slice(0, len(np.atleast_2d(pose0))), plant, robot, sensors)]
+        else:
+            blocks = list(plant)
+        if any(b.plant.active or b.robot != robot for b in blocks):
+            k_plant = n_steps(trajectory, dt) if steps is None else int(steps)
+            return simulate_plant(  # type: ignore[return-value]
+                law, trajectory, pose0, blocks=blocks, disturbances=disturbances, robot=robot,
+                dt=dt, k_total=k_plant, record=record, trace_rows=trace_rows)
     pose = as_batch(pose0, 3, 'pose0').copy()
     n = pose.shape[0]
     if disturbances is not None and disturbances.n != n:
         raise ShapeError(f'disturbances are for {disturbances.n} robots, pose0 has {n}')
-    robot = robot if robot is not None else law.robot
     k_total = n_steps(trajectory, dt) if steps is None else int(steps)
     table = reference_table(trajectory, dt, k_total)
     rows = table.rows()

@@ -7,7 +7,8 @@ Layout (every section optional except ``laws``; see ``config/study_paper.yaml``)
     loop:         dt, initial offsets                                 (core LoopParams)
     metrics:      tolerance, accept_fraction                          (core MetricParams)
     trajectories: {name: {type?, <trajectory params>}}                (core TRAJECTORIES classes)
-    scenarios:    {name: {base?, <scenario overrides>}}               (core make_scenario)
+    scenarios:    {name: {base?, <scenario overrides>, plant?, robot?}}  (core make_scenario;
+                  plant: core PlantParams keys; robot: the rate limits accel_v, accel_omega)
     gains:        path of a gains YAML (relative to this file) or {law: {gain: value}}
     laws:         {label: {law?, gains?}}                             (law_class(law).Params)
     report:       reference law, bootstrap, figures, Rerun            (ReportParams)
@@ -30,6 +31,7 @@ from pkblc_ros.core.disturbances import SCENARIOS, ScenarioParams, make_scenario
 from pkblc_ros.core.laws import LAW_NAMES, law_class
 from pkblc_ros.core.metrics import MetricParams
 from pkblc_ros.core.params import Params, spec
+from pkblc_ros.core.plant import PlantParams
 from pkblc_ros.core.robot import RobotParams
 from pkblc_ros.core.sim import LoopParams
 from pkblc_ros.core.trajectories import Trajectory, TRAJECTORIES
@@ -73,6 +75,8 @@ class ReportParams(Params):
     table2: bool = spec(False, description='also report the steady state and the transient '
                         'apart (Table 2; the steady_rmse and transient_iae columns of the '
                         'results files)')
+    table1_from: str = spec('', description='page of the paper study whose Table 1 is shown '
+                            'beside Table 2 (relative to the config file; empty: none)')
 
 
 @dataclasses.dataclass(frozen=True)
@@ -90,11 +94,32 @@ class TrajectorySpec:
         return self.params
 
 
+SCENARIO_ROBOT_KEYS = ('accel_v', 'accel_omega')
+"""Robot keys a scenario may set (protocol v3: the rate limits are robot limits, set per
+scenario)."""
+
+
 @dataclasses.dataclass(frozen=True)
 class ScenarioSpec:
+    """A named scenario: the disturbances, the v3 plant keys and the robot keys it sets."""
+
     name: str
     base: str
     params: ScenarioParams
+    plant: PlantParams = PlantParams()
+    robot: tuple[tuple[str, float], ...] = ()
+
+    def robot_params(self, robot: RobotParams) -> RobotParams:
+        """The study's robot with this scenario's keys applied."""
+        return robot.replace(**dict(self.robot)) if self.robot else robot
+
+    def as_mapping(self) -> dict[str, Any]:
+        out: dict[str, Any] = {'base': self.base, **self.params.as_dict()}
+        if self.plant != PlantParams():
+            out['plant'] = self.plant.as_dict()
+        if self.robot:
+            out['robot'] = dict(self.robot)
+        return out
 
 
 @dataclasses.dataclass(frozen=True)
@@ -148,7 +173,7 @@ class StudyConfig:
             'metrics': self.metrics.as_dict(),
             'trajectories': {s.name: {'type': s.type, **s.params.as_dict()}
                              for s in self.trajectories},
-            'scenarios': {s.name: {'base': s.base, **s.params.as_dict()} for s in self.scenarios},
+            'scenarios': {s.name: s.as_mapping() for s in self.scenarios},
             'laws': {s.label: {'law': s.law, 'gains': s.params.as_dict()} for s in self.laws},
             'report': self.report.as_dict(),
         }
@@ -288,12 +313,20 @@ def _scenarios(value: Any) -> tuple[ScenarioSpec, ...]:
         where = f'scenarios.{name}'
         params = _mapping(entry, where)
         base = params.pop('base', name)
+        plant = _mapping(params.pop('plant', None), f'{where}.plant')
+        robot = _mapping(params.pop('robot', None), f'{where}.robot')
         if base not in SCENARIOS:
             raise ConfigError(f'{where}: unknown scenario {base!r} (give base: one of '
                               f'{", ".join(SCENARIOS)})')
-        unknown_keys(f'{where}.', params, ['base'] + [f.name for f in ScenarioParams.fields()])
+        unknown_keys(f'{where}.', params,
+                     ['base', 'plant', 'robot'] + [f.name for f in ScenarioParams.fields()])
+        unknown_keys(f'{where}.plant.', plant, [f.name for f in PlantParams.fields()])
+        unknown_keys(f'{where}.robot.', robot, list(SCENARIO_ROBOT_KEYS))
         try:
-            out.append(ScenarioSpec(name=name, base=base, params=make_scenario(base, params)))
+            RobotParams.from_mapping(robot)
+            out.append(ScenarioSpec(name=name, base=base, params=make_scenario(base, params),
+                                    plant=PlantParams.from_mapping(plant),
+                                    robot=tuple((k, float(v)) for k, v in robot.items())))
         except ConfigError as err:
             raise ConfigError(f'{where}: {err}') from err
     return tuple(out)

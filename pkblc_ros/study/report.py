@@ -52,7 +52,8 @@ SUMMARY_KEYS = ('runs', 'rmse_mean', 'rmse_std', 'mae_mean', 'in_tolerance_mean'
 METRIC_FILES = ('runs.csv', 'summary.md', 'summary.csv', 'summary.json', 'by_trajectory.md',
                 'by_trajectory.csv', 'by_scenario.md', 'by_scenario.csv', 'metrics_by_law.csv',
                 'comparisons.md', 'comparisons.csv')
-"""The deterministic metric tables of a results folder."""
+"""The deterministic metric tables of a results folder (plus ``table2.md|csv`` when
+``report.table2`` is on)."""
 
 
 def display_name(config: StudyConfig, label: str) -> str:
@@ -407,6 +408,9 @@ def write_report(result: StudyResult, out: str | Path) -> dict[str, Path]:
     md, text = comparison_files(result)
     files['comparisons.md'] = md
     files['comparisons.csv'] = text
+    if result.config.report.table2:
+        from pkblc_ros.study import table2
+        files.update(table2.files(result))
     written = {}
     for name, text in files.items():
         path = folder / name

@@ -33,6 +33,7 @@ from pkblc_ros.core.arrays import FloatArray
 from pkblc_ros.core.disturbances import Disturbances, ScenarioParams
 from pkblc_ros.core.laws import make_law
 from pkblc_ros.core.metrics import ALL_METRIC_NAMES, MetricParams, sim_metrics
+from pkblc_ros.core.plant import PlantBlock, PlantParams, SensorStreams
 from pkblc_ros.core.robot import RobotParams
 from pkblc_ros.core.sim import LoopParams, initial_pose, n_steps, simulate
 from pkblc_ros.core.trajectories import make_trajectory, Trajectory
@@ -64,7 +65,8 @@ class WorkUnit:
     trajectory: str
     trajectory_type: str
     trajectory_params: dict[str, Any]
-    scenarios: tuple[tuple[str, dict[str, Any]], ...]
+    scenarios: tuple[tuple[str, dict[str, Any], dict[str, Any], dict[str, Any]], ...]
+    """Per scenario: name, disturbance params, v3 plant keys, robot keys (rate limits)."""
     rows: tuple[tuple[int, int], ...]
     seed: int
     robot: dict[str, Any]
@@ -131,7 +133,8 @@ class StudyResult:
 def plan(config: StudyConfig, *, keep: bool = True) -> list[WorkUnit]:
     """The work units of a study, in canonical order."""
     st = config.study
-    scenarios = tuple((s.name, s.params.as_dict()) for s in config.scenarios)
+    scenarios = tuple((s.name, s.params.as_dict(), s.plant.as_dict(), dict(s.robot))
+                      for s in config.scenarios)
     units: list[WorkUnit] = []
     for law in config.laws:
         for traj in config.trajectories:
@@ -207,14 +210,22 @@ def run_unit(unit: WorkUnit) -> UnitResult:
     traj = _trajectory(unit.trajectory_type, unit.trajectory_params)
     law = make_law(unit.law, unit.gains, robot)
     parts: list[tuple[slice, Disturbances]] = []
+    blocks: list[PlantBlock] = []
     first = 0
     for i in range(1, len(unit.rows) + 1):
         if i == len(unit.rows) or unit.rows[i][0] != unit.rows[first][0]:
             si = unit.rows[first][0]
-            scenario = ScenarioParams.from_mapping(unit.scenarios[si][1])
+            _, sc_params, plant_keys, robot_keys = unit.scenarios[si]
+            scenario = ScenarioParams.from_mapping(sc_params)
             trials = [j for _, j in unit.rows[first:i]]
             parts.append((slice(first, i), Disturbances(
                 scenario, trajectory=unit.trajectory, trials=trials, base_seed=unit.seed)))
+            plant = PlantParams.from_mapping(plant_keys)
+            sensors = (SensorStreams(plant, trajectory=unit.trajectory, trials=trials,
+                                     base_seed=unit.seed) if plant.estimator == 'ekf' else None)
+            blocks.append(PlantBlock(slice(first, i), plant,
+                                     robot.replace(**robot_keys) if robot_keys else robot,
+                                     sensors))
             first = i
     dist: Disturbances | ScenarioBatch = parts[0][1] if len(parts) == 1 else ScenarioBatch(parts)
     keep = [i for i, (_, j) in enumerate(unit.rows) if j == unit.keep_trial]
@@ -222,7 +233,8 @@ def run_unit(unit: WorkUnit) -> UnitResult:
     res = simulate(law, traj, initial_pose(traj, loop, n),
                    disturbances=dist,
                    robot=robot, dt=loop.dt, steps=unit.steps,
-                   record='full' if keep else 'metrics', trace_rows=keep or None)
+                   record='full' if keep else 'metrics', trace_rows=keep or None,
+                   plant=blocks)
     metrics = sim_metrics(res, traj, mparams)
     values = np.column_stack([np.asarray(metrics[name], dtype=np.float64)
                               for name in ALL_METRIC_NAMES])
@@ -397,7 +409,7 @@ def run_study(config: StudyConfig, *, workers: int | None = None, scheduler: str
             'scenarios': ','.join(sorted({scen[si] for si, _ in unit.rows}, key=scen.index)),
             'rows': res.rows, 'steps': res.steps, 'law_seconds': res.law_seconds,
             'wall_seconds': res.wall_seconds})
-    table = RunTable(law=law, trajectory=traj, scenario=scenario, trial=trial,
-                     values=np.vstack(blocks) if blocks else np.empty((0, len(ALL_METRIC_NAMES))))
+    values = np.vstack(blocks) if blocks else np.empty((0, len(ALL_METRIC_NAMES)))
+    table = RunTable(law=law, trajectory=traj, scenario=scenario, trial=trial, values=values)
     return StudyResult(config=config, table=table, traces=traces, timing=timing,
                        wall_seconds=time.perf_counter() - start, executor=executor)

@@ -25,3 +25,12 @@ def test_readme_table_1_is_the_generated_one():
     block = readme.split('<!-- table1:begin -->')[1].split('<!-- table1:end -->')[0]
     rows = [line for line in block.splitlines() if line.startswith('|')]
     assert len(study) == 10 and rows == study
+
+
+def test_readme_table_2_is_the_generated_one():
+    page = _table_after((ROOT / 'docs' / 'realistic.md').read_text(),
+                        '## Table 2: steady state and transient, beside Table 1')
+    readme = (ROOT / 'README.md').read_text()
+    block = readme.split('<!-- table2:begin -->')[1].split('<!-- table2:end -->')[0]
+    rows = [line for line in block.splitlines() if line.startswith('|')]
+    assert len(page) == 10 and rows == page
