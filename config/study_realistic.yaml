@@ -1,4 +1,4 @@
-# The realistic-plant study (STUDY_PROTOCOL.md v3): the paper's robot, trajectories, laws and tuned
+# The realistic-plant study (docs/protocol.md v3): the paper's robot, trajectories, laws and tuned
 # gains under protocol v3's plant scenarios. Every plant value is a key here (scenarios.<name>.plant,
 # the rate limits as scenarios.<name>.robot); with every key off a run is bit for bit a v2 run.
 # `pkblc-study run config/study_realistic.yaml --out results/realistic --docs docs/realistic.md`

@@ -1,4 +1,5 @@
-"""The realistic plant of STUDY_PROTOCOL v3: delays, wheel lag, true geometry, encoders, gyro, fix.
+"""The realistic plant of docs/protocol.md v3: delays, wheel lag, true geometry, encoders, gyro,
+fix.
 
 One place for the whole chain, used by the study, ``pkblc-sim`` and the simulator node. Every
 value is a key of :class:`PlantParams` (config group ``plant``); with every key at its default the
