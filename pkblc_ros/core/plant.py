@@ -48,6 +48,7 @@ import dataclasses
 import math
 import time
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
@@ -229,7 +230,7 @@ def _wheel_targets(cmd: FloatArray, r: float, sep: float) -> FloatArray:
     return np.stack(((two_v - lw) / (2.0 * r), (two_v + lw) / (2.0 * r)), axis=1)
 
 
-def simulate_plant(law: Law, trajectory: Trajectory, pose0: FloatArray, *,
+def simulate_plant(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
                    blocks: Sequence[PlantBlock], disturbances: DisturbanceSource | None,
                    robot: RobotParams, dt: float, k_total: int, record: str,
                    trace_rows: Sequence[int] | None) -> object:
@@ -330,7 +331,7 @@ def simulate_plant(law: Law, trajectory: Trajectory, pose0: FloatArray, *,
     law_time = 0.0
     clock = time.perf_counter
     for k in range(k_total):
-        if keep:
+        if hist_pose is not None:
             hist_pose[:, k] = pose
         # the robot's sensing at step k (before its motion)
         if any_pose and disturbances is not None:
@@ -374,7 +375,7 @@ def simulate_plant(law: Law, trajectory: Trajectory, pose0: FloatArray, *,
                 state = {key: v.copy() for key, v in state.items()}
                 for key, v in sub.items():
                     state[key][idx] = v
-            if full:
+            if hist_meas is not None:
                 hist_meas[idx, k] = seen
             used[idx, k] = j
         cmd, sat = saturate(raw, robot)
@@ -394,10 +395,10 @@ def simulate_plant(law: Law, trajectory: Trajectory, pose0: FloatArray, *,
                 for key, v in sub.items():
                     state[key][idx] = v
         cmd_ring[k % depth] = cmd
-        if keep:
+        if hist_cmd is not None and hist_sat is not None:
             hist_cmd[:, k] = cmd
             hist_sat[:, k] = sat
-        if full:
+        if hist_raw is not None:
             hist_raw[:, k] = raw if sel is None else raw[sel]
         wheel_cmd = cmd_ring[(k - da_row) % depth, every]
         wheel_cmd[da_row > k] = 0.0
@@ -412,7 +413,7 @@ def simulate_plant(law: Law, trajectory: Trajectory, pose0: FloatArray, *,
             if direct.any():
                 twist[direct] = wheel_cmd[direct]
         exe = disturbances.actuate(k, twist) if disturbances is not None else twist
-        if full:
+        if hist_exec is not None:
             hist_exec[:, k] = exe if sel is None else exe[sel]
         pose = integrate_arc(pose, exe, dt)
         for sl, enc, ekf_, sensors_ in encoders:
@@ -422,7 +423,7 @@ def simulate_plant(law: Law, trajectory: Trajectory, pose0: FloatArray, *,
     hist_err = np.full((nf, k_total, 3), np.nan) if full else None
     hist_v = np.full((nf, k_total), np.nan) if full else None
     meas_out = None
-    if full:
+    if hist_meas is not None and hist_err is not None and hist_v is not None:
         pick = every if sel is None else sel
         meas_out = hist_meas[pick]
         for out_i, i in enumerate(pick):

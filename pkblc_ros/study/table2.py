@@ -67,7 +67,7 @@ def _ranks(values: dict[str, float], digits: int = 4) -> dict[str, str]:
 def table2(result: StudyResult, table1: dict[str, float] | None = None) -> list[dict[str, Any]]:
     """Per law (config order): the Table-2 figures over all its runs, and its Table-1 RMSE."""
     cfg, tab = result.config, result.table
-    rows = []
+    rows: list[dict[str, Any]] = []
     for spec in cfg.laws:
         mask = tab.select(law=spec.label)
         settle = tab.column('settling_time')[mask]
@@ -87,12 +87,13 @@ def table2(result: StudyResult, table1: dict[str, float] | None = None) -> list[
             'rmse_mean': float(tab.column('rmse')[mask].mean()),
             'table1_rmse': (table1 or {}).get(name, float('nan')),
         })
-    steady_rank = _ranks({r['law']: r['steady_rmse_mean'] for r in rows})
-    t1 = {r['law']: r['table1_rmse'] for r in rows if math.isfinite(r['table1_rmse'])}
+    steady_rank = _ranks({str(r['law']): float(r['steady_rmse_mean']) for r in rows})
+    t1 = {str(r['law']): float(r['table1_rmse']) for r in rows
+          if math.isfinite(float(r['table1_rmse']))}
     t1_rank = _ranks(t1)
     for r in rows:
-        r['rank'] = steady_rank[r['law']]
-        r['table1_rank'] = t1_rank.get(r['law'], '-')
+        r['rank'] = steady_rank[str(r['law'])]
+        r['table1_rank'] = t1_rank.get(str(r['law']), '-')
     return rows
 
 
