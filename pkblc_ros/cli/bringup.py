@@ -26,21 +26,23 @@ import tempfile
 import time
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, IO, NoReturn
+from typing import Any, IO, NoReturn, TYPE_CHECKING
 
 import numpy as np
 import yaml
 
-from pkblc_ros.core.arrays import wrap
 from pkblc_ros.core.disturbances import SCENARIOS
 from pkblc_ros.core.laws import LAW_NAMES
-from pkblc_ros.core.metrics import METRIC_NAMES, run_record, sim_metrics, tracking_metrics
+from pkblc_ros.core.metrics import METRIC_NAMES, run_record, sim_metrics
 from pkblc_ros.core.params import Params
 from pkblc_ros.core.sim import simulate
 from pkblc_ros.core.trajectories import TRAJECTORIES
 from pkblc_ros.dds import claim_domain  # noqa: F401 (re-exported)
 from pkblc_ros.errors import ConfigError, PkblcError
 from pkblc_ros.runconfig import parse_sets, resolve_run, RunConfig
+
+if TYPE_CHECKING:
+    from pkblc_ros.ros.collector import Collector
 
 MODULES = {
     'reference': 'pkblc_ros.ros.reference_node',
@@ -217,55 +219,6 @@ def make_plan(args: argparse.Namespace, work: str, extras: Sequence[Extra]) -> P
                 controller=controller, sim=sim)
 
 
-class Collector:
-    """A node in the bring-up process: it watches the graph and keeps the reference's origin.
-
-    Nothing here runs during the loop (no executor, no thread): on two cores every wake-up of a
-    fourth process costs the closed loop. The controller's ``~/tracking`` rows come from its
-    ``report_path`` file at the end of the run, not over DDS; the latched ``reference/path``
-    waits in the reader's history and is taken once, after the run (:meth:`origin`).
-    """
-
-    def __init__(self) -> None:
-        import rclpy
-        from rclpy.node import Node
-        from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-        from rclpy.signals import SignalHandlerOptions
-        from nav_msgs.msg import Path as PathMsg
-
-        from pkblc_ros import topics
-
-        self._rclpy = rclpy
-        self.context = rclpy.Context()
-        rclpy.init(context=self.context, signal_handler_options=SignalHandlerOptions.NO)
-        self.node = Node('bringup_collector', context=self.context)
-        latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                             durability=DurabilityPolicy.TRANSIENT_LOCAL,
-                             history=HistoryPolicy.KEEP_LAST)
-        self._path = self.node.create_subscription(PathMsg, topics.REFERENCE_PATH,
-                                                   lambda msg: None, latched)
-        self._origin_ns: int | None = None
-
-    def origin(self) -> int | None:
-        """Stamp (ns) of the first pose of the latest reference path, None if none came."""
-        from pkblc_ros.ros.conversions import time_to_ns
-        while True:
-            got = self._path.handle.take_message(self._path.msg_type, self._path.raw)
-            if got is None:
-                return self._origin_ns
-            if got[0].poses:
-                self._origin_ns = time_to_ns(got[0].poses[0].header.stamp)
-
-    def controller_ready(self) -> bool:
-        """True once the controller's ``~/tracking`` publisher is in the graph (it is up)."""
-        from pkblc_ros import topics
-        return self.node.count_publishers(topics.TRACKING) > 0
-
-    def close(self) -> None:
-        self.node.destroy_node()
-        self._rclpy.try_shutdown(context=self.context)
-
-
 def controller_tracking(report_path: str) -> list[dict[str, float]]:
     """The controller's ``~/tracking`` rows from its report file (``report_path``)."""
     report = json.loads(Path(report_path).read_text())
@@ -325,12 +278,8 @@ def ros_metrics(report: dict[str, Any], cfg: RunConfig, tracking: list[dict[str,
     cmd = np.asarray(report['cmd'], dtype=np.float64)
     stamps = np.asarray(report['stamp_ns'], dtype=np.int64)
     k = pose.shape[0]
-    t = traj.t_start + np.arange(k, dtype=np.float64) * dt
     origin = stamps[0] if origin_ns is None else origin_ns
     tau = traj.t_start + (stamps - origin).astype(np.float64) * 1e-9
-    ref = traj.sample(tau)
-    err = np.hypot(np.asarray(ref.x) - pose[:, 0], np.asarray(ref.y) - pose[:, 1])
-    heading = wrap(np.asarray(ref.theta) - pose[:, 2])
     saturated = np.zeros(k, dtype=bool)
     if report['mode'] == 'lockstep':
         by_stamp = {int(round(m['odom_stamp'] * 1e9)): m['saturated'] for m in tracking
@@ -341,10 +290,8 @@ def ros_metrics(report: dict[str, Any], cfg: RunConfig, tracking: list[dict[str,
         by_cmd = {(m['v'], m['omega']): m['saturated'] for m in tracking}
         for i in range(k):
             saturated[i] = by_cmd.get((float(cmd[i, 0]), float(cmd[i, 1])), 0.0) > 0.5
-    return tracking_metrics(
-        t=t, dt=dt, error=err[None], heading_error=heading[None], cmd=cmd[None],
-        saturated=saturated[None], cross_track=traj.geometry.distance(pose[None, :, :2]),
-        params=cfg.metrics)
+    from pkblc_ros.offline.metrics import sampled_metrics   # the bag tools' alignment
+    return sampled_metrics(tau, dt, pose, cmd, saturated, traj, cfg.metrics)
 
 
 def core_metrics(cfg: RunConfig, steps: int) -> dict[str, np.ndarray]:
@@ -393,6 +340,7 @@ def run(args: argparse.Namespace, extras: Sequence[Extra] = ()) -> int:
     say(f'pkblc-bringup: {plan.mode} run of {plan.cfg.law} on {plan.cfg.trajectory_name} '
         f'({plan.cfg.scenario_name}, seed {plan.cfg.seed}, trial {plan.cfg.trial}), '
         f'domain {env["ROS_DOMAIN_ID"]}, logs in {procs.log_dir}')
+    from pkblc_ros.ros.collector import Collector   # rclpy only once a run starts
     collector = Collector()
     codes: dict[str, int] = {}
     failed = ''

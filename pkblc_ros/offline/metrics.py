@@ -24,11 +24,12 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 from pkblc_ros import cdr, topics as default_topics
 from pkblc_ros.core.arrays import FloatArray, wrap
 from pkblc_ros.core.metrics import MetricParams, run_record, summarize, tracking_metrics
-from pkblc_ros.core.trajectories import TimedPath
+from pkblc_ros.core.trajectories import TimedPath, Trajectory
 from pkblc_ros.errors import BagError, ConfigError, PkblcError
 from pkblc_ros.offline.reader import Bag, open_bag
 
@@ -338,21 +339,32 @@ def load_run(path: str | Path, topics: BagTopics | None = None) -> BagRun:
                   notes=notes, messages=n_read)
 
 
+def sampled_metrics(t: FloatArray, dt: float, pose: FloatArray, cmd: FloatArray | None,
+                    saturated: npt.NDArray[np.bool_] | None, reference: Trajectory,
+                    params: MetricParams | None = None) -> dict[str, FloatArray]:
+    """Every metric (core definitions) of one run recorded outside the core simulator: the true
+    poses ``(K, 3)`` sampled at reference times ``t (K,)`` (the stamps relative to the
+    reference's origin), the commands ``(K, 2)`` and saturation flags of those steps (None:
+    unknown). The one alignment of the bag tools and the bring-up."""
+    ref = reference.sample(t)
+    err = np.hypot(np.asarray(ref.x) - pose[:, 0], np.asarray(ref.y) - pose[:, 1])
+    heading = wrap(np.asarray(ref.theta) - pose[:, 2])
+    cmd = cmd if cmd is not None else np.full((len(t), 2), np.nan)
+    return tracking_metrics(
+        t=t, dt=dt, error=err[None, :], heading_error=heading[None, :], cmd=cmd[None],
+        saturated=None if saturated is None else saturated[None, :],
+        cross_track=reference.geometry.distance(pose[None, :, :2]), params=params)
+
+
 def run_metrics(run: BagRun, params: MetricParams | None = None) -> dict[str, Any]:
     """Every metric of :data:`METRIC_NAMES` for one bag (JSON-ready), via core.metrics."""
     if len(run.t) < 2:
         raise BagError(f'{run.name}: fewer than 2 samples to compute metrics from')
     if not run.dt > 0.0:
         raise BagError(f'{run.name}: the odometry stamps do not advance (dt = {run.dt:g} s)')
-    ref = run.reference.sample(run.t)
-    err = np.hypot(np.asarray(ref.x) - run.pose[:, 0], np.asarray(ref.y) - run.pose[:, 1])
-    heading = wrap(np.asarray(ref.theta) - run.pose[:, 2])
-    cmd = run.cmd if run.cmd is not None else np.full((len(run.t), 2), np.nan)
-    m = tracking_metrics(
-        t=run.t, dt=run.dt, error=err[None, :], heading_error=heading[None, :], cmd=cmd[None],
-        saturated=None if run.saturated is None else (run.saturated[None, :] > 0.5),
-        cross_track=run.reference.geometry.distance(run.pose[None, :, :2]), params=params)
-    return run_record(m, 0)
+    saturated = None if run.saturated is None else run.saturated > 0.5
+    return run_record(sampled_metrics(run.t, run.dt, run.pose, run.cmd, saturated,
+                                      run.reference, params), 0)
 
 
 def bag_metrics(paths: Sequence[str | Path], topics: BagTopics | None = None,
