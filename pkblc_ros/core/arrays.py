@@ -21,8 +21,8 @@ def wrap(a: npt.ArrayLike) -> FloatArray:
 def clip(a: npt.ArrayLike, lo: npt.ArrayLike, hi: npt.ArrayLike) -> np.ndarray:
     """``min(max(a, lo), hi)``: the value of ``np.clip(a, lo, hi)`` (NaN stays NaN) except for
     the sign of a zero when a bound is a zero too (np.clip(-0.0, 0.0, 1.0) is -0.0, this is +0.0:
-    equal as numbers), as two ufunc calls, without np.clip's Python-level dispatch (several
-    microseconds per call, which dominates on the study's small batches)."""
+    equal as numbers), as two ufunc calls, without np.clip's Python-level dispatch (which
+    dominates on the study's small batches)."""
     return np.minimum(np.maximum(a, lo), hi)
 
 

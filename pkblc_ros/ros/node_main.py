@@ -60,8 +60,8 @@ class SubscriptionWaiter:
     """Wait on the node's entities directly and run the hot callbacks here: the hot loop.
 
     ``Executor.spin_once`` rebuilds a wait set over every entity of the node in Python on every
-    call (and with a timeout it builds a timer): ~170 us here, more than a lock-step round trip
-    of the messages themselves. This is the pattern of ``rclpy.wait_for_message``: one persistent
+    call (and with a timeout it builds a timer), which costs more than a lock-step round trip of
+    the messages themselves. This is the pattern of ``rclpy.wait_for_message``: one persistent
     wait set, holding the hot ``subscriptions`` and ``timers`` (taken and called here, with the
     PkblcNode's no-op wake-up timer) and every other subscription, timer, service and client of
     the node. Only when one of those others is ready (a parameter request, a new reference path,

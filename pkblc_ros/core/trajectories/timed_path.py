@@ -37,7 +37,7 @@ class TimedPath(Trajectory):
             raise ConfigError('timed path stamps must be strictly increasing')
         self.waypoints = np.stack((tt, xx, yy), axis=1)
         bc = 'not-a-knot' if tt.size >= 4 else 'natural'
-        from scipy.interpolate import CubicSpline   # here: its import takes ~0.6 s
+        from scipy.interpolate import CubicSpline   # here: a slow import, only when needed
         self._spline = CubicSpline(tt, np.stack((xx, yy), axis=1), axis=0, bc_type=bc)
         self._d1 = self._spline.derivative(1)
         self._d2 = self._spline.derivative(2)
