@@ -123,12 +123,12 @@ def sections(page: str | Path) -> dict[str, str]:
     return dict(found)
 
 
-def publish(args_docs: str | None, name: str, title: str, module: str, host: str,
+def publish(page: str | Path | None, name: str, title: str, module: str, host: str,
             rows: Sequence[Row], notes: str = '') -> str:
-    """The section's text, printed, and written to ``args_docs`` when given (a bench's last
-    call)."""
+    """The section's text, printed, and written to ``page`` (``--docs``) when given: a bench's
+    last call."""
     text = section(title, command(module), host, rows, notes)
     print(text)
-    if args_docs:
-        write_section(args_docs, name, text)
+    if page:
+        write_section(page, name, text)
     return text
