@@ -77,7 +77,7 @@ def main(argv: list[str] | None = None) -> int:
         cost = step_cost_us(name)
         r1 = sim_rate(name, 1, steps, 'ideal')
         r100 = sim_rate(name, 100, steps, 'ideal')
-        big = (name == 'pkblc') or not args.quick
+        big = name in BARE and (name == 'pkblc' or not args.quick)   # a law with a ceiling
         n_big, s_big = (10_000, steps) if name != 'mpc_grid' else (1_000, min(steps, 100))
         cells = []
         for scenario, noisy in (('ideal', False), ('noise_slip', True)):
