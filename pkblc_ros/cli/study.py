@@ -5,6 +5,8 @@
     pkblc-study run config/study_paper.yaml --out results/paper [--trials N] [--laws a,b]
                 [--workers W] [--scheduler tcp://host:8786] [--docs docs/study.md]
     pkblc-study tune [config/tuning.yaml] [--laws a,b] [--workers W] [--scheduler URL]
+    pkblc-study sweep config/study_realistic.yaml --out results/sweep [--trials N] [--laws a,b]
+                [--docs docs/realistic.md]
 
 ``run`` prints the Table-1 summary and writes the results folder. A bad config or option exits with
 status 2 and one line on stderr naming the problem, before anything is simulated.
@@ -62,6 +64,16 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument('--no-rerun', action='store_true', help='skip the Rerun recording')
     run.add_argument('--docs', help='also write the results page (Markdown) to this path')
     run.add_argument('--quiet', action='store_true', help='no progress bar, no table')
+    sweep = sub.add_parser('sweep', help='RMSE against loop delay and wheel lag per law '
+                           '(Figures 4-5, delay margins)')
+    sweep.add_argument('config', help='study YAML whose laws and gains are swept, e.g. '
+                       'config/study_realistic.yaml')
+    sweep.add_argument('--out', help='results folder (default results/sweep)')
+    sweep.add_argument('--trials', type=_integer, default=4, help='trials per point (default 4)')
+    sweep.add_argument('--laws', type=_laws, help='comma-separated subset of the config\'s laws')
+    sweep.add_argument('--workers', type=_integer, help='local worker processes')
+    sweep.add_argument('--docs', help='also write the sweep section of this page')
+    sweep.add_argument('--quiet', action='store_true', help='no progress bar, no table')
     tune = sub.add_parser('tune', help='tune every law\'s gains (protocol) and freeze them')
     tune.add_argument('config', nargs='?', default='config/tuning.yaml',
                       help='tuning YAML (default config/tuning.yaml)')
@@ -117,6 +129,29 @@ def _run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _sweep(args: argparse.Namespace) -> int:
+    from pkblc_ros.study.config import load_config
+    _check_workers(args.workers)
+    if args.trials < 1:
+        raise ConfigError(f'--trials with value {args.trials} must be at least 1')
+    config = load_config(args.config).with_overrides(laws=args.laws)
+    out = Path(args.out) if args.out else Path('results') / 'sweep'
+    if out.exists() and not out.is_dir():
+        raise ConfigError(f'--out {out} exists and is not a directory')
+    from pkblc_ros.study import sweep
+    command = f'{PROG} sweep {args.config} --trials {args.trials}' + (
+        f' --laws {",".join(args.laws)}' if args.laws else '') + (
+        f' --docs {args.docs}' if args.docs else '')
+    result, rows = sweep.run_sweep(config, out, trials=args.trials, workers=args.workers,
+                                   docs=Path(args.docs) if args.docs else None,
+                                   progress=not args.quiet, command=command)
+    if not args.quiet:
+        print(sweep.margins_markdown(result, rows), end='')
+        print(f'{len(result.table)} runs in {result.wall_seconds:.2f} s ({result.executor}); '
+              f'results in {out}')
+    return 0
+
+
 def _tune(args: argparse.Namespace) -> int:
     from pkblc_ros.study import tuning
     _check_workers(args.workers)
@@ -139,7 +174,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if argv is None:   # the console script: SIGTERM unwinds like Ctrl-C
         signal.signal(signal.SIGTERM, _terminate)
     try:
-        return _run(args) if args.command == 'run' else _tune(args)
+        return {'run': _run, 'sweep': _sweep, 'tune': _tune}[args.command](args)
     except ConfigError as err:
         print(f'{PROG}: error: {err}', file=sys.stderr)
         return 2

@@ -119,7 +119,8 @@ as `scenarios.<name>.robot`); the gains are the same frozen gains as the paper s
 ```bash
 pkblc-study run config/study_paper.yaml --out results/paper --docs docs/study.md   # Table 1
 pkblc-study run config/study_realistic.yaml --out results/realistic --docs docs/realistic.md
-scripts/regenerate.sh       # both, in this order, and the README's Table 1 and Table 2
+pkblc-study sweep config/study_realistic.yaml --out results/sweep --docs docs/realistic.md
+scripts/regenerate.sh       # all three, in this order, and the README's Table 1 and Table 2
 pkblc-sim --law lqr --scenario noise --set plant.sensing_delay=0.04 --set plant.lag_tau=0.08
 ```
 
