@@ -287,7 +287,11 @@ def simulate_plant(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
     hist_meas = np.full((n, k_total, 3), np.nan) if full else None
     hist_raw = np.empty((nf, k_total, 2)) if full else None
     hist_exec = np.empty((nf, k_total, 2)) if full else None
-    used = np.full((n, k_total), -1, dtype=np.intp)   # reference row the law saw at step k
+    # reference row each call group's law saw at step k (-1: not called), and each row's group
+    used = np.full((len(calls), k_total), -1, dtype=np.intp)
+    group_of = np.empty(n, dtype=np.intp)
+    for gi, (_, _, idx) in enumerate(calls):
+        group_of[idx] = gi
     state = law.init_state(n)
     limiters = [b for b in blocks if b.robot.rate_limited]
     prev = np.zeros((n, 2))
@@ -349,7 +353,7 @@ def simulate_plant(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
             m[sl] = ekf.pose(k)
         meas_ring[k % meas_depth] = m
         raw = zero_cmd.copy() if not whole else zero_cmd
-        for d_s, lead, idx in calls:
+        for gi, (d_s, lead, idx) in enumerate(calls):
             if k < d_s:
                 continue
             j = k - d_s
@@ -377,7 +381,7 @@ def simulate_plant(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
                     state[key][idx] = v
             if hist_meas is not None:
                 hist_meas[idx, k] = seen
-            used[idx, k] = j
+            used[gi, k] = j
         cmd, sat = saturate(raw, robot)
         if limiters:
             cmd = cmd.copy() if cmd is raw else cmd
@@ -385,7 +389,7 @@ def simulate_plant(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
                 cmd[b.rows], _ = rate_limit(cmd[b.rows], prev[b.rows], b.robot, dt)
             prev = cmd
         if told:
-            called = used[:, k] >= 0
+            called = used[group_of, k] >= 0
             if called.all():
                 state = law.commanded(state, cmd)
             elif called.any():
@@ -427,10 +431,10 @@ def simulate_plant(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
         pick = every if sel is None else sel
         meas_out = hist_meas[pick]
         for out_i, i in enumerate(pick):
-            idx = np.flatnonzero(used[i] >= 0)
+            idx = np.flatnonzero(used[group_of[i]] >= 0)
             if not idx.size:
                 continue
-            at = used[i, idx]
+            at = used[group_of[i], idx]
             tab = dataclasses.replace(table, x=np.asarray(table.x)[at],
                                       y=np.asarray(table.y)[at],
                                       theta=np.asarray(table.theta)[at])
