@@ -2,7 +2,8 @@
 
 Shared by ``pkblc-sim``, ``pkblc-bringup`` and the nodes so that ``--set NAME=VALUE`` means the
 same everywhere. Override groups: ``<law>.<gain>`` (or a bare gain name of the chosen law),
-``robot.<field>``, ``scenario.<field>``, ``loop.<field>``, ``metrics.<field>`` and
+``robot.<field>``, ``scenario.<field>``, ``plant.<field>`` (the realistic plant of protocol v3,
+:class:`~pkblc_ros.core.plant.PlantParams`), ``loop.<field>``, ``metrics.<field>`` and
 ``trajectory.<field>`` (or ``<trajectory name>.<field>``).
 """
 from __future__ import annotations
@@ -17,6 +18,7 @@ from pkblc_ros.core.disturbances import Disturbances, make_scenario, ScenarioPar
 from pkblc_ros.core.laws import law_class, Law
 from pkblc_ros.core.metrics import MetricParams
 from pkblc_ros.core.params import Params
+from pkblc_ros.core.plant import PlantParams, SensorStreams
 from pkblc_ros.core.robot import RobotParams
 from pkblc_ros.core.sim import initial_pose, LoopParams
 from pkblc_ros.core.trajectories import make_trajectory, Trajectory, TRAJECTORIES
@@ -54,6 +56,7 @@ class RunConfig:
     metrics: MetricParams
     seed: int = 0
     trial: int = 0
+    plant: PlantParams = PlantParams()
 
     def make_law(self) -> Law:
         return law_class(self.law)(self.law_params, self.robot)
@@ -62,6 +65,12 @@ class RunConfig:
         return Disturbances(self.scenario, trajectory=self.trajectory_name,
                             trials=list(trials) if trials is not None else [self.trial],
                             base_seed=self.seed)
+
+    def sensors(self, trials: Iterable[int] | None = None) -> SensorStreams:
+        """The gyro and fix streams of the run's trial(s) (used by the EKF)."""
+        return SensorStreams(self.plant, trajectory=self.trajectory_name,
+                             trials=list(trials) if trials is not None else [self.trial],
+                             base_seed=self.seed)
 
     def initial_pose(self, n: int = 1) -> Any:
         return initial_pose(self.trajectory, self.loop, n)
@@ -76,6 +85,7 @@ class RunConfig:
             'scenario': self.scenario_name, 'scenario_params': self.scenario.as_dict(),
             'robot': self.robot.as_dict(), 'loop': self.loop.as_dict(),
             'metrics': self.metrics.as_dict(), 'seed': self.seed, 'trial': self.trial,
+            **({'plant': self.plant.as_dict()} if self.plant != PlantParams() else {}),
         }
 
 
@@ -92,8 +102,8 @@ def resolve_run(law: str, trajectory: str, scenario: str, *, seed: int = 0, tria
         raise ConfigError(f'trial with value {trial!r} must be an integer >= 0')
     gains = {f.name for f in cls.Params.fields()}
     groups: dict[str, dict[str, Any]] = {g: {} for g in
-                                         ('law', 'robot', 'scenario', 'loop', 'metrics',
-                                          'trajectory')}
+                                         ('law', 'robot', 'scenario', 'plant', 'loop',
+                                          'metrics', 'trajectory')}
     for key, value in (sets or {}).items():
         prefix, dot, field = key.partition('.')
         if not dot:
@@ -102,16 +112,16 @@ def resolve_run(law: str, trajectory: str, scenario: str, *, seed: int = 0, tria
                 continue
             raise ConfigError(
                 f'unknown override {key!r}; use <group>.<field> with group one of {law}, robot, '
-                f'scenario, loop, metrics, trajectory (or a bare {law} gain)')
+                f'scenario, plant, loop, metrics, trajectory (or a bare {law} gain)')
         if prefix == law:
             groups['law'][field] = value
-        elif prefix in ('robot', 'scenario', 'loop', 'metrics', 'trajectory'):
+        elif prefix in ('robot', 'scenario', 'plant', 'loop', 'metrics', 'trajectory'):
             groups[prefix][field] = value
         elif prefix == trajectory:
             groups['trajectory'][field] = value
         else:
             raise ConfigError(f'unknown override group {prefix!r} in {key!r}; valid: {law}, '
-                              f'robot, scenario, loop, metrics, trajectory')
+                              f'robot, scenario, plant, loop, metrics, trajectory')
     problems: list[str] = []
 
     def build(fn: Any, *args: Any) -> Any:
@@ -127,8 +137,9 @@ def resolve_run(law: str, trajectory: str, scenario: str, *, seed: int = 0, tria
     robot = build(RobotParams.from_mapping, groups['robot'])
     loop = build(LoopParams.from_mapping, groups['loop'])
     metrics = build(MetricParams.from_mapping, groups['metrics'])
+    plant = build(PlantParams.from_mapping, groups['plant'])
     if problems:
         raise ConfigError('; '.join(problems))
     return RunConfig(law=law, law_params=law_params, trajectory_name=trajectory, trajectory=traj,
                      scenario_name=scenario, scenario=scen, robot=robot, loop=loop,
-                     metrics=metrics, seed=seed, trial=trial)
+                     metrics=metrics, seed=seed, trial=trial, plant=plant)

@@ -31,7 +31,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument('--seed', type=int, default=0, help='base seed of the random streams')
     p.add_argument('--set', dest='sets', action='append', default=[], metavar='NAME=VALUE',
                    help='override a gain or protocol value, e.g. pkblc.k_y=30, robot.v_max=0.8, '
-                        'scenario.sigma_xy=0.01, loop.dt=0.01, trajectory.period=30 (repeatable)')
+                        'scenario.sigma_xy=0.01, plant.sensing_delay=0.04, loop.dt=0.01, '
+                        'trajectory.period=30 (repeatable)')
     p.add_argument('--json', action='store_true', help='print the metrics as one JSON object')
     p.add_argument('--plot', metavar='FILE.png', help='write a plot of the run')
     return p
@@ -41,7 +42,8 @@ def run(cfg: RunConfig) -> tuple[dict[str, Any], Any]:
     """Simulate one run; return (JSON-ready record, SimResult)."""
     law = cfg.make_law()
     result = simulate(law, cfg.trajectory, cfg.initial_pose(1), disturbances=cfg.disturbances(),
-                      robot=cfg.robot, dt=cfg.loop.dt, record='full')
+                      robot=cfg.robot, dt=cfg.loop.dt, record='full', plant=cfg.plant,
+                      sensors=cfg.sensors() if cfg.plant.estimator == 'ekf' else None)
     metrics = sim_metrics(result, cfg.trajectory, cfg.metrics)
     steps = len(result.t)
     record = {'law': cfg.law, 'trajectory': cfg.trajectory_name, 'scenario': cfg.scenario_name,

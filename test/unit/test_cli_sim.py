@@ -51,3 +51,22 @@ def test_bad_input_is_one_line_and_exit_2(args, needle):
     assert out.stdout == ''
     lines = out.stderr.strip().splitlines()
     assert len(lines) == 1 and needle in lines[0] and 'Traceback' not in out.stderr
+
+
+def test_plant_keys_reach_the_core_plant():
+    """--set plant.<key> runs protocol v3's plant: the same numbers as core.simulate with it."""
+    from pkblc_ros.core.plant import PlantParams
+    from pkblc_ros.runconfig import parse_sets, resolve_run
+    sets = ['plant.sensing_delay=0.04', 'plant.lag_tau=0.08', 'plant.odometry=encoders',
+            'plant.estimator=ekf', 'robot.accel_v=1.0']
+    out = _run('--json', '--trajectory', 'circle', *[a for s in sets for a in ('--set', s)])
+    assert out.returncode == 0, out.stderr
+    rec = json.loads(out.stdout)
+    plain = json.loads(_run('--json', '--trajectory', 'circle').stdout)
+    assert rec['rmse'] != plain['rmse'] and 'steady_rmse' in rec
+    cfg = resolve_run('pkblc', 'circle', 'noise_slip', sets=parse_sets(sets))
+    assert cfg.plant == PlantParams(sensing_delay=0.04, lag_tau=0.08, odometry='encoders',
+                                    estimator='ekf')
+    bad = _run('--set', 'plant.lag=1')
+    assert bad.returncode == 2
+    assert 'unknown parameter plant.lag; valid: sensing_delay' in bad.stderr
