@@ -293,7 +293,14 @@ def simulate_plant(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
     for gi, (_, _, idx) in enumerate(calls):
         group_of[idx] = gi
     state = law.init_state(n)
-    limiters = [b for b in blocks if b.robot.rate_limited]
+    limiters: list[tuple[slice, RobotParams]] = []    # contiguous blocks of one robot merged
+    for b in blocks:
+        if not b.robot.rate_limited:
+            continue
+        if limiters and limiters[-1][0].stop == b.rows.start and limiters[-1][1] == b.robot:
+            limiters[-1] = (slice(limiters[-1][0].start, b.rows.stop), b.robot)
+        else:
+            limiters.append((b.rows, b.robot))
     prev = np.zeros((n, 2))
     told = type(law).commanded is not Law.commanded
     zero_cmd = np.zeros((n, 2))
@@ -308,7 +315,19 @@ def simulate_plant(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
     sep_true = np.empty(n)
     direct = np.ones(n, dtype=bool)
     r, sep = robot.wheel_radius, robot.wheel_separation
-    encoders: list[tuple[slice, Encoders, BatchEkf | None, SensorStreams | None]] = []
+    # encoder odometry of contiguous blocks with the same ticks and robot in one object; the
+    # EKFs (one per block) read their rows of it (slice relative to the group)
+    enc_keys: list[tuple[slice, int, RobotParams, PlantParams]] = []
+    for b in blocks:
+        if b.plant.odometry != 'encoders':
+            continue
+        if (enc_keys and enc_keys[-1][0].stop == b.rows.start
+                and enc_keys[-1][1] == b.plant.encoder_ticks and enc_keys[-1][2] == b.robot):
+            enc_keys[-1] = (slice(enc_keys[-1][0].start, b.rows.stop),) + enc_keys[-1][1:]
+        else:
+            enc_keys.append((b.rows, b.plant.encoder_ticks, b.robot, b.plant))
+    encoders: list[tuple[slice, Encoders, list[tuple[slice, slice, BatchEkf, SensorStreams]]]] = [
+        (sl, Encoders(pose[sl], pl, rb), []) for sl, _, rb, pl in enc_keys]
     ekfs: list[tuple[slice, BatchEkf, SensorStreams, int, int, dict[int, FloatArray]]] = []
     pose_rows = np.zeros(n, dtype=bool)
     for b in blocks:
@@ -320,13 +339,14 @@ def simulate_plant(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
         sep_true[b.rows] = b.robot.wheel_separation * (1.0 + pl.separation_error)
         direct[b.rows] = a == 0.0 and pl.radius_error == 0.0 and pl.separation_error == 0.0
         if pl.odometry == 'encoders':
-            enc = Encoders(pose[b.rows], pl, b.robot)
-            ekf = None
             if pl.estimator == 'ekf' and b.sensors is not None:
                 d_s, _ = pl.delay_steps(dt)
                 ekf = BatchEkf(pose[b.rows], pl, dt, history=d_s + 1)
                 ekfs.append((b.rows, ekf, b.sensors, d_s, pl.fix_steps(dt), {}))
-            encoders.append((b.rows, enc, ekf, b.sensors))
+                for sl, _, owned in encoders:
+                    if sl.start <= b.rows.start and b.rows.stop <= sl.stop:
+                        rel = slice(b.rows.start - sl.start, b.rows.stop - sl.start)
+                        owned.append((rel, b.rows, ekf, b.sensors))
         else:
             pose_rows[b.rows] = True
     any_pose = bool(pose_rows.any())
@@ -342,7 +362,7 @@ def simulate_plant(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
             m = disturbances.measure(k, pose)
         else:
             m = pose.copy()
-        for sl, enc, _, _ in encoders:
+        for sl, enc, _ in encoders:
             m[sl] = enc.pose
         for sl, ekf, sensors, d_s, fix_every, pending in ekfs:
             if k % fix_every == 0:
@@ -353,6 +373,7 @@ def simulate_plant(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
             m[sl] = ekf.pose(k)
         meas_ring[k % meas_depth] = m
         raw = zero_cmd.copy() if not whole else zero_cmd
+        new_state: dict[str, np.ndarray] | None = None
         for gi, (d_s, lead, idx) in enumerate(calls):
             if k < d_s:
                 continue
@@ -374,19 +395,22 @@ def simulate_plant(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
             law_time += clock() - t0
             if whole:
                 raw, state = out, sub
-            else:
+            else:                 # the groups' rows are disjoint: each reads the old state
                 raw[idx] = out
-                state = {key: v.copy() for key, v in state.items()}
+                if new_state is None:
+                    new_state = {key: v.copy() for key, v in state.items()}
                 for key, v in sub.items():
-                    state[key][idx] = v
+                    new_state[key][idx] = v
             if hist_meas is not None:
                 hist_meas[idx, k] = seen
             used[gi, k] = j
+        if new_state is not None:
+            state = new_state
         cmd, sat = saturate(raw, robot)
         if limiters:
             cmd = cmd.copy() if cmd is raw else cmd
-            for b in limiters:
-                cmd[b.rows], _ = rate_limit(cmd[b.rows], prev[b.rows], b.robot, dt)
+            for sl, rb in limiters:
+                cmd[sl], _ = rate_limit(cmd[sl], prev[sl], rb, dt)
             prev = cmd
         if told:
             called = used[group_of, k] >= 0
@@ -420,10 +444,10 @@ def simulate_plant(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
         if hist_exec is not None:
             hist_exec[:, k] = exe if sel is None else exe[sel]
         pose = integrate_arc(pose, exe, dt)
-        for sl, enc, ekf_, sensors_ in encoders:
+        for sl, enc, owned in encoders:
             ds, _ = enc.advance(wheels[sl], dt)
-            if ekf_ is not None and sensors_ is not None:
-                ekf_.predict(k, ds, sensors_.gyro(k, exe[sl, 1]))
+            for rel, rows_, ekf_, sensors_ in owned:
+                ekf_.predict(k, ds[rel], sensors_.gyro(k, exe[rows_, 1]))
     hist_err = np.full((nf, k_total, 3), np.nan) if full else None
     hist_v = np.full((nf, k_total), np.nan) if full else None
     meas_out = None
