@@ -68,14 +68,17 @@ class SimResult:
     """Histories of one batch. Shapes: N robots, K steps.
 
     Always (unless ``record='none'``): ``t (K,)``, ``ref (K, 5)`` [x, y, theta, v, omega],
-    ``pose (N, K, 3)`` true pose before step k, ``cmd (N, K, 2)`` commanded (saturated),
+    ``pose (N, K, 3)`` true pose before step k, ``cmd (N, K, 2)`` commanded (saturated, then
+    rate-limited),
     ``saturated (N, K)``. With ``record='full'`` also ``pose_meas``, ``cmd_raw``,
     ``errors (N, K, 3)`` [e_x, e_y, e_theta] from the measured pose and ``V (N, K)`` (NaN when the
     law defines none); when the run was asked for ``trace_rows``, these four hold only those rows,
     in that order (first axis ``len(trace_rows)``), and ``trace_rows`` says which.
     With the v3 plant (``plant.active``) and ``record='full'``, ``cmd_exec`` holds the executed
-    (ground) twist of the traced rows, and the extras of a step where the law was not called
-    (k < d_s) are NaN.
+    (ground) twist of the traced rows; at a step where the law was not called (k < d_s)
+    ``pose_meas``, ``errors`` and ``V`` are NaN and ``cmd_raw`` is the (0, 0) the protocol
+    prescribes; with ``plant.predictor: model`` ``pose_meas`` is the predicted pose the law
+    acted on.
     ``final_pose (N, 3)`` is the pose after the last step. ``law_seconds`` is the wall time spent
     inside ``law.step``.
     """

@@ -176,22 +176,28 @@ def _ms(value: float) -> str:
 
 
 def margins_markdown(result: StudyResult, rows: Sequence[dict[str, Any]]) -> str:
+    """Per law: RMSE over the whole run at 0, 100 and 300 ms (with and without the predictor),
+    the steady-state RMSE (t >= 10 s, protocol v3 'Summaries') at 0 and 300 ms, the margins."""
     cfg = result.config
     laws = cfg.law_labels
     plain, pred = margins(rows, laws, False), margins(rows, laws, True)
     body = []
     for lab in laws:
-        at0 = _curve(rows, lab, 'delay', False)[0]['rmse_mean']
-        at = {r['value']: r['rmse_mean'] for r in _curve(rows, lab, 'delay', False)}
-        atp = {r['value']: r['rmse_mean'] for r in _curve(rows, lab, 'delay', True)}
+        at0 = _curve(rows, lab, 'delay', False)[0]
+        at = {r['value']: r for r in _curve(rows, lab, 'delay', False)}
+        atp = {r['value']: r for r in _curve(rows, lab, 'delay', True)}
         k_eff = (math.pi / 2) / (plain[lab] / 1000.0) if math.isfinite(plain[lab]) else 0.0
-        body.append([report.display_name(cfg, lab), f'{at0:.4f}', f'{at[100.0]:.4f}',
-                     f'{atp[100.0]:.4f}', f'{at[300.0]:.4f}', f'{atp[300.0]:.4f}',
+        body.append([report.display_name(cfg, lab), f'{at0["rmse_mean"]:.4f}',
+                     f'{at[100.0]["rmse_mean"]:.4f}', f'{atp[100.0]["rmse_mean"]:.4f}',
+                     f'{at[300.0]["rmse_mean"]:.4f}', f'{atp[300.0]["rmse_mean"]:.4f}',
+                     f'{at0["steady_rmse_mean"]:.4f}', f'{at[300.0]["steady_rmse_mean"]:.4f}',
+                     f'{atp[300.0]["steady_rmse_mean"]:.4f}',
                      _ms(plain[lab]), _ms(pred[lab]),
                      f'{k_eff:.1f}' if k_eff else '-'])
     return report._md_table(
         ['Controller', 'RMSE at 0 ms', 'at 100 ms', 'at 100 ms, predictor', 'at 300 ms',
-         'at 300 ms, predictor', 'Delay margin', 'Delay margin, predictor',
+         'at 300 ms, predictor', 'steady RMSE at 0 ms', 'steady at 300 ms',
+         'steady at 300 ms, predictor', 'Delay margin', 'Delay margin, predictor',
          'pi / (2 margin) (1/s)'], body)
 
 

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from scipy import stats
 
 from pkblc_ros.core.arrays import wrap
@@ -49,15 +50,19 @@ def _drive(plant, scenario, m, steps, d_s=0):
     return {name: np.array(v) for name, v in out.items()}
 
 
-def test_nees_within_its_chi_square_bounds_over_monte_carlo_runs():
-    """Slip (the scale the filter estimates), gyro bias and noise, quantised encoders, 1 Hz fix:
-    the average NEES of the pose over m runs is chi2(3 m) / m when the filter is consistent."""
+@pytest.mark.parametrize('d_s', [0, 2])
+def test_nees_within_its_chi_square_bounds_over_monte_carlo_runs(d_s):
+    """Slip (the scale the filter estimates), gyro bias and noise, quantised encoders, 1 Hz fix,
+    on time and two steps late: the average NEES of the pose over m runs is chi2(3 m) / m when the
+    filter is consistent. The first 4 s are left out: the initial covariance is deliberately
+    wide (the average NEES sits below its lower bound until the first fixes have taught the
+    scale)."""
     m = 200
-    run = _drive(PLANT, 'noise_slip', m, 1000)
-    nees = run['nees'][100:].mean(axis=1)          # after the first 2 s (the scale is learnt)
+    run = _drive(PLANT, 'noise_slip', m, 1000, d_s=d_s)
+    nees = run['nees'][200:].mean(axis=1)
     lo, hi = stats.chi2.ppf([0.005, 0.995], 3 * m) / m
     assert 2.7 < nees.mean() < 3.3
-    assert np.mean((nees >= lo) & (nees <= hi)) >= 0.85
+    assert np.mean((nees >= lo) & (nees <= hi)) >= 0.95
 
 
 def test_ekf_beats_dead_reckoning_and_the_raw_fix():
