@@ -8,6 +8,8 @@ os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
 os.environ.setdefault('OMP_NUM_THREADS', '1')
 
 import pytest  # noqa: E402 (after the BLAS environment)
+from hypothesis import settings  # noqa: E402
+
 
 from pkblc_ros.dds import claim_domain  # noqa: E402
 
@@ -15,6 +17,11 @@ os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
 os.environ['ROS_PYTHON_CHECK_FIELDS'] = '1'
 os.environ['ROS_DOMAIN_ID'] = str(claim_domain())
 os.environ.setdefault('MPLBACKEND', 'Agg')
+
+# Hypothesis checks properties, not speed: its per-example deadline is a timing assertion that a
+# busy shared machine fails at random, so it is off for the whole suite.
+settings.register_profile('pkblc', deadline=None)
+settings.load_profile('pkblc')
 
 
 @pytest.fixture(scope='session')
