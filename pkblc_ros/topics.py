@@ -4,6 +4,8 @@ Topic names are relative (so a namespace per robot just works) and all remappabl
 """
 from __future__ import annotations
 
+from pkblc_ros.core.tracking import TRACKING_FIELDS as _TRACKING_FIELDS
+
 ODOM = 'odom'
 GROUND_TRUTH = 'ground_truth/odom'
 REFERENCE_PATH = 'reference/path'
@@ -13,16 +15,7 @@ TRACKING = 'controller/tracking'
 """The controller's ``~/tracking`` as it resolves for the default node name ``controller``."""
 CLOCK = '/clock'
 
-TRACKING_FIELDS: tuple[str, ...] = (
-    'odom_stamp',   # s, stamp of the odometry the command was computed from
-    't_ref',        # s, reference time evaluated
-    'e_x', 'e_y', 'e_theta',   # body-frame errors from the measured pose (m, m, rad)
-    'distance',     # m, hypot of the position error (measured pose)
-    'V',            # law's Lyapunov function (NaN when the law has none)
-    'V_dot_bound',  # nominal V_dot of P-KBLC (NaN for other laws)
-    'saturated',    # 1.0 when saturation acted on this command
-    'v_raw', 'omega_raw',   # law output before saturation
-    'v', 'omega',   # command sent
-)
+TRACKING_FIELDS = _TRACKING_FIELDS
 """Layout of the ``~/tracking`` std_msgs/Float64MultiArray; ``layout.dim[0].label`` carries these
-names joined by ',' so a bag is self-describing."""
+names joined by ',' so a bag is self-describing (defined with the rows in
+:mod:`pkblc_ros.core.tracking`)."""

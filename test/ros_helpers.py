@@ -103,3 +103,44 @@ def run_bringup(args: list[str], json_path: Path, timeout: float = 180.0) -> dic
     res = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
     assert res.returncode == 0, res.stdout + res.stderr
     return json.loads(json_path.read_text())
+
+
+class FaultRobotProcess:
+    """``test/fault_robot.py`` as a process (a foreign robot and its planner), driven by JSON
+    lines (see that module for the ops)."""
+
+    def __init__(self, log: Path, *, ns: str = '', stamped: bool = False) -> None:
+        import json
+        self._json = json
+        script = Path(__file__).resolve().parent / 'fault_robot.py'
+        cmd = [sys.executable, str(script), *(['--ns', ns] if ns else []),
+               *(['--stamped'] if stamped else [])]
+        self._err = open(log, 'wb')  # noqa: SIM115 (closed in close)
+        self.proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                     stderr=self._err, text=True, bufsize=1,
+                                     start_new_session=True)
+        first = self.proc.stdout.readline() if self.proc.stdout else ''
+        assert first and json.loads(first).get('ready'), log.read_text(errors='replace')
+
+    def call(self, op: str, **args: Any) -> dict[str, Any]:
+        assert self.proc.stdin is not None and self.proc.stdout is not None
+        self.proc.stdin.write(self._json.dumps({'op': op, **args}) + '\n')
+        self.proc.stdin.flush()
+        out = self._json.loads(self.proc.stdout.readline())
+        assert 'error' not in out, out['error']
+        return out
+
+    def cmds(self, since: int = 0) -> list[tuple[float, ...]]:
+        return [tuple(c) for c in self.call('cmds', since=since)['cmds']]
+
+    def close(self) -> None:
+        if self.proc.poll() is None:
+            try:
+                assert self.proc.stdin is not None
+                self.proc.stdin.write('{"op": "quit"}\n')
+                self.proc.stdin.flush()
+                self.proc.wait(timeout=5.0)
+            except (OSError, subprocess.TimeoutExpired):
+                self.proc.kill()
+                self.proc.wait()
+        self._err.close()

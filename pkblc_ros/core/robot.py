@@ -12,6 +12,7 @@ JointGroupVelocityController. Saturation (protocol step 6) is applied here, the 
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import numpy as np
 
@@ -120,6 +121,20 @@ def rate_limit(cmd: FloatArray, prev: FloatArray, robot: RobotParams,
             out[hit, j] = prev[hit, j] + lim[hit]
             limited |= hit
     return out, limited
+
+
+def within_limits(v: float, omega: float, robot: RobotParams, *, rel_tol: float = 1e-9) -> bool:
+    """True when the scalar command ``(v, omega)`` is finite and within every limit of ``robot``
+    (|v|, |omega| and each wheel speed), up to the relative tolerance ``rel_tol``: the check a
+    node makes on a command before it reaches the actuators (:func:`saturate` guarantees it)."""
+    if not (math.isfinite(v) and math.isfinite(omega)):
+        return False
+    lim = 1.0 + rel_tol
+    if abs(v) > robot.v_max * lim or abs(omega) > robot.omega_max * lim:
+        return False
+    lw, two_r = robot.wheel_separation * omega, 2.0 * robot.wheel_radius
+    wmax = robot.wheel_speed_max * lim
+    return abs((2.0 * v - lw) / two_r) <= wmax and abs((2.0 * v + lw) / two_r) <= wmax
 
 
 _LIMITS: dict[RobotParams, tuple[FloatArray, FloatArray]] = {}

@@ -4,24 +4,26 @@
 
 * ``law`` selects the law (read-only); its gains are the parameters ``<law>.<field>`` declared from
   the law's params dataclass (description, unit, range), validated on set (a violation is rejected
-  with its reason) and applied live; the robot limits are ``robot.<field>``.
-* The reference is a stamped ``reference/path`` (nav_msgs/Path, transient-local) from the
-  reference node or any planner, turned into a core :class:`TimedPath`; it is evaluated at the
-  odometry stamp.
+  with its reason) and applied live; the robot limits are ``robot.<field>`` (``robot.accel_v``,
+  ``robot.accel_omega``: the command's rate limits, 0 = off).
+* The reference is ``reference/path`` (nav_msgs/Path, transient-local) from the reference node or
+  any planner, read from its CDR bytes and turned into a core :class:`TimedPath` on a worker
+  thread (:mod:`pkblc_ros.ros.path_ingest`): timed by its stamps, or by a velocity profile when
+  they do not increase (``path_timing``); it is evaluated at the odometry stamp. A new path takes
+  over as soon as it is ready; a rejected one stops the robot until a good one comes.
 * Output: ``cmd_vel`` (Twist, or TwistStamped with ``enable_stamped_cmd_vel``), optionally
   ``wheel_speeds`` ([left, right] rad/s), and ``~/tracking`` (layout
-  :data:`pkblc_ros.topics.TRACKING_FIELDS`) for every command while it has a subscriber; with
-  ``report_path`` every command's row goes to that JSON file at exit.
-* Safety: non-finite or degenerate odometry is rejected (counted, throttled warning); the command
-  is zero when odometry is older than ``odom_timeout``, the reference is missing, stale
-  (``reference_timeout``), not started or ended, and on SIGINT / SIGTERM before exit. Commands go
-  through the core saturation, so nothing non-finite or beyond a limit is ever published.
+  :data:`pkblc_ros.core.tracking.TRACKING_FIELDS`) for every command while it has a subscriber;
+  with ``report_path`` every command's row goes to that JSON file at exit.
+* Every command goes through the core saturation, then the rate limit (zero commands too: a stop
+  ramps down at the limits), except the final zero on SIGINT / SIGTERM. When the command is zero
+  instead of the law's is decided in one place, :func:`pkblc_ros.core.commanding.zero_reason`.
 
-Modes: ``realtime`` runs a timer at ``rate_hz`` from the latest odometry (law dt = 1 / rate_hz);
-``lockstep`` computes on each odometry message immediately (law dt = ``dt``), stamps a TwistStamped
-with the odometry stamp, answers a repeated odometry with the same command, and subscribes to the
-odometry only once it holds a reference (so the simulator's wait for subscribers also waits for
-it).
+Modes: ``realtime`` sends exactly one command per period of ``rate_hz`` from the latest odometry
+(law dt = the period), phase-locked to the odometry with ``odom_trigger``; ``lockstep`` computes
+on each odometry message immediately (law dt = ``dt``), stamps a TwistStamped with the odometry
+stamp, answers a repeated odometry with the same command, and subscribes to the odometry only once
+it holds a reference (so the simulator's wait for subscribers also waits for it).
 """
 from __future__ import annotations
 
@@ -29,9 +31,12 @@ import array
 import dataclasses
 import json
 import math
+import os
+import subprocess
+import sys
 import threading
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from pathlib import Path as FilePath
 from typing import Any
 
@@ -40,75 +45,51 @@ from nav_msgs.msg import Odometry, Path
 import numpy as np
 from rclpy.duration import Duration
 from rclpy.executors import SingleThreadedExecutor
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.qos_overriding_options import QoSOverridingOptions
 from rclpy.serialization import deserialize_message
 from rclpy.subscription import Subscription
-from rclpy.timer import Timer
 from std_msgs.msg import Float64MultiArray
 
 from pkblc_ros import topics
+from pkblc_ros.core.commanding import PathState, Situation, zero_reason, ZeroReason
 from pkblc_ros.core.laws import law_class, make_law
 from pkblc_ros.cdr import odometry_from_cdr
 from pkblc_ros.core.laws.base import Law, Reference
-from pkblc_ros.core.laws.pkblc import lyapunov_rate
 from pkblc_ros.core.params import Params, spec
-from pkblc_ros.core.robot import RobotParams, saturate, twist_to_wheels
-from pkblc_ros.core.tracking import body_errors
-from pkblc_ros.core.trajectories import RefSample, TimedPath
-from pkblc_ros.errors import ConfigError
-from pkblc_ros.ros.conversions import (ns_to_time, odometry_pose, path_to_timed_path,
-                                       PathSampler, quaternion_to_yaw, time_to_ns,
+from pkblc_ros.core.robot import rate_limit, RobotParams, saturate, twist_to_wheels, within_limits
+from pkblc_ros.core.tracking import TRACKING_FIELDS, TRACKING_INPUTS, tracking_rows
+from pkblc_ros.core.trajectories import PathSampler, TimedPath
+from pkblc_ros.ros import qos
+from pkblc_ros.ros.conversions import (ns_to_time, odometry_pose, quaternion_to_yaw, time_to_ns,
                                        tracking_message)
-from pkblc_ros.ros.node_main import main_for, PkblcNode, SubscriptionWaiter, TICK
+from pkblc_ros.ros.node_main import exit_now, main_for, PkblcNode, TICK
 from pkblc_ros.ros.params import ParamsBinding
+from pkblc_ros.ros.path_ingest import (FRAME_POLICIES, PathRules, PathWorker, prepare_path,
+                                       PreparedPath, RejectedPath, TIMINGS)
+from pkblc_ros.ros.path_receiver import read_messages
 from pkblc_ros.ros.raw import try_template
-from pkblc_ros.topics import TRACKING_FIELDS
+from pkblc_ros.ros.waiting import make_waiter
+
+__all__ = ['Controller', 'ControllerNodeParams', 'main', 'TRACKING_INPUTS', 'tracking_rows']
 
 _NAN = float('nan')
-_IDX = {name: i for i, name in enumerate(TRACKING_FIELDS)}
-
-TRACKING_INPUTS = ('odom_stamp', 't_ref', 'x', 'y', 'theta', 'x_d', 'y_d', 'theta_d', 'v_d',
-                   'v_raw', 'omega_raw', 'saturated', 'v', 'omega', 'law')
-"""What a command's ``~/tracking`` row is computed from (:func:`tracking_rows`): odometry stamp
-(s), reference time, measured pose, reference pose and speed, law output, saturation flag, command
-sent, and the index of the law (gains) in force. A zero command has NaN for the pose, reference
-and law output (and for odom_stamp when it answers no odometry)."""
 _IN = {name: i for i, name in enumerate(TRACKING_INPUTS)}
-
-
-def tracking_rows(inputs: np.ndarray, laws: Mapping[int, Law]) -> np.ndarray:
-    """``~/tracking`` rows (N, len(TRACKING_FIELDS)) of N commands' ``inputs`` (N,
-    len(TRACKING_INPUTS)); ``laws[i]`` is the law whose V (and, for P-KBLC, nominal V_dot) the
-    rows with ``law == i`` get. One vectorised evaluation for a whole run (the report) or one row
-    (the live topic), so both give the same bits."""
-    n = inputs.shape[0]
-    col = inputs.T
-    pose = inputs[:, _IN['x']:_IN['theta'] + 1]
-    ref = RefSample(t=col[_IN['t_ref']], x=col[_IN['x_d']], y=col[_IN['y_d']],
-                    theta=col[_IN['theta_d']], v=col[_IN['v_d']], omega=None, dx=None, dy=None,
-                    ddx=None, ddy=None)   # body_errors reads the pose only
-    e_x, e_y, e_th = body_errors(pose, ref)
-    out = np.full((n, len(TRACKING_FIELDS)), np.nan)
-    for name in ('odom_stamp', 't_ref', 'saturated', 'v_raw', 'omega_raw', 'v', 'omega'):
-        out[:, _IDX[name]] = col[_IN[name]]
-    out[:, _IDX['e_x']] = e_x
-    out[:, _IDX['e_y']] = e_y
-    out[:, _IDX['e_theta']] = e_th
-    out[:, _IDX['distance']] = np.hypot(col[_IN['x_d']] - col[_IN['x']],
-                                        col[_IN['y_d']] - col[_IN['y']])
-    which = col[_IN['law']]
-    for i, law in laws.items():
-        rows = which == i
-        if not rows.any():
-            continue
-        lyap = law.lyapunov((e_x[rows], e_y[rows], e_th[rows]))
-        if lyap is not None:
-            out[rows, _IDX['V']] = lyap
-        if law.name == 'pkblc':
-            out[rows, _IDX['V_dot_bound']] = lyapunov_rate(e_x[rows], e_th[rows],
-                                                           col[_IN['v_d']][rows], law.params)
-    return out
+ACK_WAIT = 0.05
+"""Longest wait at exit for the final zero to be acknowledged (s): it is published first, and a
+reader that does not acknowledge (best-effort, or gone) must not hold the exit up."""
+SWITCH_INTERVAL = 0.0005
+"""The interpreter's thread switch interval in the controller (s)."""
+PLL_GAIN = 0.05
+"""Phase lock: each odometry message moves the schedule by this share of its phase error..."""
+PLL_SLEW = 0.01
+"""... at most this share of a period (so the command interval stays the period)."""
+GRACE = 0.75
+"""Phase lock: when the step is due and this period's odometry has not come yet, wait for it up
+to this share of a period (then step from the latest)."""
+MARGIN_MIN = 0.025
+MARGIN_MAX = 0.3
+"""Phase lock: the step is due three standard deviations of the odometry's arrival phase after
+its arrival, at least MARGIN_MIN and at most MARGIN_MAX of a period."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -119,8 +100,8 @@ class ControllerNodeParams(Params):
 
     law: str = spec('pkblc', description='tracking law (see pkblc_ros.core.laws.LAW_NAMES)',
                     read_only=True)
-    mode: str = spec('realtime', description='realtime: timer at rate_hz from the latest '
-                     'odometry; lockstep: compute on each odometry message',
+    mode: str = spec('realtime', description='realtime: one command per period of rate_hz from '
+                     'the latest odometry; lockstep: compute on each odometry message',
                      one_of=('realtime', 'lockstep'), read_only=True)
     rate_hz: float = spec(50.0, description='real-time control rate', unit='Hz', gt=0.0,
                           read_only=True)
@@ -136,20 +117,42 @@ class ControllerNodeParams(Params):
                                         'Twist', read_only=True)
     publish_wheel_speeds: bool = spec(False, description='also publish wheel_speeds [left, '
                                       'right] rad/s', read_only=True)
-    odom_frame: str = spec('odom', description='expected frame of odometry and reference',
-                           read_only=True)
+    odom_frame: str = spec('odom', description='expected frame of the odometry (and of the '
+                           'reference when the odometry names none)', read_only=True)
     base_frame: str = spec('base_link', description='frame of the robot (TwistStamped header)',
                            read_only=True)
-    odom_trigger: bool = spec(True, description='real time: a new odometry message runs the '
-                              'control step at once and re-phases the timer to it; the timer runs '
-                              'the step from the latest odometry when none came for a period',
-                              read_only=True)
+    odom_trigger: bool = spec(True, description='real time: phase-lock the control period to the '
+                              'odometry (the step is due just after a message arrives; one step '
+                              'per period whatever the odometry does)', read_only=True)
     warn_period: float = spec(2.0, description='minimum time between repeated warnings',
                               unit='s', gt=0.0)
     report_path: str = spec('', description='at exit, write every ~/tracking row of the run '
                             'and the counters to this JSON file (empty = none; for finite runs: '
                             'the rows are kept in memory, 120 bytes a command)',
                             read_only=True)
+    max_path_poses: int = spec(200_000, description='reject reference paths with more poses',
+                               gt=1)
+    path_timing: str = spec('auto', description='stamps: the poses\' stamps (strictly '
+                            'increasing); profile: a velocity profile along the geometry; auto: '
+                            'the stamps when they increase, else a profile', one_of=TIMINGS)
+    path_speed: float = spec(0.5, description='cruise speed of a profiled (untimed) path',
+                             unit='m/s', gt=0.0)
+    path_accel: float = spec(0.5, description='speed change of a profiled path when '
+                             'robot.accel_v is 0 (off)', unit='m/s^2', gt=0.0)
+    frame_policy: str = spec('reject', description='reject: a path in another frame than the '
+                             'odometry is rejected; ignore: taken as is', one_of=FRAME_POLICIES)
+    time_jump_threshold: float = spec(1.0, description='odometry time going back by more than '
+                                      'this resets the controller (smaller steps back are '
+                                      'dropped)', unit='s', gt=0.0)
+    clock_offset_warning: float = spec(3.0, description='warn when the odometry is this far '
+                                       'outside the span of a new path', unit='s', gt=0.0)
+    goal_tolerance: float = spec(0.05, description='after the path\'s end, the robot is at the '
+                                 'goal within this distance of its last pose', unit='m', gt=0.0)
+    path_receiver: bool = spec(True, description='take reference/path in a helper process and '
+                               'read it from a pipe (the take of a large plan would stall the '
+                               'control loop); false: in this process', read_only=True)
+    end_timeout: float = spec(10.0, description='after the path\'s end, stop converging onto its '
+                              'last pose after this long', unit='s', gt_eq=0.0)
 
 
 class Controller(PkblcNode):
@@ -168,32 +171,55 @@ class Controller(PkblcNode):
                                     on_change=self._on_gains)
         self.robot: RobotParams = self._robot_params.value
         self.law: Law = make_law(cfg.law, self._gains.value, self.robot)  # the current one
+        self._told = type(self.law).commanded is not Law.commanded
         self.state = self.law.init_state(1)
         self.lockstep = cfg.mode == 'lockstep'
         self.period = 1.0 / cfg.rate_hz
         self.law_dt = cfg.dt if self.lockstep else self.period
 
+        # the reference in force (replaced atomically between two steps)
         self.path: TimedPath | None = None
         self.sampler: PathSampler | None = None
+        self.path_state = PathState.NONE
         self.path_origin_ns = 0
         self.path_received = 0.0
+        self.path_timing = ''
+        self.path_rejection = ''
+        self._goal = (0.0, 0.0)
+        self._anchor = False             # a profile's origin: set from the next odometry
+        self._offset_checked = True
+        # the latest odometry
         self.odom: tuple[float, float, float] | None = None
         self.odom_ns = 0
-        self.odom_received = 0.0
+        self.odom_received: float | None = None
+        self.odom_frame = ''
+        self._odom_interval = 0.0        # smoothed arrival interval (s)
+        self._warned_empty_frame = False
+        # counters (read by diagnostics and the report)
         self.rejected = 0
         self.out_of_order = 0
+        self.time_jumps = 0
         self.commands = 0
         self.zero_commands = 0
         self.missed = 0
-        self._last_tick = 0.0
+        self.saturated_count = 0
+        self.limited_count = 0
+        self.paths_accepted = 0
+        self.paths_rejected = 0
+        self.last_error = _NAN           # position error of the latest law command (m)
+        self.last_tau = _NAN
+        self.zero_reason: ZeroReason | None = ZeroReason.NO_ODOMETRY
         self._last_key: int | None = None
         self._last_cmd = (0.0, 0.0)
+        self._prev = np.zeros((1, 2))    # the command sent last (the rate limit's memory)
         self._pose = np.zeros((1, 3))
-        self._zero_reason = ''
+        self._logged_reason: ZeroReason | None = None
+        self._due = 0.0
+        self._phase_var = 0.0
+        self._last_step = 0.0
+        self.commanding = True
+        """False: the node sends nothing (a lifecycle node's inactive state)."""
 
-        reliable = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
-                              durability=DurabilityPolicy.VOLATILE,
-                              history=HistoryPolicy.KEEP_LAST)
         qos_opts = QoSOverridingOptions.with_default_policies()
         # every message of the hot path is serialized once and patched per publish (ros.raw)
         log = self.get_logger()
@@ -201,14 +227,14 @@ class Controller(PkblcNode):
             self.cmd_msg: Twist | TwistStamped = TwistStamped()
             self.cmd_msg.header.frame_id = cfg.base_frame
             self._twist = self.cmd_msg.twist
-            self.cmd_pub = self.create_publisher(TwistStamped, topics.CMD_VEL, reliable,
+            self.cmd_pub = self.create_publisher(TwistStamped, topics.CMD_VEL, qos.COMMAND,
                                                  qos_overriding_options=qos_opts)
             self._cmd_raw = try_template(self.cmd_msg, ('twist.linear.x', 'twist.angular.z'),
                                          ('header.stamp',), logger=log)
         else:
             self.cmd_msg = Twist()
             self._twist = self.cmd_msg
-            self.cmd_pub = self.create_publisher(Twist, topics.CMD_VEL, reliable,
+            self.cmd_pub = self.create_publisher(Twist, topics.CMD_VEL, qos.COMMAND,
                                                  qos_overriding_options=qos_opts)
             self._cmd_raw = try_template(self.cmd_msg, ('linear.x', 'angular.z'), logger=log)
         self.wheel_pub = None
@@ -216,12 +242,9 @@ class Controller(PkblcNode):
             self.wheel_msg = Float64MultiArray()
             self.wheel_msg.data = [0.0, 0.0]
             self.wheel_pub = self.create_publisher(Float64MultiArray, topics.WHEEL_SPEEDS,
-                                                   reliable, qos_overriding_options=qos_opts)
+                                                   qos.COMMAND, qos_overriding_options=qos_opts)
             self._wheel_raw = try_template(self.wheel_msg, ('data[0]', 'data[1]'), logger=log)
-        track_qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
-                               durability=DurabilityPolicy.VOLATILE,
-                               history=HistoryPolicy.KEEP_LAST)
-        self.tracking_pub = self.create_publisher(Float64MultiArray, '~/tracking', track_qos)
+        self.tracking_pub = self.create_publisher(Float64MultiArray, '~/tracking', qos.TRACKING)
         self.tracking_msg = tracking_message()
         # an array.array('d') takes the generated setter's fast path (no per-element checks)
         self.tracking_msg.data = array.array('d', [_NAN] * len(TRACKING_FIELDS))
@@ -233,26 +256,29 @@ class Controller(PkblcNode):
         self._tracking_raw = try_template(
             self.tracking_msg, [f'data[{i}]' for i in range(len(TRACKING_FIELDS))], logger=log)
 
-        latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                             durability=DurabilityPolicy.TRANSIENT_LOCAL,
-                             history=HistoryPolicy.KEEP_LAST)
-        self.create_subscription(Path, topics.REFERENCE_PATH, self._on_path, latched)
-        # sensor-compatible: a best-effort subscription matches reliable and best-effort writers
-        self._odom_qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT,
-                                    durability=DurabilityPolicy.VOLATILE,
-                                    history=HistoryPolicy.KEEP_LAST)
+        # the path worker runs Python between its numpy calls: the control thread takes the
+        # interpreter lock back within a millisecond, not the default 5 ms
+        sys.setswitchinterval(SWITCH_INTERVAL)
+        self._worker = PathWorker(self._prepare, on_error=self.get_logger().error)
+        # raw: the path is decoded from its CDR bytes on the worker (path_ingest), taken by the
+        # receiver process when there is one (path_receiver)
+        self._receiver: subprocess.Popen[bytes] | None = None
+        self._receiver_gone = False
+        if cfg.path_receiver:
+            self._receiver = self._start_receiver()
+        if self._receiver is None:
+            self.create_subscription(Path, topics.REFERENCE_PATH, self._worker.submit,
+                                     qos.LATCHED, raw=True)
         self._odom_sub: Subscription | None = None
-        self._timer: Timer | None = None
-        self._last_odom_step = 0.0
         if not self.lockstep:
             self._subscribe_odom()
-            self._last_tick = time.monotonic()
-            self._timer = self.create_timer(self.period, self._on_timer)
         self.get_logger().info(
             f'ready: law {cfg.law}, {cfg.mode}'
             + ('' if self.lockstep else f' at {cfg.rate_hz} Hz')
             + f', {"TwistStamped" if cfg.enable_stamped_cmd_vel else "Twist"} on '
-            f'{self.cmd_pub.topic_name}')
+            f'{self.cmd_pub.topic_name}'
+            + (f', rate limits {self.robot.accel_v} m/s^2, {self.robot.accel_omega} rad/s^2'
+               if self.robot.rate_limited else ''))
 
     # ---- parameters -----------------------------------------------------------------------
     def _on_gains(self, old: Params, new: Params) -> None:
@@ -267,42 +293,106 @@ class Controller(PkblcNode):
 
     def _new_law(self) -> None:
         """The report keeps every law in force (its rows' V use their own gains); without a
-        report only the current one is kept."""
+        report only the current one is kept. The new law is prepared for the path in force."""
         if self._report_inputs is not None:
             self._laws.append(self.law)
         else:
             self._laws = [self.law]
+        if self.path is not None:
+            self.law.prepare(self.path, self.law_dt)
 
     def _on_node_params(self, old: ControllerNodeParams, new: ControllerNodeParams) -> None:
         self.cfg = new
 
-    # ---- inputs ---------------------------------------------------------------------------
+    # ---- reference ------------------------------------------------------------------------
+    def _start_receiver(self) -> subprocess.Popen[bytes] | None:
+        """The path receiver process on this node's resolved path topic, and the thread that
+        reads its pipe into the worker (None when it cannot start: the path is then taken in
+        this process)."""
+        topic = self.resolve_topic_name(topics.REFERENCE_PATH)
+        env = dict(os.environ, PYTHONPATH=os.pathsep.join(p for p in sys.path if p))
+        try:
+            proc = subprocess.Popen(
+                [sys.executable, '-m', 'pkblc_ros.ros.path_receiver', topic,
+                 f'{self.get_name()}_path_receiver'],
+                stdin=subprocess.PIPE, stdout=subprocess.PIPE, env=env)
+        except OSError as err:
+            self.get_logger().warning(f'no path receiver process ({err}): the path is taken in '
+                                      'the control process')
+            return None
+        assert proc.stdout is not None
+        stdout = proc.stdout
+
+        def pipe() -> None:
+            read_messages(stdout, self._worker.submit)
+            self._receiver_gone = True   # the control thread subscribes itself (poll_path)
+        threading.Thread(target=pipe, name='path_pipe', daemon=True).start()
+        return proc
+
+    def _prepare(self, raw: bytes | bytearray, received: float) -> PreparedPath | RejectedPath:
+        """The worker's job: one path message -> a prepared or rejected path."""
+        cfg = self.cfg
+        rules = PathRules(timing=cfg.path_timing, path_speed=cfg.path_speed,
+                          default_accel=cfg.path_accel, max_poses=cfg.max_path_poses,
+                          frame_policy=cfg.frame_policy)
+        return prepare_path(raw, rules, robot=self.robot, odom_frame=self.odom_frame
+                            or cfg.odom_frame, v0=float(self._prev[0, 0]), law=self.law,
+                            dt=self.law_dt, received=received)
+
+    def poll_path(self) -> bool:
+        """Install the worker's latest result, if any (control thread; True when one came)."""
+        if self._receiver_gone:
+            self._receiver_gone = False
+            self._receiver = None
+            self.get_logger().warning('the path receiver process ended: the path is taken in '
+                                      'the control process from now on')
+            self.create_subscription(Path, topics.REFERENCE_PATH, self._worker.submit,
+                                     qos.LATCHED, raw=True)
+        res = self._worker.take()
+        if res is None:
+            return False
+        log = self.get_logger()
+        if isinstance(res, RejectedPath):
+            self.path, self.sampler = None, None
+            self.path_state = PathState.REJECTED
+            self.path_rejection = res.reason
+            self.paths_rejected += 1
+            log.error(f'reference path rejected: {res.reason}; the command is zero until a '
+                      'good path comes')
+            return True
+        path = res.path
+        if res.law is not self.law:
+            self.law.prepare(path, self.law_dt)
+        self.path, self.sampler = path, path.sampler
+        self.path_state = PathState.READY
+        self.path_received = res.received
+        self.path_timing = res.timing
+        self.path_rejection = ''
+        self.paths_accepted += 1
+        self._goal = (float(path.waypoints[-1, 1]), float(path.waypoints[-1, 2]))
+        self._anchor = res.origin_ns is None
+        if res.origin_ns is not None:
+            self.path_origin_ns = int(res.origin_ns)
+        elif self.odom is not None:
+            self.path_origin_ns = self.odom_ns
+            self._anchor = False
+        self._offset_checked = False
+        log.info(f'reference: {res.summary}')
+        for note in res.notes:
+            log.warning(note)
+        if self.lockstep and self._odom_sub is None:
+            self._subscribe_odom()
+        return True
+
+    # ---- odometry -------------------------------------------------------------------------
     def _subscribe_odom(self) -> None:
         # raw: the few fields needed are read from the CDR bytes (odometry_from_cdr)
         self._odom_sub = self.create_subscription(
-            Odometry, topics.ODOM, self._on_odom_raw, self._odom_qos,
+            Odometry, topics.ODOM, self._on_odom_raw, qos.SENSOR,
             qos_overriding_options=QoSOverridingOptions.with_default_policies(), raw=True)
 
     def _warn(self, text: str) -> None:
         self.get_logger().warning(text, throttle_duration_sec=self.cfg.warn_period)
-
-    def _on_path(self, msg: Path) -> None:
-        try:
-            path, origin = path_to_timed_path(msg)
-        except ConfigError as err:
-            self._warn(f'reference path rejected: {err}')
-            return
-        if msg.header.frame_id and msg.header.frame_id != self.cfg.odom_frame:
-            self._warn(f'reference path is in frame {msg.header.frame_id!r}, expected '
-                       f'{self.cfg.odom_frame!r} (no transform is applied)')
-        self.path, self.path_origin_ns = path, origin
-        self.sampler = PathSampler(path)
-        self.path_received = time.monotonic()
-        self.get_logger().info(
-            f'reference: {len(msg.poses)} poses over {path.span:.3f} s, starting at '
-            f'{origin * 1e-9:.9f} s')
-        if self.lockstep and self._odom_sub is None:
-            self._subscribe_odom()
 
     def _on_odom_raw(self, raw: bytes) -> None:
         fast = odometry_from_cdr(raw)
@@ -325,84 +415,244 @@ class Controller(PkblcNode):
             self._warn(f'odometry rejected (non-finite or degenerate pose); {self.rejected} '
                        'so far')
             return
-        if frame and frame != self.cfg.odom_frame:
-            self._warn(f'odometry is in frame {frame!r}, expected {self.cfg.odom_frame!r}')
+        if frame != self.odom_frame:
+            self._odom_frame_changed(frame)
+        if self.odom is not None and stamp_ns < self.odom_ns:
+            back = (self.odom_ns - stamp_ns) * 1e-9
+            if back <= self.cfg.time_jump_threshold:
+                if not self.lockstep:
+                    self.out_of_order += 1
+                    self._warn(f'odometry older than the previous one ignored; '
+                               f'{self.out_of_order} so far')
+                    return
+            else:
+                self._time_jump(back)
+        now = time.monotonic()
         if self.lockstep:
             if stamp_ns == self._last_key:   # the simulator sent this step again
                 self._publish(self._last_cmd[0], self._last_cmd[1], stamp_ns)
                 return
             self._last_key = stamp_ns
-            self.odom, self.odom_ns = pose, stamp_ns
-            self._control(pose, stamp_ns, stamp_ns)
+            self.odom, self.odom_ns, self.odom_received = pose, stamp_ns, now
+            self._control(now, stamp_ns)
             return
-        if self.odom is not None and stamp_ns < self.odom_ns:
-            self.out_of_order += 1
-            self._warn(f'odometry older than the previous one ignored; {self.out_of_order} '
-                       'so far')
-            return
-        self.odom, self.odom_ns = pose, stamp_ns
-        now = time.monotonic()
-        self.odom_received = now
-        if self.cfg.odom_trigger and now - self._last_odom_step >= 0.5 * self.period:
-            # the step runs now, and the timer is re-phased so that it only steps (from the
-            # latest odometry) when the next odometry is more than a period late
-            self._last_odom_step = now
-            if self._timer is not None:
-                self._timer.reset()
-            self._step(now)
+        prev = self.odom_received
+        first = prev is None
+        if prev is not None:
+            gap = now - prev
+            self._odom_interval = (gap if self._odom_interval == 0.0
+                                   else 0.9 * self._odom_interval + 0.1 * gap)
+        self.odom, self.odom_ns, self.odom_received = pose, stamp_ns, now
+        if self.cfg.odom_trigger:
+            self._phase_lock(now, first)
+            if self._due > 0.0 and now >= self._due:   # it came in the grace: step now
+                self._tick(now)
 
-    def _on_timer(self) -> None:
-        self._step(time.monotonic())
+    def _odom_frame_changed(self, frame: str) -> None:
+        self.odom_frame = frame
+        if not frame:
+            if not self._warned_empty_frame:
+                self._warned_empty_frame = True
+                self.get_logger().warning(
+                    f'odometry has an empty frame_id: taken as {self.cfg.odom_frame!r} '
+                    '(odom_frame)')
+        elif frame != self.cfg.odom_frame:
+            self._warn(f'odometry is in frame {frame!r}, expected {self.cfg.odom_frame!r} '
+                       '(odom_frame); paths are checked against the odometry\'s frame')
 
-    def _step(self, now: float) -> None:
-        """One real-time control period from the latest odometry."""
-        gap = now - self._last_tick
-        if gap > 1.5 * self.period:
-            self.missed += int(round(gap / self.period)) - 1
-        self._last_tick = now
-        cmd_stamp = self.get_clock().now().nanoseconds
-        if self.odom is None:
-            self._zero('no odometry yet', cmd_stamp)
+    def _time_jump(self, back: float) -> None:
+        """Odometry time went back by more than the threshold: restart the law and the latest
+        odometry; a profiled path keeps its place (its origin moves with the clock)."""
+        self.time_jumps += 1
+        self.get_logger().warning(
+            f'odometry time jumped back by {back:.3f} s (more than time_jump_threshold '
+            f'{self.cfg.time_jump_threshold} s): law state and latest odometry reset')
+        self.state = self.law.init_state(1)
+        if self.path is not None and self.path_timing == 'profile' and not self._anchor:
+            self.path_origin_ns -= int(round(back * 1e9))
+        self.odom = None
+        self.odom_received = None
+        self._last_key = None
+        self._offset_checked = False
+
+    # ---- real-time schedule ---------------------------------------------------------------
+    def _phase_lock(self, now: float, first: bool) -> None:
+        """Move the period's schedule so that the step is due shortly after the odometry
+        arrives: a margin of three standard deviations of the arrival phase (at least
+        MARGIN_MIN, at most MARGIN_MAX of a period). The steps stay on the schedule, one
+        per period; the odometry only shifts its phase, by at most PLL_SLEW of a period a step
+        (at once on the first message)."""
+        period = self.period
+        if self._due <= 0.0:
             return
-        if now - self.odom_received > self.cfg.odom_timeout:
-            self._zero('odometry is stale', cmd_stamp)
+        if first:
+            self._due = now + MARGIN_MIN * period
+            self._phase_var = 0.0
             return
-        self._control(self.odom, self.odom_ns, cmd_stamp)
+        if abs(self._odom_interval - period) >= 0.1 * period:
+            return   # another rate: no phase to lock to
+        margin = min(max(3.0 * math.sqrt(self._phase_var), MARGIN_MIN * period),
+                     MARGIN_MAX * period)
+        # 0 when the message came the margin before the step is due; wraps half a period away
+        err = math.remainder(now + margin - self._due, period)
+        self._phase_var = 0.95 * self._phase_var + 0.05 * err * err
+        self._due += max(-PLL_SLEW * period, min(PLL_SLEW * period, PLL_GAIN * err))
+
+    def _awaiting_odometry(self) -> bool:
+        """Locked to an odometry of the control rate, and none came since the last step."""
+        return (self.odom_received is not None and self.odom_received <= self._last_step
+                and abs(self._odom_interval - self.period) < 0.1 * self.period)
+
+    def _tick(self, now: float) -> None:
+        """The one step of the current period; the next is due a period after this one was
+        (periods missed entirely are counted, not made up)."""
+        period = self.period
+        late = now - self._due
+        if late >= period:
+            skipped = int(late // period)
+            self.missed += skipped
+            self._due += skipped * period
+        self._due += period
+        self._last_step = now
+        self._control(now, self.get_clock().now().nanoseconds)
+
+    def run(self, executor: SingleThreadedExecutor, stop: threading.Event) -> None:
+        """The hot loop: wait on the odometry (and the path's arrival) until the next step is
+        due, then step."""
+        while not stop.is_set() and self._odom_sub is None:   # lock-step: until the path came
+            executor.spin_once(timeout_sec=TICK)
+            self.poll_path()
+        if stop.is_set():
+            return
+        waiter = make_waiter(self, [self._odom_sub], executor)
+        if self.lockstep:
+            while not stop.is_set():
+                waiter.wait(TICK)
+            return
+        self._due = time.monotonic() + self.period
+        grace = GRACE * self.period if self.cfg.odom_trigger else 0.0
+        while not stop.is_set():
+            now = time.monotonic()
+            due = self._due
+            if now >= due and (now >= due + grace or not self._awaiting_odometry()):
+                self._tick(now)
+                now = time.monotonic()
+                due = self._due
+            wake = due if now < due else due + grace
+            waiter.wait(min(TICK, max(wake - now, 0.0)))
 
     # ---- control --------------------------------------------------------------------------
-    def _control(self, pose: tuple[float, float, float], odom_ns: int, cmd_ns: int) -> None:
+    def situation(self, now: float) -> Situation:
+        """What the zero-command decision looks at, now."""
         path = self.path
-        if path is None:
-            self._zero('no reference path', cmd_ns, odom_ns)
+        tau = (self.odom_ns - self.path_origin_ns) * 1e-9
+        at_goal = False
+        if path is not None and self.odom is not None and tau > path.t_end:
+            at_goal = math.hypot(self.odom[0] - self._goal[0],
+                                 self.odom[1] - self._goal[1]) <= self.cfg.goal_tolerance
+        return Situation(
+            now=now, odom_received=self.odom_received, odom_timeout=self.cfg.odom_timeout,
+            path=self.path_state, path_received=self.path_received,
+            reference_timeout=self.cfg.reference_timeout, tau=tau,
+            t_start=path.t_start if path is not None else 0.0,
+            t_end=path.t_end if path is not None else 0.0, at_goal=at_goal,
+            end_timeout=self.cfg.end_timeout)
+
+    def _control(self, now: float, cmd_ns: int) -> None:
+        """One control step: the law's command or zero (with its reason), saturated, rate
+        limited, published."""
+        if self._worker.has_result or self._receiver_gone:
+            self.poll_path()
+        if not self.commanding:
             return
-        rt = self.cfg.reference_timeout
-        if rt > 0.0 and time.monotonic() - self.path_received > rt:
-            self._zero('reference path is stale', cmd_ns, odom_ns)
+        if self._anchor and self.odom is not None:
+            self.path_origin_ns = self.odom_ns
+            self._anchor = False
+        reason = zero_reason(self.situation(now))
+        if reason is None and not self._offset_checked:
+            self._offset_checked = True
+        elif reason in (ZeroReason.NOT_STARTED, ZeroReason.ENDED) and not self._offset_checked:
+            self._offset_checked = True
+            self._check_offset()
+        self.zero_reason = reason
+        if reason is not None:
+            self._zero(reason, cmd_ns)
             return
-        tau = (odom_ns - self.path_origin_ns) * 1e-9
-        if tau < path.t_start:
-            self._zero('reference has not started', cmd_ns, odom_ns)
-            return
-        if tau > path.t_end:
-            self._zero('reference has ended', cmd_ns, odom_ns)
-            return
-        assert self.sampler is not None   # set with the path
-        sample = self.sampler.sample(tau)
+        path, sampler, pose = self.path, self.sampler, self.odom
+        assert path is not None and sampler is not None and pose is not None   # zero_reason
+        tau = (self.odom_ns - self.path_origin_ns) * 1e-9
+        sample = sampler.sample(tau)
         ref = Reference(t=tau, sample=sample, trajectory=path)
         p = self._pose
         p[0, 0], p[0, 1], p[0, 2] = pose
         raw, self.state = self.law.step(tau, p, ref, self.state, self.law_dt)
         cmd, sat = saturate(raw, self.robot)
+        cmd = self._limit(cmd)
+        if self._told:
+            self.state = self.law.commanded(self.state, cmd)
         v, w = float(cmd[0, 0]), float(cmd[0, 1])
-        if not self._within_limits(v, w):   # defence in depth; saturate already guarantees it
+        if not within_limits(v, w, self.robot):   # defence in depth; saturate guarantees it
             v, w = 0.0, 0.0
-        self._zero_reason = ''
+        if self._logged_reason is not None:
+            self._logged_reason = None
+            self.get_logger().info('commanding')
         self._publish(v, w, cmd_ns)
         self._last_cmd = (v, w)
+        self._prev[0, 0], self._prev[0, 1] = v, w
         self.commands += 1
-        self._track_inputs(odom_ns * 1e-9, tau, pose, (sample.x, sample.y, sample.theta, sample.v),
-                           (float(raw[0, 0]), float(raw[0, 1])), 1.0 if bool(sat[0]) else 0.0,
-                           v, w)
+        saturated = bool(sat[0])
+        self.saturated_count += saturated
+        self.last_tau = tau
+        self.last_error = math.hypot(sample.x - pose[0], sample.y - pose[1])
+        self._track_inputs(self.odom_ns * 1e-9, tau, pose,
+                           (sample.x, sample.y, sample.theta, sample.v),
+                           (float(raw[0, 0]), float(raw[0, 1])), 1.0 if saturated else 0.0, v, w)
+
+    def _limit(self, cmd: np.ndarray) -> np.ndarray:
+        """The rate limit over the step's period (core.robot.rate_limit), counted."""
+        if not self.robot.rate_limited:
+            return cmd
+        out, limited = rate_limit(cmd, self._prev, self.robot, self.law_dt)
+        self.limited_count += bool(limited[0])
+        return out
+
+    def _check_offset(self) -> None:
+        """A warning when the odometry is far outside a new path's span (a clock mismatch)."""
+        path = self.path
+        if path is None:
+            return
+        tau = (self.odom_ns - self.path_origin_ns) * 1e-9
+        limit = self.cfg.clock_offset_warning
+        if tau > path.t_end + limit:
+            where = f'{tau - path.t_end:.1f} s after the path\'s end'
+        elif tau < path.t_start - limit:
+            where = f'{path.t_start - tau:.1f} s before the path\'s start'
+        else:
+            return
+        self.get_logger().warning(f'odometry is {where}: do robot and planner share a clock?')
+
+    def _zero(self, reason: ZeroReason, cmd_ns: int) -> None:
+        if reason is not self._logged_reason:
+            self._logged_reason = reason
+            text = reason.value
+            if reason is ZeroReason.PATH_REJECTED and self.path_rejection:
+                text += f' ({self.path_rejection})'
+            self.get_logger().info(f'zero command: {text}')
+        v, w = self._stop_command()
+        self._publish(v, w, cmd_ns)
+        self._last_cmd = (v, w)
+        self._prev[0, 0], self._prev[0, 1] = v, w
+        self.zero_commands += 1
+        nan3 = (_NAN, _NAN, _NAN)
+        odom_s = self.odom_ns * 1e-9 if self.odom is not None else _NAN
+        self._track_inputs(odom_s, _NAN, nan3, nan3 + (_NAN,), nan3[:2], 0.0, v, w)
+
+    def _stop_command(self) -> tuple[float, float]:
+        """Zero, through the rate limit (a stop ramps down)."""
+        if not self.robot.rate_limited:
+            return 0.0, 0.0
+        cmd = self._limit(np.zeros((1, 2)))
+        return float(cmd[0, 0]), float(cmd[0, 1])
 
     def _track_inputs(self, odom_s: float, tau: float, pose: Sequence[float],
                       ref: Sequence[float], raw: Sequence[float], saturated: float, v: float,
@@ -428,28 +678,6 @@ class Controller(PkblcNode):
         else:
             self.tracking_pub.publish(self._tracking_raw.bytes(row))
 
-    def _within_limits(self, v: float, w: float) -> bool:
-        r = self.robot
-        if not (math.isfinite(v) and math.isfinite(w)):
-            return False
-        lim = 1.0 + 1e-9
-        if abs(v) > r.v_max * lim or abs(w) > r.omega_max * lim:
-            return False
-        lw, two_r = r.wheel_separation * w, 2.0 * r.wheel_radius
-        wmax = r.wheel_speed_max * lim
-        return abs((2.0 * v - lw) / two_r) <= wmax and abs((2.0 * v + lw) / two_r) <= wmax
-
-    def _zero(self, reason: str, cmd_ns: int, odom_ns: int | None = None) -> None:
-        if reason != self._zero_reason:
-            self.get_logger().info(f'zero command: {reason}')
-            self._zero_reason = reason
-        self._publish(0.0, 0.0, cmd_ns)
-        self._last_cmd = (0.0, 0.0)
-        self.zero_commands += 1
-        nan3 = (_NAN, _NAN, _NAN)
-        self._track_inputs(odom_ns * 1e-9 if odom_ns is not None else _NAN, _NAN, nan3,
-                           nan3 + (_NAN,), nan3[:2], 0.0, 0.0, 0.0)
-
     def _publish(self, v: float, w: float, stamp_ns: int) -> None:
         stamp_ns = max(stamp_ns, 0)
         if self._cmd_raw is not None:
@@ -469,27 +697,45 @@ class Controller(PkblcNode):
                 self.wheel_msg.data = array.array('d', (left, right))
                 self.wheel_pub.publish(self.wheel_msg)
 
-    def run(self, executor: SingleThreadedExecutor, stop: threading.Event) -> None:
-        """A lean wait on the odometry (and the control timer in real time): the hot loop."""
-        while not stop.is_set() and self._odom_sub is None:   # lock-step: until the path came
-            executor.spin_once()
-        if stop.is_set():
-            return
-        timers = [self._timer] if self._timer is not None else []
-        waiter = SubscriptionWaiter(self, [self._odom_sub], executor, timers=timers)
-        while not stop.is_set():
-            waiter.wait(TICK)
+    # ---- state for diagnostics ------------------------------------------------------------
+    def status(self) -> dict[str, Any]:
+        """The latest state, for diagnostics: odometry age and rate, reference, time left,
+        saturation and rate-limit shares, tracking error, zero reason, counters."""
+        now = time.monotonic()
+        path = self.path
+        sent = max(self.commands, 1)
+        return {
+            'odom_age': (now - self.odom_received) if self.odom_received is not None else _NAN,
+            'odom_rate': 1.0 / self._odom_interval if self._odom_interval > 0.0 else _NAN,
+            'path_state': self.path_state.value, 'path_timing': self.path_timing,
+            'path_rejection': self.path_rejection,
+            'time_left': (path.t_end - self.last_tau) if path is not None else _NAN,
+            'saturated_share': self.saturated_count / sent,
+            'rate_limited_share': self.limited_count / sent,
+            'tracking_error': self.last_error,
+            'zero_reason': self.zero_reason.value if self.zero_reason is not None else '',
+            'commands': self.commands, 'zero_commands': self.zero_commands,
+            'missed': self.missed, 'odometry_rejected': self.rejected,
+            'out_of_order': self.out_of_order, 'time_jumps': self.time_jumps,
+            'paths_accepted': self.paths_accepted, 'paths_rejected': self.paths_rejected,
+        }
 
     # ---- stop -----------------------------------------------------------------------------
     def on_stop(self) -> None:
-        """Zero command on SIGINT / SIGTERM, delivered (acknowledged) before the node goes."""
+        """Zero command on SIGINT / SIGTERM (not rate limited), published first, then a short
+        wait for its acknowledgement; the path worker is left behind (a daemon)."""
         stamp = self.get_clock().now().nanoseconds
         if self.lockstep and self.odom_ns:
             stamp = max(stamp, self.odom_ns)
         self._publish(0.0, 0.0, stamp)
-        self.cmd_pub.wait_for_all_acked(Duration(seconds=1.0))
+        self._worker.close()
+        receiver, self._receiver = self._receiver, None
+        if receiver is not None:
+            self._receiver_gone = False
+            receiver.kill()   # not waited for: it ends at once
+        self.cmd_pub.wait_for_all_acked(Duration(seconds=ACK_WAIT))
         if self.wheel_pub is not None:
-            self.wheel_pub.wait_for_all_acked(Duration(seconds=1.0))
+            self.wheel_pub.wait_for_all_acked(Duration(seconds=ACK_WAIT))
         self.get_logger().info(
             f'stopped with a zero command: {self.commands} commands, {self.zero_commands} zero, '
             f'{self.missed} missed periods, {self.rejected} odometry rejected')
@@ -506,7 +752,8 @@ class Controller(PkblcNode):
         report = {'law': self.law_name, 'fields': list(TRACKING_FIELDS), 'rows': rows.tolist(),
                   'commands': self.commands, 'zero_commands': self.zero_commands,
                   'missed': self.missed, 'rejected': self.rejected,
-                  'out_of_order': self.out_of_order}
+                  'out_of_order': self.out_of_order, 'time_jumps': self.time_jumps,
+                  'paths_accepted': self.paths_accepted, 'paths_rejected': self.paths_rejected}
         out = FilePath(path)
         tmp = out.with_name(out.name + '.tmp')
         try:
@@ -517,7 +764,12 @@ class Controller(PkblcNode):
 
 
 def main(args: Sequence[str] | None = None) -> int:
-    return main_for(Controller, args, prog='controller')
+    """Run the controller; as a program (``args`` None) the process ends as soon as it has
+    stopped (:func:`pkblc_ros.ros.node_main.exit_now`)."""
+    code = main_for(Controller, args, prog='controller')
+    if args is None:
+        exit_now(code)
+    return code
 
 
 if __name__ == '__main__':

@@ -11,7 +11,6 @@ Every float message field is assigned a Python ``float`` (``ROS_PYTHON_CHECK_FIE
 """
 from __future__ import annotations
 
-import bisect
 import math
 from collections.abc import Sequence
 
@@ -19,12 +18,11 @@ from builtin_interfaces.msg import Time
 from geometry_msgs.msg import PoseStamped, Quaternion
 from nav_msgs.msg import Odometry, Path
 import numpy as np
-from scipy.interpolate import CubicSpline
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 
 from pkblc_ros.cdr import NS_PER_S
 from pkblc_ros.core.arrays import FloatArray
-from pkblc_ros.core.trajectories import OMEGA_EPS, RefSample, TimedPath, Trajectory
+from pkblc_ros.core.trajectories import TimedPath, Trajectory
 from pkblc_ros.errors import ConfigError
 from pkblc_ros.topics import TRACKING_FIELDS
 
@@ -186,43 +184,3 @@ def wheel_speeds_message(left: float, right: float) -> Float64MultiArray:
     msg = Float64MultiArray()
     msg.data = [float(left), float(right)]
     return msg
-
-
-class PathSampler:
-    """Fast scalar evaluation of a :class:`TimedPath` inside its span (the controller's hot path).
-
-    ``TimedPath.sample`` goes through scipy for one time; this evaluates the same C2 spline (the
-    same knots, the same boundary condition, hence the same piecewise cubics) with plain floats,
-    and returns the same :class:`RefSample` (section III heading, speed and turn rate). Outside the
-    span use ``TimedPath.sample`` (the controller sends a zero command there anyway).
-    """
-
-    def __init__(self, path: TimedPath) -> None:
-        wp = path.waypoints
-        bc = 'not-a-knot' if len(wp) >= 4 else 'natural'
-        spline = CubicSpline(wp[:, 0], wp[:, 1:3], axis=0, bc_type=bc)
-        self.path = path
-        self.knots: list[float] = spline.x.tolist()
-        c = spline.c   # (4, n - 1, 2): cubic, quadratic, linear, constant
-        self.coef: list[tuple[float, ...]] = [
-            tuple(float(v) for v in (c[0, i, 0], c[1, i, 0], c[2, i, 0], c[3, i, 0],
-                                     c[0, i, 1], c[1, i, 1], c[2, i, 1], c[3, i, 1]))
-            for i in range(c.shape[1])]
-        self._last = len(self.coef) - 1
-
-    def sample(self, t: float) -> RefSample:
-        """The reference at time ``t`` (inside the span) with plain-float fields."""
-        i = bisect.bisect_right(self.knots, t) - 1
-        i = 0 if i < 0 else (self._last if i > self._last else i)
-        d = t - self.knots[i]
-        a0, a1, a2, a3, b0, b1, b2, b3 = self.coef[i]
-        x = ((a0 * d + a1) * d + a2) * d + a3
-        y = ((b0 * d + b1) * d + b2) * d + b3
-        dx = (3.0 * a0 * d + 2.0 * a1) * d + a2
-        dy = (3.0 * b0 * d + 2.0 * b1) * d + b2
-        ddx = 6.0 * a0 * d + 2.0 * a1
-        ddy = 6.0 * b0 * d + 2.0 * b1
-        speed2 = dx * dx + dy * dy
-        return RefSample(t=t, x=x, y=y, theta=math.atan2(dy, dx), v=math.sqrt(speed2),
-                         omega=(dx * ddy - dy * ddx) / (speed2 + OMEGA_EPS),
-                         dx=dx, dy=dy, ddx=ddx, ddy=ddy)

@@ -38,6 +38,7 @@ from pkblc_ros.offline.stats import ProgressFile, RecordingStats
 from pkblc_ros.offline.writer import BagWriter, WriterParams, qos_profile
 from pkblc_ros.ros.node_main import main_for, PkblcNode
 from pkblc_ros.ros.params import ParamsBinding
+from pkblc_ros.ros.waiting import take_message
 
 DEFAULT_TOPICS: dict[str, str] = {
     topics.REFERENCE_PATH: 'nav_msgs/msg/Path',
@@ -258,18 +259,17 @@ class Recorder(PkblcNode):
         """Take the samples already waiting on this subscription without a trip through the
         executor (its wait-set rebuild per sample caps a Python recorder near 2 000 msgs/s).
 
-        This is the executor's own take (``handle.take_message(type, raw)``), bounded by
+        This is the executor's own take (:func:`pkblc_ros.ros.waiting.take_message`), bounded by
         :data:`DRAIN_MAX` so timers (flush, discovery) and other topics still get their turn.
         """
         sub = self._subs.get(topic)
         if sub is None:
             return
-        with sub.handle:
-            for _ in range(DRAIN_MAX):
-                taken = sub.handle.take_message(sub.msg_type, True)
-                if taken is None:
-                    return
-                self._on_message(topic, taken[0], taken[1])
+        for _ in range(DRAIN_MAX):
+            taken = take_message(sub)
+            if taken is None:
+                return
+            self._on_message(topic, taken[0], taken[1])
 
     def _flush(self) -> None:
         if self._dirty:

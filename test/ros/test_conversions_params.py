@@ -15,9 +15,9 @@ from pkblc_ros.core.laws.pkblc import PkblcParams
 from pkblc_ros.core.robot import RobotParams
 from pkblc_ros.core.trajectories import make_trajectory
 from pkblc_ros.errors import ConfigError
-from pkblc_ros.ros.conversions import (odometry_pose, path_to_timed_path, PathSampler,
-                                       quaternion_to_yaw, set_quaternion, tracking_fields,
-                                       tracking_message, trajectory_to_path, yaw_to_quaternion)
+from pkblc_ros.ros.conversions import (odometry_pose, path_to_timed_path, quaternion_to_yaw,
+                                       set_quaternion, tracking_fields, tracking_message,
+                                       trajectory_to_path, yaw_to_quaternion)
 from pkblc_ros.ros.params import ParamsBinding
 from pkblc_ros.topics import TRACKING_FIELDS
 
@@ -38,7 +38,7 @@ def test_path_message_spline_reproduces_the_analytic_reference(name: str, start_
     assert len(msg.poses) == int(round(traj.span / 0.02)) + 1
     path, origin = path_to_timed_path(msg)
     assert origin == start_ns
-    sampler = PathSampler(path)
+    sampler = path.sampler
     t = np.linspace(0.0, traj.t_end - 0.02, 997)   # the control steps' range
     exact = traj.sample(t)
     for i in range(0, len(t), 7):

@@ -9,7 +9,7 @@ from pkblc_ros.core.laws.pkblc import lyapunov, lyapunov_rate, PkblcParams
 from pkblc_ros.core.robot import RobotParams
 from pkblc_ros.core.tracking import body_errors
 from pkblc_ros.core.trajectories import make_trajectory
-from pkblc_ros.ros.controller_node import TRACKING_INPUTS, tracking_rows
+from pkblc_ros.core.tracking import TRACKING_INPUTS, tracking_rows
 from pkblc_ros.topics import TRACKING_FIELDS
 
 IN = {name: i for i, name in enumerate(TRACKING_INPUTS)}

@@ -36,7 +36,7 @@ import numpy.typing as npt
 from pkblc_ros.core.arrays import FloatArray
 from pkblc_ros.core.laws.base import Law, Reference, State
 from pkblc_ros.core.params import Params, spec
-from pkblc_ros.core.trajectories import Closest, PathGeometry
+from pkblc_ros.core.trajectories import Closest, PathGeometry, Trajectory
 
 
 @dataclasses.dataclass(frozen=True)
@@ -92,6 +92,10 @@ class PathFollower(Law[PF]):
 
     def init_state(self, n: int) -> State:
         return {'segment': np.full(n, -1, dtype=np.intp)}
+
+    def prepare(self, trajectory: Trajectory, dt: float) -> None:
+        """The path's arc-length table, built now rather than on the first step."""
+        trajectory.geometry
 
     def closest(self, t: float, pose: FloatArray, geometry: PathGeometry,
                 segment: npt.NDArray[np.intp]) -> Closest:

@@ -94,6 +94,18 @@ class Law(Generic[P]):
         """The law's Lyapunov function of the body-frame errors, if it has one."""
         return None
 
+    def lyapunov_rate(self, errors: tuple[FloatArray, FloatArray, FloatArray],
+                      v_d: FloatArray) -> FloatArray | None:
+        """The nominal time derivative of :meth:`lyapunov` along the closed loop at these errors
+        and reference speeds, where the law's proof gives one (None by default)."""
+        return None
+
+    def prepare(self, trajectory: Trajectory, dt: float) -> None:
+        """Precompute what the law needs per trajectory and period (a gain schedule), so that
+        :meth:`step` does no design work; called by a node when a new path is installed, off its
+        control thread where it can. The default does nothing; a law that was not prepared
+        still works (it designs on demand)."""
+
     def __repr__(self) -> str:
         return f'{type(self).__name__}({self.params!r})'
 

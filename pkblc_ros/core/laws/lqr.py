@@ -48,6 +48,7 @@ from __future__ import annotations
 
 import collections
 import dataclasses
+import math
 from collections.abc import Mapping
 from typing import Any
 
@@ -62,6 +63,8 @@ from pkblc_ros.core.robot import RobotParams
 from pkblc_ros.core.tracking import body_errors
 
 _CACHE_SIZE = 65536
+SCHEDULE_POINTS = 4000
+"""Most gain-schedule points per prepared path (:meth:`Lqr.prepare`)."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -102,6 +105,41 @@ def discretize(a: FloatArray, b: FloatArray, dt: float) -> tuple[FloatArray, Flo
     aug[:n, n:] = b
     phi = expm(aug * dt)
     return phi[:n, :n], phi[:n, n:]
+
+
+def discretize_batch(v: FloatArray, omega: FloatArray,
+                     dt: float) -> tuple[FloatArray, FloatArray]:
+    """(A_d (M, 3, 3), B_d (M, 3, 2)) of :func:`discretize` for M references at once, in closed
+    form (the rotation block of A is ``[[0, w], [-w, 0]]``; with ``c = cos(w dt)``,
+    ``s = sin(w dt)``)::
+
+        A_d = [[c, s, v (1 - c) / w], [-s, c, v s / w], [0, 0, 1]]
+        B_d = [[s / w, v (w dt - s) / w^2], [-(1 - c) / w, v (1 - c) / w^2], [0, dt]]
+
+    with the series of each ratio where ``|w dt| < 1e-3`` (to rounding there).
+    """
+    v = np.asarray(v, dtype=np.float64)
+    w = np.asarray(omega, dtype=np.float64)
+    x = w * dt
+    c, s = np.cos(x), np.sin(x)
+    small = np.abs(x) < 1e-3
+    ws = np.where(small, 1.0, w)
+    x2 = x * x
+    # s / w, (1 - c) / w, (w dt - s) / w^2, (1 - c) / w^2
+    s_w = np.where(small, dt * (1.0 - x2 / 6.0 + x2 * x2 / 120.0), s / ws)
+    c_w = np.where(small, dt * x * (0.5 - x2 / 24.0), (1.0 - c) / ws)
+    r_w2 = np.where(small, dt * dt * x * (1.0 / 6.0 - x2 / 120.0), (x - s) / (ws * ws))
+    c_w2 = np.where(small, dt * dt * (0.5 - x2 / 24.0), (1.0 - c) / (ws * ws))
+    m = v.shape[0]
+    a_d = np.zeros((m, 3, 3))
+    a_d[:, 0, 0], a_d[:, 0, 1], a_d[:, 0, 2] = c, s, v * c_w
+    a_d[:, 1, 0], a_d[:, 1, 1], a_d[:, 1, 2] = -s, c, v * s_w
+    a_d[:, 2, 2] = 1.0
+    b_d = np.zeros((m, 3, 2))
+    b_d[:, 0, 0], b_d[:, 0, 1] = s_w, v * r_w2
+    b_d[:, 1, 0], b_d[:, 1, 1] = -c_w, v * c_w2
+    b_d[:, 2, 1] = dt
+    return a_d, b_d
 
 
 def _mm(a: npt.NDArray[np.floating[Any]], b: npt.NDArray[np.floating[Any]]) -> FloatArray:
@@ -215,6 +253,44 @@ class Lqr(Law[LqrParams]):
                  robot: RobotParams | None = None) -> None:
         super().__init__(params, robot)
         self._flat: dict[tuple[float, float, float], FloatArray] = {}
+        self._prepared: list[tuple[Any, float, float, float, FloatArray]] = []
+
+    def prepare(self, trajectory: Any, dt: float) -> None:
+        """The gain schedule of ``trajectory`` for period ``dt``, solved once (one batched DARE
+        over the reference at ``t_start + k h``, ``h = max(dt, span / (SCHEDULE_POINTS - 1))``,
+        closed-form discretisation) and kept for the two latest paths; :meth:`step` then
+        interpolates the gains linearly in time inside the span (no Riccati solve per step)."""
+        p = self.params
+        span = float(trajectory.span)
+        h = max(float(dt), span / (SCHEDULE_POINTS - 1))
+        k = int(math.floor(span / h + 1e-9)) + 1
+        t = trajectory.t_start + np.arange(k, dtype=np.float64) * h
+        if t[-1] < trajectory.t_end:
+            t = np.append(t, trajectory.t_end)
+        v_d, omega_d = trajectory.speed_and_turn_rate(t)
+        a_d, b_d = discretize_batch(np.maximum(v_d, p.v_floor), omega_d, dt)
+        q = np.array([p.q_x, p.q_y, p.q_theta])
+        r = np.array([p.r_v, p.r_omega])
+        pp = solve_dare(a_d, b_d, q, r)
+        btp = _mm(np.swapaxes(b_d, -1, -2), pp)
+        gains: FloatArray = np.linalg.solve(np.diag(r) + _mm(btp, b_d),
+                                            _mm(btp, a_d)).reshape(-1, 6).astype(np.float64)
+        self._prepared = [(trajectory, float(dt), float(t[0]), h, gains)] + self._prepared[:1]
+
+    def _scheduled_gains(self, trajectory: Any, t: float, dt: float) -> FloatArray | None:
+        """The prepared schedule's gains at t (None: not prepared, or t outside the span)."""
+        for traj, h_dt, t0, h, gains in self._prepared:
+            if traj is trajectory and h_dt == dt:
+                u = (t - t0) / h
+                last = gains.shape[0] - 1
+                if not 0.0 <= u <= last:
+                    return None
+                i = min(int(u), last - 1) if last > 0 else 0
+                f = u - i
+                out: FloatArray = (gains[i] if f == 0.0 or last == 0
+                                   else gains[i] + f * (gains[i + 1] - gains[i]))
+                return out
+        return None
 
     def _schedule(self, trajectory: Any, dt: float) -> None:
         """Solve the gains of the whole sampled reference t_start + k dt in one batch (once per
@@ -255,8 +331,12 @@ class Lqr(Law[LqrParams]):
         v_d = np.asarray(r.v, dtype=np.float64)
         omega_d = np.asarray(r.omega, dtype=np.float64)
         e_x, e_y, e_th = body_errors(pose, r)
-        self._schedule(ref.trajectory, dt)
-        k = self._gains(v_d, omega_d, dt, pose.shape[0])
+        k = None
+        if self._prepared and v_d.ndim == 0:
+            k = self._scheduled_gains(ref.trajectory, float(t), float(dt))
+        if k is None:
+            self._schedule(ref.trajectory, dt)
+            k = self._gains(v_d, omega_d, dt, pose.shape[0])
         v = v_d * np.cos(e_th) + (k[0] * e_x + k[1] * e_y + k[2] * e_th)
         omega = omega_d + (k[3] * e_x + k[4] * e_y + k[5] * e_th)
         return stack_cmd(v, omega), state

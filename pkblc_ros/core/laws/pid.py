@@ -16,12 +16,14 @@ measurement alone: the reference moves, so the measured pose's rate is not the e
 
 Anti-windup by conditional integration: the command is evaluated with the updated integrators;
 where it would saturate under ``self.robot`` (the same clip the robot model applies), an integrator
-keeps its previous value unless its error drives it back toward zero. The law itself never clips
-its output.
+keeps its previous value unless its error drives it back toward zero. The same rule applies, per
+channel, where the command actually sent differs from the saturated output (a rate limit acted;
+:meth:`Pid.commanded`). The law itself never clips its output.
 
 Signs: all gains >= 0; e_y > 0 (reference to the left) turns left, e_theta > 0 turns left.
 State: ``integral (N, 2)`` [I_x, I_y], ``prev_error (N, 3)``, ``deriv (N, 2)`` [D_x, D_theta],
-``has_prev (N,)``. Zero error from the initial state gives exactly (v_d, omega_d).
+``has_prev (N,)``, and this step's ``integral_before (N, 2)`` and output ``out (N, 2)`` (for
+:meth:`Pid.commanded`). Zero error from the initial state gives exactly (v_d, omega_d).
 """
 from __future__ import annotations
 
@@ -81,7 +83,8 @@ class Pid(Law[PidParams]):
 
     def init_state(self, n: int) -> State:
         return {'integral': np.zeros((n, 2)), 'prev_error': np.zeros((n, 3)),
-                'deriv': np.zeros((n, 2)), 'has_prev': np.zeros(n, dtype=bool)}
+                'deriv': np.zeros((n, 2)), 'has_prev': np.zeros(n, dtype=bool),
+                'integral_before': np.zeros((n, 2)), 'out': np.zeros((n, 2))}
 
     def _command(self, r_v: FloatArray, r_omega: FloatArray, e: tuple[FloatArray, ...],
                  i_x: FloatArray, i_y: FloatArray, d_x: FloatArray,
@@ -119,5 +122,25 @@ class Pid(Law[PidParams]):
         cmd = (np.where(redo[:, None], self._command(r.v, r.omega, e, i_x, i_y, d_x, d_th), trial)
                if redo.any() else trial)
         new_state = {'integral': _columns(i_x, i_y), 'prev_error': _columns(e_x, e_y, e_th),
-                     'deriv': _columns(d_x, d_th), 'has_prev': np.ones_like(has_prev)}
+                     'deriv': _columns(d_x, d_th), 'has_prev': np.ones_like(has_prev),
+                     'integral_before': i_old, 'out': cmd}
         return cmd, new_state
+
+    def commanded(self, state: State, cmd: FloatArray) -> State:
+        """Anti-windup on the command actually sent: where a channel's command differs from the
+        law's saturated output (a rate limit acted), that channel's integrator takes back this
+        step's update unless its error unwinds it (the rule of :meth:`step`, per channel: v for
+        I_x, omega for I_y). Where nothing differs the state is returned as it is."""
+        out = state['out']
+        differs = cmd != saturate(out, self.robot)[0]
+        if not differs.any():
+            return state
+        i_old = state['integral_before']
+        integral = state['integral']
+        err = state['prev_error']   # this step's errors
+        keep_x = differs[:, 0] & (err[:, 0] * i_old[:, 0] >= 0.0)
+        keep_y = differs[:, 1] & (err[:, 1] * i_old[:, 1] >= 0.0)
+        new = dict(state)
+        new['integral'] = _columns(np.where(keep_x, i_old[:, 0], integral[:, 0]),
+                                   np.where(keep_y, i_old[:, 1], integral[:, 1]))
+        return new

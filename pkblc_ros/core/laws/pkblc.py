@@ -88,3 +88,7 @@ class Pkblc(Law[PkblcParams]):
     def lyapunov(self, errors: tuple[FloatArray, FloatArray, FloatArray]) -> FloatArray:
         k_y = self.params.k_y
         return lyapunov(errors[0], errors[1], errors[2], k_y)
+
+    def lyapunov_rate(self, errors: tuple[FloatArray, FloatArray, FloatArray],
+                      v_d: FloatArray) -> FloatArray:
+        return lyapunov_rate(errors[0], errors[2], v_d, self.params)

@@ -11,13 +11,14 @@
   closest-point queries of the geometric laws.
 """
 from pkblc_ros.core.trajectories.base import (OMEGA_EPS, RefSample, sample_from_derivatives,
-                                              Trajectory)
+                                              sample_from_derivatives_scalar, Trajectory)
 from pkblc_ros.core.trajectories.curves import (Circle, Ellipse, FigureEight, Line,
                                                 make_trajectory, Sine, trajectory_key,
                                                 TRAJECTORIES)
 from pkblc_ros.core.trajectories.geometry import Closest, PathGeometry
-from pkblc_ros.core.trajectories.timed_path import TimedPath
+from pkblc_ros.core.trajectories.timed_path import PathSampler, TimedPath
 
 __all__ = ['Circle', 'Closest', 'Ellipse', 'FigureEight', 'Line', 'make_trajectory', 'OMEGA_EPS',
-           'PathGeometry', 'RefSample', 'sample_from_derivatives', 'Sine', 'TimedPath',
-           'Trajectory', 'trajectory_key', 'TRAJECTORIES']
+           'PathGeometry', 'PathSampler', 'RefSample', 'sample_from_derivatives',
+           'sample_from_derivatives_scalar', 'Sine', 'TimedPath', 'Trajectory', 'trajectory_key',
+           'TRAJECTORIES']

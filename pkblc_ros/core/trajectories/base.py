@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import math
 from typing import Any, ClassVar
 
 import numpy as np
@@ -54,6 +55,15 @@ def sample_from_derivatives(t: FloatArray, x: FloatArray, y: FloatArray, dx: Flo
     """Section III: theta_d, v_d, omega_d from the first and second derivatives."""
     speed2 = dx * dx + dy * dy
     return RefSample(t=t, x=x, y=y, theta=np.arctan2(dy, dx), v=np.sqrt(speed2),
+                     omega=(dx * ddy - dy * ddx) / (speed2 + OMEGA_EPS),
+                     dx=dx, dy=dy, ddx=ddx, ddy=ddy)
+
+
+def sample_from_derivatives_scalar(t: float, x: float, y: float, dx: float, dy: float,
+                                   ddx: float, ddy: float) -> RefSample:
+    """:func:`sample_from_derivatives` of one time with plain floats (the same expressions)."""
+    speed2 = dx * dx + dy * dy
+    return RefSample(t=t, x=x, y=y, theta=math.atan2(dy, dx), v=math.sqrt(speed2),
                      omega=(dx * ddy - dy * ddx) / (speed2 + OMEGA_EPS),
                      dx=dx, dy=dy, ddx=ddx, ddy=ddy)
 

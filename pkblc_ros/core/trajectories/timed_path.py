@@ -2,13 +2,15 @@
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 
 import numpy as np
 import numpy.typing as npt
 
 from pkblc_ros.core.arrays import FloatArray
-from pkblc_ros.core.trajectories.base import RefSample, Trajectory
+from pkblc_ros.core.trajectories.base import (RefSample, sample_from_derivatives_scalar,
+                                              Trajectory)
 from pkblc_ros.errors import ConfigError, ShapeError
 
 
@@ -81,3 +83,51 @@ class TimedPath(Trajectory):
                              np.where(tt > self.t_end, self._theta_bounds[1], s.theta))
             s = dataclasses.replace(s, theta=theta)
         return s
+
+    @functools.cached_property
+    def sampler(self) -> PathSampler:
+        """The scalar evaluator of this path (built once)."""
+        return PathSampler(self)
+
+
+class PathSampler:
+    """Scalar evaluation of a :class:`TimedPath` at one time (a controller's hot path).
+
+    ``TimedPath.sample`` goes through scipy and numpy for one time; this evaluates the path's own
+    spline pieces (its knots and coefficients) with plain floats and returns the same
+    :class:`RefSample` (:func:`sample_from_derivatives_scalar`), equal to ``TimedPath.sample`` to
+    rounding. Outside the span it gives what ``TimedPath.sample`` gives: the end point held, zero
+    velocity and turn rate, the boundary heading.
+    """
+
+    def __init__(self, path: TimedPath) -> None:
+        spline = path._spline
+        self.path = path
+        self.knots = spline.x
+        c = spline.c   # (4, n - 1, 2): cubic, quadratic, linear, constant
+        self._coef = np.ascontiguousarray(
+            np.concatenate((c[:, :, 0].T, c[:, :, 1].T), axis=1))   # (n - 1, 8)
+        self._last = self._coef.shape[0] - 1
+        self._t0, self._t1 = path.t_start, path.t_end
+        self._held: dict[bool, RefSample] = {}
+
+    def _boundary(self, after: bool) -> RefSample:
+        held = self._held.get(after)
+        if held is None:
+            t = self._t1 + 1.0 if after else self._t0 - 1.0
+            held = self.path.sample(np.array([t])).row(0)
+            self._held[after] = held
+        return held
+
+    def sample(self, t: float) -> RefSample:
+        """The reference at time ``t`` with plain-float fields."""
+        if not self._t0 <= t <= self._t1:
+            return dataclasses.replace(self._boundary(t > self._t1), t=t)
+        i = int(self.knots.searchsorted(t, side='right')) - 1
+        i = 0 if i < 0 else (self._last if i > self._last else i)
+        d = t - float(self.knots[i])
+        a0, a1, a2, a3, b0, b1, b2, b3 = self._coef[i].tolist()
+        return sample_from_derivatives_scalar(
+            t, ((a0 * d + a1) * d + a2) * d + a3, ((b0 * d + b1) * d + b2) * d + b3,
+            (3.0 * a0 * d + 2.0 * a1) * d + a2, (3.0 * b0 * d + 2.0 * b1) * d + b2,
+            6.0 * a0 * d + 2.0 * a1, 6.0 * b0 * d + 2.0 * b1)

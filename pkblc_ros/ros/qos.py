@@ -1,0 +1,26 @@
+"""The QoS profiles of every topic the nodes use, in one place.
+
+* :data:`COMMAND`: reliable, volatile, depth 10 (``cmd_vel``, ``wheel_speeds``), like
+  ros2_control's controllers expect;
+* :data:`SENSOR`: best-effort, volatile, depth 10 (odometry: a best-effort reader matches reliable
+  and best-effort writers, so any robot's odometry is received);
+* :data:`LATCHED`: reliable, transient-local, depth 1 (``reference/path``: a late subscriber gets
+  the latest plan, as Nav2's ``plan`` topic does);
+* :data:`TRACKING`: reliable, volatile, depth 100 (the controller's ``~/tracking`` rows, so a
+  recorder misses none).
+"""
+from __future__ import annotations
+
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+
+def _profile(depth: int, reliability: ReliabilityPolicy,
+             durability: DurabilityPolicy = DurabilityPolicy.VOLATILE) -> QoSProfile:
+    return QoSProfile(depth=depth, reliability=reliability, durability=durability,
+                      history=HistoryPolicy.KEEP_LAST)
+
+
+COMMAND = _profile(10, ReliabilityPolicy.RELIABLE)
+SENSOR = _profile(10, ReliabilityPolicy.BEST_EFFORT)
+LATCHED = _profile(1, ReliabilityPolicy.RELIABLE, DurabilityPolicy.TRANSIENT_LOCAL)
+TRACKING = _profile(100, ReliabilityPolicy.RELIABLE)

@@ -1,0 +1,124 @@
+"""The controller against a foreign robot (test/fault_robot.py, a separate process): its period, a
+large replan read while driving, a rejected replan, the robot's clock stepping back, SIGTERM
+during a path's ingest.
+
+One robot process and one controller (PID: a stateful law, real time at 50 Hz, TwistStamped)
+serve every case, in order; the last case stops the controller."""
+from __future__ import annotations
+
+import signal
+import statistics
+import time
+from collections.abc import Iterator
+from typing import Any
+
+import pytest
+
+from ros_helpers import FaultRobotProcess, NodeProcess, RUNNING, wait_for  # noqa: I100
+
+RATE = 50.0
+PERIOD = 1.0 / RATE
+CONTROLLER = 'pkblc_ros.ros.controller_node'
+
+
+@pytest.fixture(scope='module')
+def rig(tmp_path_factory: Any) -> Iterator[tuple[FaultRobotProcess, NodeProcess]]:
+    logs = tmp_path_factory.mktemp('fault_timing')
+    robot = FaultRobotProcess(logs / 'robot.log', stamped=True)
+    ctl = NodeProcess(CONTROLLER, {'law': 'pid', 'rate_hz': RATE, 'enable_stamped_cmd_vel': True},
+                      logs / 'controller.log')
+    RUNNING.remove(ctl)   # it serves the module's tests: stopped here, not after each test
+    try:
+        assert ctl.wait_log('ready: law pid'), ctl.text()
+        robot.call('path', kind='line', speed=0.3, duration=120.0, lateral=0.05)
+        assert wait_for(lambda: any(c[1] != 0.0 for c in robot.cmds()), 20.0), ctl.text()
+        yield robot, ctl
+    finally:
+        ctl.stop(timeout=5.0)
+        robot.close()
+
+
+def _nonzero(c: tuple[float, ...]) -> bool:
+    return c[1] != 0.0 or c[2] != 0.0
+
+
+def test_one_command_per_period_at_the_rate(rig: Any) -> None:
+    robot, ctl = rig
+    time.sleep(1.0)                        # past the phase lock's acquisition
+    start = len(robot.cmds())
+    time.sleep(4.0)
+    cmds = robot.cmds(start)
+    assert all(_nonzero(c) for c in cmds)
+    # the robot receives them at the rate; their stamps (the controller's clock when each was
+    # sent) keep the period, whatever the robot's process adds to their receipt
+    received = [c[0] for c in cmds]
+    assert abs((len(cmds) - 1) / (received[-1] - received[0]) - RATE) <= 0.02 * RATE
+    stamps = [c[3] for c in cmds]
+    rate = (len(stamps) - 1) / (stamps[-1] - stamps[0])
+    intervals = [b - a for a, b in zip(stamps, stamps[1:])]
+    assert abs(rate - RATE) <= 0.02 * RATE, rate
+    assert statistics.pstdev(intervals) < 0.1 * PERIOD, statistics.pstdev(intervals)
+
+
+def test_a_large_replan_is_read_without_a_gap_in_the_commands(rig: Any) -> None:
+    robot, ctl = rig
+    start = len(robot.cmds())
+    sent = robot.call('path', kind='big', poses=100_000, speed=0.3)
+    assert sent['bytes'] > 7_000_000
+    assert ctl.wait_log('reference: 100000 poses', timeout=10.0), ctl.text()
+    time.sleep(max(sent['t_pub'] + 1.5 - time.monotonic(), 0.2))
+    cmds = robot.cmds(start)
+    # by the commands' stamps (when the controller sent them): the robot process also plays the
+    # planner, and its own publishing of the 8 MB plan delays its receipts
+    times = [c[3] for c in cmds if c[0] >= sent['t_pub'] - 0.1]
+    gaps = [b - a for a, b in zip(times, times[1:])]
+    assert cmds[-1][0] > sent['t_pub'] + 1.0
+    assert max(gaps) <= 2 * PERIOD, max(gaps)
+    assert all(_nonzero(c) for c in cmds)   # commanding throughout, then on the new path
+
+
+def test_a_rejected_replan_stops_the_robot_within_two_periods(rig: Any) -> None:
+    robot, ctl = rig
+    start = len(robot.cmds())
+    sent = robot.call('path', kind='line', speed=0.3, duration=20.0, nan_at=5)
+    assert wait_for(lambda: any(not _nonzero(c) for c in robot.cmds(start)), 2.0), ctl.text()
+    first_zero = next(c[0] for c in robot.cmds(start) if not _nonzero(c))
+    assert first_zero - sent['t_pub'] <= 2 * PERIOD, first_zero - sent['t_pub']
+    time.sleep(0.2)
+    assert all(not _nonzero(c) for c in robot.cmds(start) if c[0] > first_zero)
+    assert ctl.wait_log('reference path rejected: 1 of its 201 poses are not finite', 2.0)
+    assert ctl.proc.poll() is None
+    # the next good path is taken at once
+    again = len(robot.cmds())
+    sent = robot.call('path', kind='line', speed=0.3, duration=60.0)
+    assert wait_for(lambda: any(_nonzero(c) for c in robot.cmds(again)), 2.0), ctl.text()
+    first = next(c[0] for c in robot.cmds(again) if _nonzero(c))
+    assert first - sent['t_pub'] <= 2 * PERIOD
+
+
+def test_commands_resume_within_1_s_of_a_5_s_clock_step_back(rig: Any) -> None:
+    robot, ctl = rig
+    start = len(robot.cmds())
+    assert wait_for(lambda: sum(_nonzero(c) for c in robot.cmds(start)) > 10, 2.0)
+    step = robot.call('clock', offset=-5.0)['t']
+    robot.call('path', kind='line', speed=0.3, duration=60.0)   # the planner, on the new clock
+    time.sleep(2.0)
+    after = [c for c in robot.cmds(start) if step + 1.0 <= c[0] <= step + 2.0]
+    assert len(after) > 40 and all(_nonzero(c) for c in after), ctl.text()
+    jump = ctl.text().split('odometry time jumped back by ')[1].split(' s')[0]
+    assert 4.9 <= float(jump) <= 5.0, jump   # 5 s less the odometry messages in between
+
+
+def test_sigterm_during_a_large_ingest_stops_with_zero_within_0_3_s(rig: Any) -> None:
+    robot, ctl = rig
+    robot.call('path', kind='big', poses=100_000, speed=0.3)
+    time.sleep(0.05)
+    t0 = time.monotonic()
+    ctl.proc.send_signal(signal.SIGTERM)
+    code = ctl.proc.wait(timeout=5.0)
+    took = time.monotonic() - t0
+    assert code == 0, ctl.text()
+    time.sleep(0.1)
+    last = robot.cmds()[-1]
+    assert took <= 0.3, (took, last[0] - t0)
+    assert not _nonzero(last) and last[0] - t0 <= 0.3
