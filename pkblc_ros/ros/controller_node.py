@@ -83,6 +83,8 @@ PLL_GAIN = 0.05
 """Phase lock: each odometry message moves the schedule by this share of its phase error..."""
 PLL_SLEW = 0.01
 """... at most this share of a period (so the command interval stays the period)."""
+LOCK_RANGE = 0.2
+"""Phase lock: only to an odometry whose mean interval is within this share of the period."""
 GRACE = 0.75
 """Phase lock: when the step is due and this period's odometry has not come yet, wait for it up
 to this share of a period (then step from the latest)."""
@@ -194,6 +196,7 @@ class Controller(PkblcNode):
         self.odom_received: float | None = None
         self.odom_frame = ''
         self._odom_interval = 0.0        # smoothed arrival interval (s)
+        self._intervals = 0
         self._warned_empty_frame = False
         # counters (read by diagnostics and the report)
         self.rejected = 0
@@ -440,8 +443,10 @@ class Controller(PkblcNode):
         first = prev is None
         if prev is not None:
             gap = now - prev
-            self._odom_interval = (gap if self._odom_interval == 0.0
-                                   else 0.9 * self._odom_interval + 0.1 * gap)
+            # the running mean of the first 50 intervals, then an exponential average
+            self._intervals += 1
+            a = max(1.0 / self._intervals, 0.02)
+            self._odom_interval += a * (gap - self._odom_interval)
         self.odom, self.odom_ns, self.odom_received = pose, stamp_ns, now
         if self.cfg.odom_trigger:
             self._phase_lock(now, first)
@@ -489,7 +494,7 @@ class Controller(PkblcNode):
             self._due = now + MARGIN_MIN * period
             self._phase_var = 0.0
             return
-        if abs(self._odom_interval - period) >= 0.1 * period:
+        if abs(self._odom_interval - period) >= LOCK_RANGE * period:
             return   # another rate: no phase to lock to
         margin = min(max(3.0 * math.sqrt(self._phase_var), MARGIN_MIN * period),
                      MARGIN_MAX * period)
@@ -501,7 +506,7 @@ class Controller(PkblcNode):
     def _awaiting_odometry(self) -> bool:
         """Locked to an odometry of the control rate, and none came since the last step."""
         return (self.odom_received is not None and self.odom_received <= self._last_step
-                and abs(self._odom_interval - self.period) < 0.1 * self.period)
+                and abs(self._odom_interval - self.period) < LOCK_RANGE * self.period)
 
     def _tick(self, now: float) -> None:
         """The one step of the current period; the next is due a period after this one was
