@@ -83,9 +83,11 @@ PLL_GAIN = 0.05
 """Phase lock: each odometry message moves the schedule by this share of its phase error..."""
 PLL_SLEW = 0.01
 """... at most this share of a period (so the command interval stays the period)."""
+PAUSE = 3.0
+"""Phase lock: an odometry interval longer than this many periods is a pause, not the rate."""
 LOCK_RANGE = 0.2
 """Phase lock: only to an odometry whose mean interval is within this share of the period."""
-GRACE = 0.75
+GRACE = 0.9
 """Phase lock: when the step is due and this period's odometry has not come yet, wait for it up
 to this share of a period (then step from the latest)."""
 MARGIN_MIN = 0.025
@@ -443,10 +445,14 @@ class Controller(PkblcNode):
         first = prev is None
         if prev is not None:
             gap = now - prev
-            # the running mean of the first 50 intervals, then an exponential average
-            self._intervals += 1
-            a = max(1.0 / self._intervals, 0.02)
-            self._odom_interval += a * (gap - self._odom_interval)
+            if gap > PAUSE * self.period:
+                self._intervals = 0   # a pause, not the rate: estimate it anew, lock anew
+                first = True
+            else:
+                # the running mean of the first 50 intervals, then an exponential average
+                self._intervals += 1
+                a = max(1.0 / self._intervals, 0.02)
+                self._odom_interval += a * (gap - self._odom_interval)
         self.odom, self.odom_ns, self.odom_received = pose, stamp_ns, now
         if self.cfg.odom_trigger:
             self._phase_lock(now, first)
@@ -486,12 +492,12 @@ class Controller(PkblcNode):
         arrives: a margin of three standard deviations of the arrival phase (at least
         MARGIN_MIN, at most MARGIN_MAX of a period). The steps stay on the schedule, one
         per period; the odometry only shifts its phase, by at most PLL_SLEW of a period a step
-        (at once on the first message)."""
+        (at once on the first message and after a pause)."""
         period = self.period
         if self._due <= 0.0:
             return
-        if first:
-            self._due = now + MARGIN_MIN * period
+        if first:   # (re)lock at once, never within half a period of the last step
+            self._due = max(now + MARGIN_MIN * period, self._last_step + 0.5 * period)
             self._phase_var = 0.0
             return
         if abs(self._odom_interval - period) >= LOCK_RANGE * period:
