@@ -4,11 +4,12 @@ from __future__ import annotations
 from nav_msgs.msg import Path as PathMsg
 import rclpy
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 
 from pkblc_ros import topics
+from pkblc_ros.ros import qos
 from pkblc_ros.ros.conversions import time_to_ns
+from pkblc_ros.ros.waiting import take_message
 
 
 class Collector:
@@ -24,17 +25,14 @@ class Collector:
         self.context = rclpy.Context()
         rclpy.init(context=self.context, signal_handler_options=SignalHandlerOptions.NO)
         self.node = Node('bringup_collector', context=self.context)
-        latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                             durability=DurabilityPolicy.TRANSIENT_LOCAL,
-                             history=HistoryPolicy.KEEP_LAST)
         self._path = self.node.create_subscription(PathMsg, topics.REFERENCE_PATH,
-                                                   lambda msg: None, latched)
+                                                   lambda msg: None, qos.LATCHED)
         self._origin_ns: int | None = None
 
     def origin(self) -> int | None:
         """Stamp (ns) of the first pose of the latest reference path, None if none came."""
         while True:
-            got = self._path.handle.take_message(self._path.msg_type, self._path.raw)
+            got = take_message(self._path)
             if got is None:
                 return self._origin_ns
             if got[0].poses:

@@ -60,7 +60,7 @@ _XY = struct.Struct('<dd')
 def _decode_strided(raw: bytes | bytearray) -> DecodedPath | None:
     """The common case without a copy of the message: every pose's frame id of one length, so
     the poses after the first are equally spaced records, read through a strided view of the
-    bytes (a few small copies, each far below a millisecond; no index arrays). None when the
+    bytes (a few small strided copies, no index arrays). None when the
     message is anything else (:func:`pkblc_ros.cdr.path` decodes it then)."""
     if len(raw) < 20 or raw[:2] != cdr.CDR_LE:
         return None

@@ -1,8 +1,8 @@
 """The controller's path receiver: a helper process taking ``reference/path``, its bytes piped on.
 
 rclpy's take of a serialized message holds the interpreter lock for as long as the middleware
-needs to hand it over (tens of milliseconds for an 8 MB plan on a loaded 2-core box), which in
-the controller's own process would stall its control loop. This process subscribes to the path
+needs to hand it over, which for a large plan in the controller's own process would stall its
+control loop. This process subscribes to the path
 (raw, the controller's QoS) and writes every message to its stdout as a little-endian uint64
 length and the CDR bytes; the controller's worker thread reads them from the pipe (the reads
 release the lock) and prepares the path (:mod:`pkblc_ros.ros.path_ingest`). It exits when its
