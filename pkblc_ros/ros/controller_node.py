@@ -510,9 +510,12 @@ class Controller(PkblcNode):
         self._due += max(-PLL_SLEW * period, min(PLL_SLEW * period, PLL_GAIN * err))
 
     def _awaiting_odometry(self) -> bool:
-        """Locked to an odometry of the control rate, and none came since the last step."""
-        return (self.odom_received is not None and self.odom_received <= self._last_step
-                and abs(self._odom_interval - self.period) < LOCK_RANGE * self.period)
+        """None came since the last step, from an odometry locked to the control rate (or just
+        (re)locked, its rate not measured yet)."""
+        if self.odom_received is None or self.odom_received > self._last_step:
+            return False
+        return (self._intervals < 2
+                or abs(self._odom_interval - self.period) < LOCK_RANGE * self.period)
 
     def _tick(self, now: float) -> None:
         """The one step of the current period; the next is due a period after this one was
