@@ -8,7 +8,8 @@
   the robot (pre-serialized best-effort Odometry at the control rate, on a timed line); after a
   warm-up, the CPU time of all the controller's threads over a window (``/proc/PID/task/*/
   schedstat``, nanoseconds on the CPU) divided by the commands sent in it: the whole step (take
-  the odometry, the law, saturation, rate limit, publish), at 50 Hz.
+  the odometry, the law, saturation, rate limit, publish) and the middleware's own threads, at
+  50 Hz; beside it the main thread's alone (the control loop).
 * Jitter: the standard deviation of the interval between the commands' stamps (the controller's
   clock when each was sent) and the share of missed periods (an interval of more than 1.5
   periods counts round(interval / period) - 1), at 50 and 500 Hz; beside them the same figures of
@@ -54,10 +55,12 @@ def _env() -> None:
         os.environ['ROS_DOMAIN_ID'] = str(claim_domain())
 
 
-def cpu_ns(pid: int) -> int:
-    """CPU time of every thread of process ``pid`` so far (ns)."""
+def cpu_ns(pid: int, main_only: bool = False) -> int:
+    """CPU time of every thread of process ``pid`` so far (ns), or of its main thread."""
     total = 0
-    for f in glob.glob(f'/proc/{pid}/task/*/schedstat'):
+    pattern = (f'/proc/{pid}/task/{pid}/schedstat' if main_only
+               else f'/proc/{pid}/task/*/schedstat')
+    for f in glob.glob(pattern):
         try:
             total += int(Path(f).read_text().split()[0])
         except (OSError, ValueError, IndexError):
@@ -169,10 +172,12 @@ def run_law(law: str, rate: float, warmup: float, window: float) -> dict[str, An
                 nxt = t0 + k * period
             if cpu0 is None and clock() >= t_measure:
                 cpu0, n0 = cpu_ns(proc.pid), len(got['ctl'])
+                main0 = cpu_ns(proc.pid, main_only=True)
                 got['bare'].clear()
                 first_ctl = n0
             waiter.wait(max(0.0, min(nxt, t_end) - clock()))
         cpu1, n1 = cpu_ns(proc.pid), len(got['ctl'])
+        main1 = cpu_ns(proc.pid, main_only=True)
         ex.shutdown()
         node.destroy_node()
     finally:
@@ -187,6 +192,7 @@ def run_law(law: str, rate: float, warmup: float, window: float) -> dict[str, An
     if cpu0 is None or n1 - n0 < 10:
         raise RuntimeError(f'{law} at {rate} Hz: too few commands; see {log.name}')
     return {'law': law, 'rate': rate, 'cpu_ms_per_step': (cpu1 - cpu0) / (n1 - n0) / 1e6,
+            'main_cpu_ms_per_step': (main1 - main0) / (n1 - n0) / 1e6,
             'controller': _intervals(got['ctl'][first_ctl:], period),
             'bare': _intervals(got['bare'], period)}
 
@@ -260,22 +266,27 @@ def main(argv: list[str] | None = None) -> int:
           f'(with the LQR schedule {paths["path_lqr"]:.3f} s); target < 0.3 s')
     for r in runs:
         c, b = r['controller'], r['bare']
-        print(f'{r["law"]:<22} {r["rate"]:5.0f} Hz  CPU {r["cpu_ms_per_step"]:.3f} ms/step  '
+        print(f'{r["law"]:<22} {r["rate"]:5.0f} Hz  CPU {r["cpu_ms_per_step"]:.3f} ms/step '
+              f'(main thread {r["main_cpu_ms_per_step"]:.3f})  '
               f'interval std {c["std_ms"]:.3f} ms (bare {b["std_ms"]:.3f})  missed '
               f'{100 * c["missed_share"]:.2f} % (bare {100 * b["missed_share"]:.2f} %)  '
               f'rate {c["rate_hz"]:.2f} Hz')
         if r['rate'] == 50.0:
-            rows.append(docpage.Row(f'{r["law"]}: CPU per control step at 50 Hz',
-                                    r['cpu_ms_per_step'], 1e3 / r['rate'], 'ms',
-                                    'the period', higher=False, digits=3))
+            rows.append(docpage.Row(f'{r["law"]}: CPU per control step at 50 Hz (all threads)',
+                                    r['cpu_ms_per_step'], 0.3, 'ms', 'the target',
+                                    higher=False, digits=3))
+            rows.append(docpage.Row(f'{r["law"]}: CPU per control step at 50 Hz (main thread)',
+                                    r['main_cpu_ms_per_step'], 0.3, 'ms', 'the target',
+                                    higher=False, digits=3))
         rows.append(docpage.Row(f'{r["law"]}: command interval std at {r["rate"]:.0f} Hz',
                                 c['std_ms'], b['std_ms'], 'ms',
                                 'a bare rclpy timer node in the same run', higher=False,
                                 digits=3))
         if r['rate'] == 500.0:
-            rows.append(docpage.Row(f'{r["law"]}: missed periods at 500 Hz',
-                                    100 * c['missed_share'], max(100 * b['missed_share'], 1e-9),
-                                    '%', 'the bare timer node', higher=False, digits=2))
+            rows.append(docpage.Row(f'{r["law"]}: periods with a command at 500 Hz',
+                                    100 * (1 - c['missed_share']),
+                                    100 * (1 - b['missed_share']), '%',
+                                    'the bare timer node', digits=2))
     rows.append(docpage.Row('100 000-pose path decoded, checked, timed and splined',
                             paths['path'], 0.3, 's', 'the target', higher=False, digits=3))
     print('targets: CPU < 0.3 ms per step (mpc_grid < 1 ms); < 1 % missed at 500 Hz (but '
