@@ -25,6 +25,26 @@ controller:
     # it; the timer runs the step from the latest odometry when none came for a period
     odom_trigger: true
     warn_period: 2.0  # minimum time between repeated warnings [s] (> 0.0)
+    # configure and activate at start-up; false: stay unconfigured until ~/change_state (a
+    # lifecycle manager)
+    autostart: true
+    local_plan_horizon: 2.0  # ~/local_plan: how far ahead of the reference time [s] (> 0.0)
+    # time between ~/local_plan messages (built only while it has a subscriber) [s] (> 0.0)
+    local_plan_period: 0.2
+    diagnostics:
+      period: 1.0  # time between /diagnostics messages [s] (> 0.0)
+      # hardware_id of every status; empty = the node's namespace, else its name
+      hardware_id: ''
+      odom_rate_warn: 10.0  # WARN when odometry arrives slower than this; 0 = never [Hz] (>= 0.0)
+      # WARN when the latest odometry is older than this (ERROR beyond odom_timeout, where the
+      # command is zero) [s] (> 0.0)
+      odom_age_warn: 0.1
+      # WARN when at least this share of a period's commands were saturated (> 0.0 and <= 1.0)
+      saturation_warn: 0.5
+      # WARN when at least this share of a period's commands were rate-limited (> 0.0 and <= 1.0)
+      rate_limit_warn: 0.5
+      error_warn: 0.25  # WARN when a period's largest position error exceeds this [m] (> 0.0)
+      error_error: 1.0  # ERROR when a period's largest position error exceeds this [m] (> 0.0)
     robot:
       wheel_radius: 0.05  # wheel radius r [m] (> 0.0)
       wheel_separation: 0.3  # distance between the wheels L [m] (> 0.0)

@@ -27,6 +27,8 @@ class ZeroReason(enum.Enum):
     PATH_STALE = 'reference path is stale'
     NOT_STARTED = 'reference has not started'
     ENDED = 'reference has ended'
+    PAUSED = 'paused by ~/enable'
+    """Set by the node itself (its ``~/enable`` service), never by :func:`zero_reason`."""
 
 
 class PathState(enum.Enum):

@@ -29,6 +29,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
+from pkblc_ros.core.commanding import ZeroReason
 from pkblc_ros.core.params import Params, spec
 
 OK, WARN, ERROR = 0, 1, 2
@@ -36,12 +37,10 @@ OK, WARN, ERROR = 0, 1, 2
 
 LEVEL_NAMES = {OK: 'OK', WARN: 'WARN', ERROR: 'ERROR'}
 
-NO_PATH = 'no reference path'
-NOT_STARTED = 'reference has not started'
-ENDED = 'reference has ended'
-PAUSED = 'paused by ~/enable'
 INACTIVE = 'inactive'
-BENIGN_REASONS = frozenset({NO_PATH, NOT_STARTED, ENDED, PAUSED, INACTIVE})
+"""The reason shown while the node is not active (it then sends nothing)."""
+BENIGN_REASONS = frozenset({ZeroReason.NO_PATH.value, ZeroReason.NOT_STARTED.value,
+                            ZeroReason.ENDED.value, ZeroReason.PAUSED.value, INACTIVE})
 """Zero-command reasons that are not faults: the command is zero on purpose."""
 
 FAULT_WORDS = ('odometry', 'stale', 'rejected')
@@ -57,8 +56,8 @@ class DiagnosticsParams(Params):
 
     period: float = spec(1.0, description='time between /diagnostics messages', unit='s',
                          gt=0.0, read_only=True)
-    hardware_id: str = spec('', description='hardware_id of every status (the robot)',
-                            read_only=True)
+    hardware_id: str = spec('', description='hardware_id of every status; empty = the '
+                            "node's namespace, else its name", read_only=True)
     odom_rate_warn: float = spec(10.0, description='WARN when odometry arrives slower than '
                                  'this; 0 = never', unit='Hz', gt_eq=0.0)
     odom_age_warn: float = spec(0.1, description='WARN when the latest odometry is older than '

@@ -25,6 +25,10 @@ FloatArray = npt.NDArray[np.float64]
 
 CHECK_SPACING = 0.01
 """Time between the samples of :func:`limit_excesses` (s)."""
+MAX_SAMPLES = 20_000
+"""At most this many evenly spread times in :func:`limit_excesses` (a long path is checked more
+coarsely between its waypoints; every waypoint time and the middle of every segment are checked
+whatever the length)."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -52,8 +56,8 @@ class LimitExcess:
                 f'(limit {self.limit:.3g} {self.unit})')
 
 
-def limit_excesses(traj: Trajectory, robot: RobotParams, *,
-                   spacing: float = CHECK_SPACING) -> list[LimitExcess]:
+def limit_excesses(traj: Trajectory, robot: RobotParams, *, spacing: float = CHECK_SPACING,
+                   max_samples: int = MAX_SAMPLES) -> list[LimitExcess]:
     """The robot limits a trajectory exceeds, each with its worst point.
 
     Parameters
@@ -62,7 +66,9 @@ def limit_excesses(traj: Trajectory, robot: RobotParams, *,
         a planner's stamped path, or an analytic one).
     robot : the limits ``v_max``, ``omega_max``, ``wheel_speed_max`` and the geometry
         ``wheel_radius``, ``wheel_separation``.
-    spacing : time between samples (s); the waypoint times of a TimedPath are sampled too.
+    spacing : time between samples (s); a TimedPath's waypoint times and the middle of each of
+        its segments are sampled too.
+    max_samples : at most this many evenly spread times.
 
     Returns
     -------
@@ -70,11 +76,12 @@ def limit_excesses(traj: Trajectory, robot: RobotParams, *,
         In the order speed, turn rate, wheel speed; empty when the robot can follow the path
         (a relative tolerance of 1e-9 absorbs rounding at a limit).
     """
-    n = max(2, int(math.ceil(traj.span / spacing)) + 1)
+    n = min(max(2, int(math.ceil(traj.span / spacing)) + 1), max(2, max_samples))
     t = np.linspace(traj.t_start, traj.t_end, n)
     waypoints = getattr(traj, 'waypoints', None)
     if waypoints is not None:
-        t = np.union1d(t, np.asarray(waypoints)[:, 0])
+        knots = np.asarray(waypoints)[:, 0]
+        t = np.concatenate((t, knots, 0.5 * (knots[1:] + knots[:-1])))
     v, omega = traj.speed_and_turn_rate(t)
     v, omega = np.abs(np.asarray(v)), np.abs(np.asarray(omega))
     half_l = 0.5 * robot.wheel_separation * omega

@@ -22,6 +22,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from pkblc_ros.core.disturbances import ScenarioParams
+from pkblc_ros.core.health import DiagnosticsParams
 from pkblc_ros.core.params import FieldInfo, Params
 from pkblc_ros.core.robot import RobotParams
 from pkblc_ros.offline.writer import WriterParams
@@ -86,19 +87,49 @@ def _nodes() -> tuple[NodeInterface, ...]:
     array = 'std_msgs/msg/Float64MultiArray'
     return (
         NodeInterface('controller', (
-            Endpoint('sub', 'odom', odom, SENSOR, 'the robot pose (stamp, frame, pose)'),
-            Endpoint('sub', 'reference/path', path, LATCHED,
-                     'the stamped reference (every pose stamped with its time)'),
+            Endpoint('sub', 'odom', odom, SENSOR, 'the robot pose (stamp, frame, pose)',
+                     'configured'),
+            Endpoint('sub', 'reference/path', path, LATCHED + ' (volatile with '
+                     'path_durability:=volatile)', 'the reference: timed by its stamps or '
+                     'profiled (path_timing)', 'configured; taken by a helper process '
+                     '(pkblc_ros.ros.path_receiver) unless path_receiver:=false'),
             Endpoint('pub', 'cmd_vel', 'geometry_msgs/msg/Twist', RELIABLE, 'the command',
-                     'geometry_msgs/msg/TwistStamped with enable_stamped_cmd_vel'),
+                     'configured; geometry_msgs/msg/TwistStamped with enable_stamped_cmd_vel'),
             Endpoint('pub', 'wheel_speeds', array, RELIABLE, '[left, right] wheel speeds (rad/s)',
-                     'publish_wheel_speeds'),
+                     'configured, publish_wheel_speeds'),
             Endpoint('pub', '~/tracking', array, 'reliable, volatile, depth 100',
-                     'one row per command (pkblc_ros.topics.TRACKING_FIELDS)',
-                     'computed only while it has a subscriber'),
+                     'one row per command (pkblc_ros.core.tracking.TRACKING_FIELDS)',
+                     'configured; computed only while it has a subscriber'),
+            Endpoint('pub', '/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray', RELIABLE,
+                     'OK / WARN / ERROR of odometry, reference, command, limits, tracking '
+                     '(pkblc_ros.core.health)', 'configured, every diagnostics.period'),
+            Endpoint('pub', '~/local_plan', path, RELIABLE, 'the next local_plan_horizon '
+                     'seconds of the reference, each pose stamped with its time',
+                     'configured; built only while it has a subscriber'),
+            Endpoint('srv', '~/enable', 'std_srvs/srv/SetBool', 'services', 'false: pause (a '
+                     'zero command through the rate limit); true: track the current path'),
+            Endpoint('srv', '~/change_state', 'lifecycle_msgs/srv/ChangeState', 'services',
+                     'lifecycle transitions (configure, activate, deactivate, cleanup, '
+                     'shutdown)'),
+            Endpoint('srv', '~/get_state', 'lifecycle_msgs/srv/GetState', 'services',
+                     'the lifecycle state'),
+            Endpoint('srv', '~/get_available_states', 'lifecycle_msgs/srv/GetAvailableStates',
+                     'services', 'the lifecycle states'),
+            Endpoint('srv', '~/get_available_transitions',
+                     'lifecycle_msgs/srv/GetAvailableTransitions', 'services',
+                     'the transitions from the current state'),
+            Endpoint('srv', '~/get_transition_graph',
+                     'lifecycle_msgs/srv/GetAvailableTransitions', 'services',
+                     'every transition'),
+            Endpoint('pub', '~/transition_event', 'lifecycle_msgs/msg/TransitionEvent',
+                     'reliable, volatile', 'each lifecycle transition',
+                     'always (rcl_lifecycle\'s own publisher)'),
         ), (
             ParamGroup('', ControllerNodeParams),
-            ParamGroup('robot', RobotParams, 'the limits the command is saturated to'),
+            ParamGroup('robot', RobotParams, 'the limits the command is saturated and '
+                       'rate-limited to'),
+            ParamGroup('diagnostics', DiagnosticsParams, 'the thresholds of /diagnostics '
+                       '(pkblc_ros.core.health)'),
             ParamGroup('<law>', None, 'the gains of the selected law, declared from its params '
                        'dataclass (see docs/laws.md), e.g. `pkblc.k_y`; all writable at run '
                        'time'),

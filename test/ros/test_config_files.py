@@ -6,6 +6,7 @@ from pathlib import Path
 
 import yaml
 
+from pkblc_ros.core.health import DiagnosticsParams
 from pkblc_ros.core.laws import LAW_NAMES, law_class
 from pkblc_ros.core.robot import RobotParams
 from pkblc_ros.ros.controller_node import ControllerNodeParams
@@ -34,6 +35,7 @@ def test_controller_yaml_holds_every_law_with_valid_gains() -> None:
     node = {k: v for k, v in p.items() if not isinstance(v, dict)}
     ControllerNodeParams.from_mapping(node)
     RobotParams.from_mapping(p['robot'])
+    assert DiagnosticsParams.from_mapping(p['diagnostics']) == DiagnosticsParams()
     for law in LAW_NAMES:
         cls = law_class(law).Params
         assert set(p[law]) == {f.name for f in cls.fields()}, law

@@ -7,7 +7,8 @@ import math
 
 import pytest
 
-from pkblc_ros.core.health import (assess, DiagnosticsParams, ERROR, HealthRecord, OK, PAUSED,
+from pkblc_ros.core.commanding import ZeroReason
+from pkblc_ros.core.health import (assess, DiagnosticsParams, ERROR, HealthRecord, INACTIVE, OK,
                                    reason_level, WARN, ZeroCommandLog)
 from pkblc_ros.errors import ConfigError
 from pkblc_ros.ros.logs import ReasonThrottle
@@ -43,7 +44,8 @@ def test_a_robot_tracking_well_is_ok_everywhere() -> None:
     ({'zero_reason': 'odometry is stale'}, 'command', ERROR),
     ({'zero_reason': 'no odometry yet'}, 'command', ERROR),
     ({'zero_reason': 'something new'}, 'command', WARN),
-    ({'zero_reason': PAUSED}, 'command', OK),
+    ({'zero_reason': ZeroReason.PAUSED.value}, 'command', OK),
+    ({'zero_reason': INACTIVE}, 'command', OK),
     ({'zero_reason': 'reference has ended', 'tau': 61.0}, 'command', OK),
     ({'saturated': 25}, 'limits', WARN),                          # 50 % >= saturation_warn
     ({'saturated': 24}, 'limits', OK),
@@ -83,6 +85,11 @@ def test_reason_levels() -> None:
     assert reason_level('') == OK and reason_level('no reference path') == OK
     assert reason_level('odometry rejected') == ERROR
     assert reason_level('the latest reference path was rejected') == ERROR
+    levels = {r: reason_level(r.value) for r in ZeroReason}
+    assert levels == {ZeroReason.NO_ODOMETRY: ERROR, ZeroReason.ODOMETRY_STALE: ERROR,
+                      ZeroReason.NO_PATH: OK, ZeroReason.PATH_REJECTED: ERROR,
+                      ZeroReason.PATH_STALE: ERROR, ZeroReason.NOT_STARTED: OK,
+                      ZeroReason.ENDED: OK, ZeroReason.PAUSED: OK}
 
 
 def test_zero_command_log_says_once_what_stopped_and_what_cleared() -> None:

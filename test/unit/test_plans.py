@@ -55,6 +55,18 @@ def test_limits_exactly_at_the_value_are_not_excesses() -> None:
     assert [e.quantity for e in limit_excesses(traj, RobotParams(v_max=0.9 * v))] == ['speed']
 
 
+def test_a_long_path_is_checked_in_bounded_samples() -> None:
+    # 2 000 s of timed waypoints at 0.02 s with one fast stretch: found with the sample bound
+    # (every knot and segment middle is checked)
+    t = np.arange(100_001) * 0.02
+    x = 0.5 * t
+    x[50_000:] += 5.0          # a 5 m jump within 0.02 s: 250 m/s there
+    path = TimedPath(t, x, np.zeros_like(t))
+    out = limit_excesses(path, RobotParams(), max_samples=1_000)
+    assert [e.quantity for e in out][:1] == ['speed'] and out[0].value > 10.0
+    assert abs(out[0].t - 1000.0) < 1.0
+
+
 def test_plan_window_is_the_next_horizon_of_the_reference() -> None:
     traj = make_trajectory('figure_eight')
     t, x, y, th = plan_window(traj, 3.0, horizon=2.0, spacing=0.1)
