@@ -18,6 +18,13 @@
 * Every command goes through the core saturation, then the rate limit (zero commands too: a stop
   ramps down at the limits), except the final zero on SIGINT / SIGTERM. When the command is zero
   instead of the law's is decided in one place, :func:`pkblc_ros.core.commanding.zero_reason`.
+* A managed node (:mod:`rclpy.lifecycle`): with ``autostart`` (default) it configures and
+  activates itself at start-up; with ``autostart:=false`` it waits unconfigured for
+  ``~/change_state`` (a lifecycle manager). Parameters are declared at start-up; configure builds
+  the law, publishers and subscriptions; inactive, it sends nothing (deactivate sends one zero
+  command). ``~/enable`` (std_srvs/SetBool) pauses (zero through the rate limit) and resumes;
+  ``/diagnostics`` and ``~/local_plan`` report while configured
+  (:mod:`pkblc_ros.ros.supervision`). Warnings are throttled per reason (``warn_period``).
 
 Modes: ``realtime`` sends exactly one command per period of ``rate_hz`` from the latest odometry
 (law dt = the period), phase-locked to the odometry with ``odom_trigger``; ``lockstep`` computes
@@ -45,13 +52,16 @@ from nav_msgs.msg import Odometry, Path
 import numpy as np
 from rclpy.duration import Duration
 from rclpy.executors import SingleThreadedExecutor
+from rclpy.lifecycle import LifecycleNodeMixin, LifecycleState, TransitionCallbackReturn
 from rclpy.qos_overriding_options import QoSOverridingOptions
 from rclpy.serialization import deserialize_message
 from rclpy.subscription import Subscription
 from std_msgs.msg import Float64MultiArray
+from std_srvs.srv import SetBool
 
 from pkblc_ros import topics
 from pkblc_ros.core.commanding import PathState, Situation, zero_reason, ZeroReason
+from pkblc_ros.core.health import DiagnosticsParams, INACTIVE, ZeroCommandLog
 from pkblc_ros.core.laws import law_class, make_law
 from pkblc_ros.cdr import odometry_from_cdr
 from pkblc_ros.core.laws.base import Law, Reference
@@ -59,15 +69,19 @@ from pkblc_ros.core.params import Params, spec
 from pkblc_ros.core.robot import rate_limit, RobotParams, saturate, twist_to_wheels, within_limits
 from pkblc_ros.core.tracking import TRACKING_FIELDS, TRACKING_INPUTS, tracking_rows
 from pkblc_ros.core.trajectories import PathSampler, TimedPath
+from pkblc_ros.errors import ConfigError, PkblcError
 from pkblc_ros.ros import qos
+from pkblc_ros.ros.qos import DURABILITIES, path_qos
 from pkblc_ros.ros.conversions import (ns_to_time, odometry_pose, quaternion_to_yaw, time_to_ns,
                                        tracking_message)
 from pkblc_ros.ros.node_main import exit_now, main_for, PkblcNode, TICK
+from pkblc_ros.ros.logs import ReasonThrottle
 from pkblc_ros.ros.params import ParamsBinding
 from pkblc_ros.ros.path_ingest import (FRAME_POLICIES, PathRules, PathWorker, prepare_path,
                                        PreparedPath, RejectedPath, TIMINGS)
 from pkblc_ros.ros.path_receiver import read_messages
 from pkblc_ros.ros.raw import try_template
+from pkblc_ros.ros.supervision import Supervision
 from pkblc_ros.ros.waiting import make_waiter
 
 __all__ = ['Controller', 'ControllerNodeParams', 'main', 'TRACKING_INPUTS', 'tracking_rows']
@@ -157,13 +171,27 @@ class ControllerNodeParams(Params):
                                'control loop); false: in this process', read_only=True)
     end_timeout: float = spec(10.0, description='after the path\'s end, stop converging onto its '
                               'last pose after this long', unit='s', gt_eq=0.0)
+    path_durability: str = spec('transient_local', description='durability of the path '
+                                'subscription: transient_local (a latched reference published '
+                                'before the controller started still arrives) or volatile (a '
+                                "planner's plan topic, e.g. Nav2's, which a transient-local "
+                                'reader does not match)', one_of=DURABILITIES, read_only=True)
+    autostart: bool = spec(True, description='configure and activate at start-up; false: stay '
+                           'unconfigured until ~/change_state (a lifecycle manager)',
+                           read_only=True)
+    local_plan_horizon: float = spec(2.0, description='~/local_plan: how far ahead of the '
+                                     'reference time', unit='s', gt=0.0)
+    local_plan_period: float = spec(0.2, description='time between ~/local_plan messages (built '
+                                    'only while it has a subscriber)', unit='s', gt=0.0,
+                                    read_only=True)
 
 
-class Controller(PkblcNode):
+class Controller(LifecycleNodeMixin, PkblcNode):
     """The controller node (see the module docstring)."""
 
     def __init__(self, **kwargs: Any) -> None:
-        super().__init__('controller', **kwargs)
+        PkblcNode.__init__(self, 'controller', **kwargs)
+        LifecycleNodeMixin.__init__(self)
         self.cfg = ParamsBinding(self, ControllerNodeParams, prefix='',
                                  on_change=self._on_node_params).value
         cfg = self.cfg
@@ -173,6 +201,8 @@ class Controller(PkblcNode):
                                            on_change=self._on_robot)
         self._gains = ParamsBinding(self, law_cls.Params, prefix=cfg.law,
                                     on_change=self._on_gains)
+        self._diag_params = ParamsBinding(self, DiagnosticsParams, prefix='diagnostics',
+                                          on_change=self._on_diagnostics)
         self.robot: RobotParams = self._robot_params.value
         self.law: Law = make_law(cfg.law, self._gains.value, self.robot)  # the current one
         self._told = type(self.law).commanded is not Law.commanded
@@ -222,8 +252,109 @@ class Controller(PkblcNode):
         self._due = 0.0
         self._phase_var = 0.0
         self._last_step = 0.0
+        self.commanding = False
+        """True only in the lifecycle's active state: otherwise the node sends nothing."""
+        self.enabled = True
+        """~/enable: False pauses (a zero command through the rate limit)."""
+        self.configured = False
+        self.generation = 0
+        """Counts configure / cleanup: the hot loop rebuilds its wait set when it changes."""
+        self._throttle = ReasonThrottle(self.get_logger(), lambda: self.cfg.warn_period)
+        self._zlog = ZeroCommandLog()
+        self._max_error = _NAN            # the largest position error since the diagnostics
+        self.supervision: Supervision | None = None
+        # what configure creates and cleanup destroys (None while unconfigured)
+        self._odom_sub: Subscription | None = None
+        self._path_sub: Subscription | None = None
+        self._receiver: subprocess.Popen[bytes] | None = None
+        self._receiver_gone = False
+        self.cmd_pub: Any = None
+        self.wheel_pub: Any = None
+        self.tracking_pub: Any = None
+        self._worker: PathWorker | None = None
+        self._report_inputs: array.array[float] | None = (
+            array.array('d') if cfg.report_path else None)
+        self._laws: list[Law] = [self.law]   # every law (gains) in force during the run
+        self._inputs = array.array('d', [_NAN] * len(TRACKING_INPUTS))
+        self.create_service(SetBool, '~/enable', self._on_enable)
+        if cfg.autostart:
+            if self.trigger_configure() != TransitionCallbackReturn.SUCCESS:
+                raise ConfigError(f'configure failed: {self._failure}')
+            self.trigger_activate()
+
+    # ---- lifecycle ------------------------------------------------------------------------
+    _failure = ''
+
+    def on_configure(self, state: LifecycleState) -> TransitionCallbackReturn:
+        """Parameters read, law built, publishers, subscriptions and reports created."""
+        try:
+            self._configure()
+        except (PkblcError, ValueError) as err:
+            self._failure = str(err)
+            self.get_logger().error(f'configure failed: {err}')
+            self._release()
+            return TransitionCallbackReturn.FAILURE
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:
+        """Commanding from the next control step, from rest (the rate limit's memory is zero)."""
+        self._prev[0, 0] = self._prev[0, 1] = 0.0
+        self._last_cmd = (0.0, 0.0)
         self.commanding = True
-        """False: the node sends nothing (a lifecycle node's inactive state)."""
+        self.get_logger().info('active: commanding')
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_deactivate(self, state: LifecycleState) -> TransitionCallbackReturn:
+        """One zero command at once, then silence."""
+        self.commanding = False
+        self._send_final_zero()
+        self._logged_reason = None
+        self._zlog = ZeroCommandLog()
+        self.get_logger().info('inactive: one zero command sent, silent until activated')
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_cleanup(self, state: LifecycleState) -> TransitionCallbackReturn:
+        """Back to unconfigured: publishers, subscriptions and the path dropped."""
+        self._release()
+        self.get_logger().info('unconfigured')
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_shutdown(self, state: LifecycleState) -> TransitionCallbackReturn:
+        """Finalized: a zero command if it was active, the report written, everything released
+        (the process stays, answering get_state, until it is stopped)."""
+        if self.commanding:
+            self.commanding = False
+            self._send_final_zero()
+        self._finish()
+        self._release()
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_error(self, state: LifecycleState) -> TransitionCallbackReturn:
+        self.commanding = False
+        self._release()
+        return TransitionCallbackReturn.SUCCESS
+
+    def _on_enable(self, request: SetBool.Request, response: SetBool.Response) -> SetBool.Response:
+        self.enabled = bool(request.data)
+        what = 'enabled: tracking the current path' if self.enabled else \
+            'disabled: zero command (through the rate limit)'
+        if not self.commanding:
+            what += ' (not active: applies once activated)'
+        self.get_logger().info(f'~/enable: {what}')
+        response.success = True
+        response.message = what
+        return response
+
+    def _on_diagnostics(self, old: DiagnosticsParams, new: DiagnosticsParams) -> None:
+        if self.supervision is not None:
+            self.supervision.params = new
+
+    def _configure(self) -> None:
+        cfg = self.cfg
+        self.law = make_law(cfg.law, self._gains.value, self.robot)
+        self._new_law()
+        self.state = self.law.init_state(1)
+        self._told = type(self.law).commanded is not Law.commanded
 
         qos_opts = QoSOverridingOptions.with_default_policies()
         # every message of the hot path is serialized once and patched per publish (ros.raw)
@@ -253,11 +384,6 @@ class Controller(PkblcNode):
         self.tracking_msg = tracking_message()
         # an array.array('d') takes the generated setter's fast path (no per-element checks)
         self.tracking_msg.data = array.array('d', [_NAN] * len(TRACKING_FIELDS))
-        # report_path: the inputs of every command's row, evaluated at exit (tracking_rows)
-        self._report_inputs: array.array[float] | None = (
-            array.array('d') if cfg.report_path else None)
-        self._inputs = array.array('d', [_NAN] * len(TRACKING_INPUTS))
-        self._laws: list[Law] = [self.law]   # every law (gains) in force during the run
         self._tracking_raw = try_template(
             self.tracking_msg, [f'data[{i}]' for i in range(len(TRACKING_FIELDS))], logger=log)
 
@@ -267,16 +393,18 @@ class Controller(PkblcNode):
         self._worker = PathWorker(self._prepare, on_error=self.get_logger().error)
         # raw: the path is decoded from its CDR bytes on the worker (path_ingest), taken by the
         # receiver process when there is one (path_receiver)
-        self._receiver: subprocess.Popen[bytes] | None = None
         self._receiver_gone = False
         if cfg.path_receiver:
             self._receiver = self._start_receiver()
         if self._receiver is None:
-            self.create_subscription(Path, topics.REFERENCE_PATH, self._worker.submit,
-                                     qos.LATCHED, raw=True)
-        self._odom_sub: Subscription | None = None
+            self._path_sub = self._subscribe_path()
+        self._odom_sub = None
         if not self.lockstep:
             self._subscribe_odom()
+        dp = self._diag_params.value
+        self.supervision = Supervision(self, dp, plan_period=cfg.local_plan_period)
+        self.configured = True
+        self.generation += 1
         self.get_logger().info(
             f'ready: law {cfg.law}, {cfg.mode}'
             + ('' if self.lockstep else f' at {cfg.rate_hz} Hz')
@@ -284,6 +412,32 @@ class Controller(PkblcNode):
             f'{self.cmd_pub.topic_name}'
             + (f', rate limits {self.robot.accel_v} m/s^2, {self.robot.accel_omega} rad/s^2'
                if self.robot.rate_limited else ''))
+
+    def _release(self) -> None:
+        """Destroy what :meth:`_configure` created (what exists of it); the path is dropped."""
+        if self.supervision is not None:
+            self.supervision.destroy()
+            self.supervision = None
+        if self._worker is not None:
+            self._worker.close()
+            self._worker = None
+        receiver, self._receiver = self._receiver, None
+        if receiver is not None:
+            receiver.kill()   # not waited for: it ends at once
+        self._receiver_gone = False
+        for sub in (self._odom_sub, self._path_sub):
+            if sub is not None:
+                self.destroy_subscription(sub)
+        self._odom_sub = self._path_sub = None
+        for pub in (self.cmd_pub, self.wheel_pub, self.tracking_pub):
+            if pub is not None:
+                self.destroy_publisher(pub)
+        self.cmd_pub = self.wheel_pub = self.tracking_pub = None
+        self.path, self.sampler, self.path_state = None, None, PathState.NONE
+        self.odom, self.odom_received, self._last_key = None, None, None
+        self.zero_reason = ZeroReason.NO_ODOMETRY
+        self.configured = False
+        self.generation += 1
 
     # ---- parameters -----------------------------------------------------------------------
     def _on_gains(self, old: Params, new: Params) -> None:
@@ -310,6 +464,15 @@ class Controller(PkblcNode):
         self.cfg = new
 
     # ---- reference ------------------------------------------------------------------------
+    def _subscribe_path(self) -> Subscription:
+        """The path subscription in this process (raw: decoded on the worker)."""
+        return self.create_subscription(Path, topics.REFERENCE_PATH, self._path_bytes,
+                                        path_qos(self.cfg.path_durability), raw=True)
+
+    def _path_bytes(self, raw: bytes) -> None:
+        if self._worker is not None:
+            self._worker.submit(raw)
+
     def _start_receiver(self) -> subprocess.Popen[bytes] | None:
         """The path receiver process on this node's resolved path topic, and the thread that
         reads its pipe into the worker (None when it cannot start: the path is then taken in
@@ -319,7 +482,7 @@ class Controller(PkblcNode):
         try:
             proc = subprocess.Popen(
                 [sys.executable, '-m', 'pkblc_ros.ros.path_receiver', topic,
-                 f'{self.get_name()}_path_receiver'],
+                 f'{self.get_name()}_path_receiver', self.cfg.path_durability],
                 stdin=subprocess.PIPE, stdout=subprocess.PIPE, env=env)
         except OSError as err:
             self.get_logger().warning(f'no path receiver process ({err}): the path is taken in '
@@ -328,9 +491,13 @@ class Controller(PkblcNode):
         assert proc.stdout is not None
         stdout = proc.stdout
 
+        worker = self._worker
+        assert worker is not None   # created before the receiver
+
         def pipe() -> None:
-            read_messages(stdout, self._worker.submit)
-            self._receiver_gone = True   # the control thread subscribes itself (poll_path)
+            read_messages(stdout, worker.submit)
+            if self._receiver is proc:   # not stopped on purpose (cleanup, stop)
+                self._receiver_gone = True   # the control thread subscribes itself (poll_path)
         threading.Thread(target=pipe, name='path_pipe', daemon=True).start()
         return proc
 
@@ -346,13 +513,14 @@ class Controller(PkblcNode):
 
     def poll_path(self) -> bool:
         """Install the worker's latest result, if any (control thread; True when one came)."""
+        if self._worker is None:
+            return False
         if self._receiver_gone:
             self._receiver_gone = False
             self._receiver = None
             self.get_logger().warning('the path receiver process ended: the path is taken in '
                                       'the control process from now on')
-            self.create_subscription(Path, topics.REFERENCE_PATH, self._worker.submit,
-                                     qos.LATCHED, raw=True)
+            self._path_sub = self._subscribe_path()
         res = self._worker.take()
         if res is None:
             return False
@@ -396,8 +564,9 @@ class Controller(PkblcNode):
             Odometry, topics.ODOM, self._on_odom_raw, qos.SENSOR,
             qos_overriding_options=QoSOverridingOptions.with_default_policies(), raw=True)
 
-    def _warn(self, text: str) -> None:
-        self.get_logger().warning(text, throttle_duration_sec=self.cfg.warn_period)
+    def _warn(self, reason: str, text: str) -> None:
+        """A warning throttled per ``reason`` (warn_period, read at each call)."""
+        self._throttle.warn(reason, text)
 
     def _on_odom_raw(self, raw: bytes) -> None:
         fast = odometry_from_cdr(raw)
@@ -417,8 +586,8 @@ class Controller(PkblcNode):
         """One odometry message: its stamp, frame and pose (None = non-finite or degenerate)."""
         if pose is None:
             self.rejected += 1
-            self._warn(f'odometry rejected (non-finite or degenerate pose); {self.rejected} '
-                       'so far')
+            self._warn('rejected odometry', 'odometry rejected (non-finite or degenerate '
+                       f'pose); {self.rejected} so far')
             return
         if frame != self.odom_frame:
             self._odom_frame_changed(frame)
@@ -427,8 +596,8 @@ class Controller(PkblcNode):
             if back <= self.cfg.time_jump_threshold:
                 if not self.lockstep:
                     self.out_of_order += 1
-                    self._warn(f'odometry older than the previous one ignored; '
-                               f'{self.out_of_order} so far')
+                    self._warn('odometry out of order', 'odometry older than the previous '
+                               f'one ignored; {self.out_of_order} so far')
                     return
             else:
                 self._time_jump(back)
@@ -468,8 +637,9 @@ class Controller(PkblcNode):
                     f'odometry has an empty frame_id: taken as {self.cfg.odom_frame!r} '
                     '(odom_frame)')
         elif frame != self.cfg.odom_frame:
-            self._warn(f'odometry is in frame {frame!r}, expected {self.cfg.odom_frame!r} '
-                       '(odom_frame); paths are checked against the odometry\'s frame')
+            self._warn('odometry frame', f'odometry is in frame {frame!r}, expected '
+                       f'{self.cfg.odom_frame!r} (odom_frame); paths are checked against the '
+                       'odometry\'s frame')
 
     def _time_jump(self, back: float) -> None:
         """Odometry time went back by more than the threshold: restart the law and the latest
@@ -533,19 +703,27 @@ class Controller(PkblcNode):
     def run(self, executor: SingleThreadedExecutor, stop: threading.Event) -> None:
         """The hot loop: wait on the odometry (and the path's arrival) until the next step is
         due, then step."""
-        while not stop.is_set() and self._odom_sub is None:   # lock-step: until the path came
-            executor.spin_once(timeout_sec=TICK)
-            self.poll_path()
-        if stop.is_set():
-            return
-        waiter = make_waiter(self, [self._odom_sub], executor)
+        while not stop.is_set() and not self.done:
+            if self._odom_sub is None:   # not configured, or lock-step before the first path
+                executor.spin_once(timeout_sec=TICK)
+                if self._worker is not None:
+                    self.poll_path()
+                continue
+            self._hot_loop(executor, stop, self.generation)
+
+    def _hot_loop(self, executor: SingleThreadedExecutor, stop: threading.Event,
+                  generation: int) -> None:
+        """Until stopped, or until a configure / cleanup changes the node's entities."""
+        # the reports' timers are called by the waiter itself, without an executor pass
+        timers = self.supervision.timers if self.supervision is not None else []
+        waiter = make_waiter(self, [self._odom_sub], executor, timers=timers)
         if self.lockstep:
-            while not stop.is_set():
+            while not stop.is_set() and self.generation == generation:
                 waiter.wait(TICK)
             return
         self._due = time.monotonic() + self.period
         grace = GRACE * self.period if self.cfg.odom_trigger else 0.0
-        while not stop.is_set():
+        while not stop.is_set() and self.generation == generation:
             now = time.monotonic()
             due = self._due
             if now >= due and (now >= due + grace or not self._awaiting_odometry()):
@@ -575,9 +753,13 @@ class Controller(PkblcNode):
     def _control(self, now: float, cmd_ns: int) -> None:
         """One control step: the law's command or zero (with its reason), saturated, rate
         limited, published."""
-        if self._worker.has_result or self._receiver_gone:
+        if self._receiver_gone or (self._worker is not None and self._worker.has_result):
             self.poll_path()
         if not self.commanding:
+            return
+        if not self.enabled:
+            self.zero_reason = ZeroReason.PAUSED
+            self._zero(ZeroReason.PAUSED, cmd_ns)
             return
         if self._anchor and self.odom is not None:
             self.path_origin_ns = self.odom_ns
@@ -609,7 +791,9 @@ class Controller(PkblcNode):
             v, w = 0.0, 0.0
         if self._logged_reason is not None:
             self._logged_reason = None
-            self.get_logger().info('commanding')
+            line = self._zlog.tracking(now)
+            if line is not None:
+                self.get_logger().info(line)
         self._publish(v, w, cmd_ns)
         self._last_cmd = (v, w)
         self._prev[0, 0], self._prev[0, 1] = v, w
@@ -617,7 +801,10 @@ class Controller(PkblcNode):
         saturated = bool(sat[0])
         self.saturated_count += saturated
         self.last_tau = tau
-        self.last_error = math.hypot(sample.x - pose[0], sample.y - pose[1])
+        err = math.hypot(sample.x - pose[0], sample.y - pose[1])
+        self.last_error = err
+        if not err <= self._max_error:   # NaN: the first since the diagnostics took it
+            self._max_error = err
         self._track_inputs(self.odom_ns * 1e-9, tau, pose,
                            (sample.x, sample.y, sample.theta, sample.v),
                            (float(raw[0, 0]), float(raw[0, 1])), 1.0 if saturated else 0.0, v, w)
@@ -651,7 +838,9 @@ class Controller(PkblcNode):
             text = reason.value
             if reason is ZeroReason.PATH_REJECTED and self.path_rejection:
                 text += f' ({self.path_rejection})'
-            self.get_logger().info(f'zero command: {text}')
+            line = self._zlog.zero(text, time.monotonic())
+            if line is not None:
+                self.get_logger().info(line)
         v, w = self._stop_command()
         self._publish(v, w, cmd_ns)
         self._last_cmd = (v, w)
@@ -734,24 +923,61 @@ class Controller(PkblcNode):
             'paths_accepted': self.paths_accepted, 'paths_rejected': self.paths_rejected,
         }
 
+    def take_max_error(self) -> float:
+        """The largest position error since the last call (NaN: no tracking command)."""
+        err, self._max_error = self._max_error, _NAN
+        return err
+
+    def path_frame(self) -> str:
+        """The frame the reference is taken in (the odometry's)."""
+        return self.odom_frame or self.cfg.odom_frame
+
+    def status_reason(self) -> str:
+        """Why the command is zero now ('' while tracking; 'inactive' when not active)."""
+        if not self.commanding:
+            return INACTIVE
+        return self.zero_reason.value if self.zero_reason is not None else ''
+
     # ---- stop -----------------------------------------------------------------------------
-    def on_stop(self) -> None:
-        """Zero command on SIGINT / SIGTERM (not rate limited), published first, then a short
-        wait for its acknowledgement; the path worker is left behind (a daemon)."""
+    def _send_final_zero(self) -> None:
+        """A zero command now (not rate limited), briefly waited for to be acknowledged."""
+        if self.cmd_pub is None:
+            return
         stamp = self.get_clock().now().nanoseconds
         if self.lockstep and self.odom_ns:
             stamp = max(stamp, self.odom_ns)
         self._publish(0.0, 0.0, stamp)
-        self._worker.close()
-        receiver, self._receiver = self._receiver, None
-        if receiver is not None:
-            self._receiver_gone = False
-            receiver.kill()   # not waited for: it ends at once
+        self._prev[0, 0] = self._prev[0, 1] = 0.0
+        self._last_cmd = (0.0, 0.0)
         self.cmd_pub.wait_for_all_acked(Duration(seconds=ACK_WAIT))
         if self.wheel_pub is not None:
             self.wheel_pub.wait_for_all_acked(Duration(seconds=ACK_WAIT))
+
+    def on_stop(self) -> None:
+        """SIGINT / SIGTERM: a zero command when active (not rate limited), published first,
+        then a short wait for its acknowledgement; the path worker is left behind (a daemon).
+        Inactive, the node already sent its zero; finalized, it has reported."""
+        if self._finished:
+            return
+        if self.commanding:
+            self.commanding = False
+            self._send_final_zero()
+            what = 'stopped with a zero command'
+        else:
+            what = 'stopped (not active: no command)'
+        if self._worker is not None:
+            self._worker.close()
+        receiver, self._receiver = self._receiver, None
+        if receiver is not None:
+            receiver.kill()   # not waited for: it ends at once
+        self._finish(what)
+
+    _finished = False
+
+    def _finish(self, what: str = 'shut down') -> None:
+        self._finished = True
         self.get_logger().info(
-            f'stopped with a zero command: {self.commands} commands, {self.zero_commands} zero, '
+            f'{what}: {self.commands} commands, {self.zero_commands} zero, '
             f'{self.missed} missed periods, {self.rejected} odometry rejected')
         if self._report_inputs is not None:
             self._write_report(self.cfg.report_path)

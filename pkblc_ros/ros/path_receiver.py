@@ -8,7 +8,7 @@ length and the CDR bytes; the controller's worker thread reads them from the pip
 release the lock) and prepares the path (:mod:`pkblc_ros.ros.path_ingest`). It exits when its
 stdin closes (the controller is gone) or on a signal.
 
-    python -m pkblc_ros.ros.path_receiver TOPIC NODE_NAME
+    python -m pkblc_ros.ros.path_receiver TOPIC NODE_NAME [DURABILITY]
 """
 from __future__ import annotations
 
@@ -43,10 +43,12 @@ def read_messages(stream: IO[bytes], deliver: Callable[[bytearray], Any]) -> Non
 
 def main(argv: Sequence[str] | None = None) -> int:
     args = list(sys.argv[1:] if argv is None else argv)
-    if len(args) != 2:
-        print('usage: python -m pkblc_ros.ros.path_receiver TOPIC NODE_NAME', file=sys.stderr)
+    if len(args) not in (2, 3):
+        print('usage: python -m pkblc_ros.ros.path_receiver TOPIC NODE_NAME [DURABILITY]',
+              file=sys.stderr)
         return 2
-    topic, name = args
+    topic, name = args[:2]
+    durability = args[2] if len(args) == 3 else 'transient_local'
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, signal.SIG_DFL)   # end at once, whatever rclpy is doing
 
@@ -73,7 +75,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             out.flush()
         except (BrokenPipeError, OSError):
             os._exit(0)
-    node.create_subscription(Path, topic, forward, qos.LATCHED, raw=True)
+    node.create_subscription(Path, topic, forward, qos.path_qos(durability), raw=True)
     while True:
         rclpy.spin_once(node, timeout_sec=1.0)
 

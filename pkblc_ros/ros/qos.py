@@ -24,3 +24,15 @@ COMMAND = _profile(10, ReliabilityPolicy.RELIABLE)
 SENSOR = _profile(10, ReliabilityPolicy.BEST_EFFORT)
 LATCHED = _profile(1, ReliabilityPolicy.RELIABLE, DurabilityPolicy.TRANSIENT_LOCAL)
 TRACKING = _profile(100, ReliabilityPolicy.RELIABLE)
+
+DURABILITIES = ('transient_local', 'volatile')
+
+
+def path_qos(durability: str) -> QoSProfile:
+    """The reference path's profile with the given durability: :data:`LATCHED`, or the same
+    volatile (a planner's plan topic, which a transient-local reader does not match)."""
+    if durability == 'transient_local':
+        return _profile(1, ReliabilityPolicy.RELIABLE, DurabilityPolicy.TRANSIENT_LOCAL)
+    if durability == 'volatile':
+        return _profile(1, ReliabilityPolicy.RELIABLE, DurabilityPolicy.VOLATILE)
+    raise ValueError(f'durability {durability!r} must be one of {", ".join(DURABILITIES)}')
