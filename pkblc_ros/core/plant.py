@@ -230,6 +230,174 @@ def _wheel_targets(cmd: FloatArray, r: float, sep: float) -> FloatArray:
     return np.stack(((two_v - lw) / (2.0 * r), (two_v + lw) / (2.0 * r)), axis=1)
 
 
+class PlantStepper:
+    """The plant of a batch, one step at a time: everything of protocol v3's step k but the law.
+
+    Per step k, in this order: :meth:`sense` (the measurement of step k: odometry or the EKF's
+    estimate, the fix that arrives at k applied first), then the law's command (its input is
+    :meth:`measurement` of step k - d_s), :meth:`limit` (saturation and the rate limit, 6' and
+    6b) and :meth:`actuate` (7b to 9': actuation delay, wheel lag, true geometry, slip, arc;
+    the encoders and the EKF's prediction). :func:`simulate_plant` and the simulator node both
+    step the plant with it. ``blocks`` as for :func:`simulate_plant`.
+    """
+
+    def __init__(self, pose0: FloatArray, blocks: Sequence[PlantBlock],
+                 disturbances: DisturbanceSource | None, robot: RobotParams,
+                 dt: float) -> None:
+        from pkblc_ros.core.ekf import BatchEkf
+        pose = as_batch(pose0, 3, 'pose0').copy()
+        n = pose.shape[0]
+        self.n = n
+        self.dt = dt
+        self.robot = robot
+        self.disturbances = disturbances
+        self.pose = pose
+        ds_row = np.zeros(n, dtype=np.intp)
+        da_row = np.zeros(n, dtype=np.intp)
+        for b in blocks:
+            ds_row[b.rows], da_row[b.rows] = b.plant.delay_steps(dt)
+        self.da_row = da_row
+        limiters: list[tuple[slice, RobotParams]] = []    # contiguous blocks of one robot merged
+        for b in blocks:
+            if not b.robot.rate_limited:
+                continue
+            if limiters and limiters[-1][0].stop == b.rows.start and limiters[-1][1] == b.robot:
+                limiters[-1] = (slice(limiters[-1][0].start, b.rows.stop), b.robot)
+            else:
+                limiters.append((b.rows, b.robot))
+        self.limiters = limiters
+        self.prev = np.zeros((n, 2))
+        self.zero_cmd = np.zeros((n, 2))
+        self.meas_depth = int(ds_row.max()) + 1
+        self.meas_ring = np.zeros((self.meas_depth, n, 3))
+        self.depth = int((ds_row + da_row).max()) + 1
+        self.cmd_ring = np.zeros((self.depth, n, 2))
+        self.every = np.arange(n)
+        self.a_row = np.zeros((n, 1))
+        self.r_right = np.empty(n)
+        self.r_left = np.empty(n)
+        self.sep_true = np.empty(n)
+        direct = np.ones(n, dtype=bool)
+        # encoder odometry of contiguous blocks with the same ticks and robot in one object; the
+        # EKFs (one per block) read their rows of it (slice relative to the group)
+        enc_keys: list[tuple[slice, int, RobotParams, PlantParams]] = []
+        for b in blocks:
+            if b.plant.odometry != 'encoders':
+                continue
+            if (enc_keys and enc_keys[-1][0].stop == b.rows.start
+                    and enc_keys[-1][1] == b.plant.encoder_ticks and enc_keys[-1][2] == b.robot):
+                enc_keys[-1] = (slice(enc_keys[-1][0].start, b.rows.stop),) + enc_keys[-1][1:]
+            else:
+                enc_keys.append((b.rows, b.plant.encoder_ticks, b.robot, b.plant))
+        self.encoders: list[tuple[slice, Encoders,
+                                  list[tuple[slice, slice, BatchEkf, SensorStreams]]]] = [
+            (sl, Encoders(pose[sl], pl, rb), []) for sl, _, rb, pl in enc_keys]
+        self.ekfs: list[tuple[slice, BatchEkf, SensorStreams, int, int,
+                              dict[int, FloatArray]]] = []
+        pose_rows = np.zeros(n, dtype=bool)
+        for b in blocks:
+            pl = b.plant
+            a = math.exp(-dt / pl.lag_tau) if pl.lag_tau > 0.0 else 0.0
+            self.a_row[b.rows] = a
+            self.r_right[b.rows] = b.robot.wheel_radius * (1.0 + pl.radius_error)
+            self.r_left[b.rows] = b.robot.wheel_radius * (1.0 - pl.radius_error)
+            self.sep_true[b.rows] = b.robot.wheel_separation * (1.0 + pl.separation_error)
+            direct[b.rows] = a == 0.0 and pl.radius_error == 0.0 and pl.separation_error == 0.0
+            if pl.odometry == 'encoders':
+                if pl.estimator == 'ekf' and b.sensors is not None:
+                    d_s, _ = pl.delay_steps(dt)
+                    ekf = BatchEkf(pose[b.rows], pl, dt, history=d_s + 1)
+                    self.ekfs.append((b.rows, ekf, b.sensors, d_s, pl.fix_steps(dt), {}))
+                    for sl, _, owned in self.encoders:
+                        if sl.start <= b.rows.start and b.rows.stop <= sl.stop:
+                            rel = slice(b.rows.start - sl.start, b.rows.stop - sl.start)
+                            owned.append((rel, b.rows, ekf, b.sensors))
+            else:
+                pose_rows[b.rows] = True
+        self.direct = direct
+        self.any_pose = bool(pose_rows.any())
+        self.all_direct = bool(direct.all())
+        self.wheels = np.zeros((n, 2))
+        self.fixes: list[tuple[int, slice, FloatArray]] = []
+        """The fixes taken at the last :meth:`sense` (step, rows, fix ``(m, 3)``)."""
+        self.gyro: list[tuple[slice, FloatArray]] = []
+        """The gyro rates of the last :meth:`actuate` (rows, ``(m,)``)."""
+
+    def sense(self, k: int) -> FloatArray:
+        """The measurement of step k (before its motion), kept for :meth:`measurement`."""
+        pose = self.pose
+        if self.any_pose and self.disturbances is not None:
+            m = self.disturbances.measure(k, pose)
+        else:
+            m = pose.copy()
+        for sl, enc, _ in self.encoders:
+            m[sl] = enc.pose
+        self.fixes = []
+        for sl, ekf, sensors, d_s, fix_every, pending in self.ekfs:
+            if k % fix_every == 0:
+                pending[k] = sensors.fix(k // fix_every, pose[sl])
+                self.fixes.append((k, sl, pending[k]))
+            j = k - d_s
+            if j >= 0 and j in pending:
+                ekf.correct(j, k, pending.pop(j))
+            m[sl] = ekf.pose(k)
+        self.meas_ring[k % self.meas_depth] = m
+        return m
+
+    def measurement(self, j: int) -> FloatArray:
+        """The measurement of step j (one of the last d_s + 1 steps sensed)."""
+        out: FloatArray = self.meas_ring[j % self.meas_depth]
+        return out
+
+    def command(self, i: int) -> FloatArray:
+        """The command of step i (one of the last d_s + d_a + 1 steps actuated)."""
+        out: FloatArray = self.cmd_ring[i % self.depth]
+        return out
+
+    def limit(self, raw: FloatArray) -> tuple[FloatArray, np.ndarray]:
+        """Saturation, then the rate limit from the previous command: (command, saturated)."""
+        cmd, sat = saturate(raw, self.robot)
+        if self.limiters:
+            cmd = cmd.copy() if cmd is raw else cmd
+            prev = self.prev
+            for sl, rb in self.limiters:
+                cmd[sl], _ = rate_limit(cmd[sl], prev[sl], rb, self.dt)
+            self.prev = cmd
+        return cmd, sat
+
+    def actuate(self, k: int, cmd: FloatArray) -> FloatArray:
+        """Step k's command goes in the actuation queue; the wheels execute the command of
+        k - d_a, the robot moves over dt. Returns the executed ground twist ``(N, 2)``."""
+        depth = self.depth
+        self.cmd_ring[k % depth] = cmd
+        da_row = self.da_row
+        wheel_cmd = self.cmd_ring[(k - da_row) % depth, self.every]
+        wheel_cmd[da_row > k] = 0.0
+        if self.all_direct and not self.encoders:
+            twist = wheel_cmd
+        else:
+            r, sep = self.robot.wheel_radius, self.robot.wheel_separation
+            target = _wheel_targets(wheel_cmd, r, sep)
+            wheels = self.a_row * self.wheels + (1.0 - self.a_row) * target
+            self.wheels = wheels
+            twist = np.stack(((self.r_right * wheels[:, 1] + self.r_left * wheels[:, 0]) * 0.5,
+                              (self.r_right * wheels[:, 1] - self.r_left * wheels[:, 0])
+                              / self.sep_true), axis=1)
+            if self.direct.any():
+                twist[self.direct] = wheel_cmd[self.direct]
+        d = self.disturbances
+        exe = d.actuate(k, twist) if d is not None else twist
+        self.pose = integrate_arc(self.pose, exe, self.dt)
+        self.gyro = []
+        for sl, enc, owned in self.encoders:
+            ds, _ = enc.advance(self.wheels[sl], self.dt)
+            for rel, rows_, ekf_, sensors_ in owned:
+                rate = sensors_.gyro(k, exe[rows_, 1])
+                self.gyro.append((rows_, rate))
+                ekf_.predict(k, ds[rel], rate)
+        return exe
+
+
 def simulate_plant(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
                    blocks: Sequence[PlantBlock], disturbances: DisturbanceSource | None,
                    robot: RobotParams, dt: float, k_total: int, record: str,
@@ -240,7 +408,6 @@ def simulate_plant(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
     estimator (the law is called once per distinct (sensing delay, predictor lead) per step, on
     those rows: the law contract makes a sub-batch equal the rows of the batch). ``robot`` is the
     saturation; each block's robot gives its rate limits. Returns a ``SimResult``."""
-    from pkblc_ros.core.ekf import BatchEkf
     from pkblc_ros.core.sim import _errors_and_v, reference_table, SimResult
     pose = as_batch(pose0, 3, 'pose0').copy()
     n = pose.shape[0]
@@ -271,7 +438,7 @@ def simulate_plant(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
         groups.setdefault((int(ds_row[i]), int(lead_row[i])), []).append(i)
     calls = [(d_s, lead, np.asarray(idx, dtype=np.intp)) for (d_s, lead), idx in groups.items()]
     whole = len(calls) == 1
-    d_s_max, lead_max = int(ds_row.max()), max(0, int(lead_row.max()))
+    lead_max = max(0, int(lead_row.max()))
     table = reference_table(trajectory, dt, k_total + lead_max)
     rows = table.rows()
     full = record == 'full'
@@ -293,97 +460,27 @@ def simulate_plant(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
     for gi, (_, _, idx) in enumerate(calls):
         group_of[idx] = gi
     state = law.init_state(n)
-    limiters: list[tuple[slice, RobotParams]] = []    # contiguous blocks of one robot merged
-    for b in blocks:
-        if not b.robot.rate_limited:
-            continue
-        if limiters and limiters[-1][0].stop == b.rows.start and limiters[-1][1] == b.robot:
-            limiters[-1] = (slice(limiters[-1][0].start, b.rows.stop), b.robot)
-        else:
-            limiters.append((b.rows, b.robot))
-    prev = np.zeros((n, 2))
     told = type(law).commanded is not Law.commanded
-    zero_cmd = np.zeros((n, 2))
-    meas_depth = d_s_max + 1
-    meas_ring = np.zeros((meas_depth, n, 3))
-    depth = int((ds_row + da_row).max()) + 1
-    cmd_ring = np.zeros((depth, n, 2))
-    every = np.arange(n)
-    a_row = np.zeros((n, 1))
-    r_right = np.empty(n)
-    r_left = np.empty(n)
-    sep_true = np.empty(n)
-    direct = np.ones(n, dtype=bool)
-    r, sep = robot.wheel_radius, robot.wheel_separation
-    # encoder odometry of contiguous blocks with the same ticks and robot in one object; the
-    # EKFs (one per block) read their rows of it (slice relative to the group)
-    enc_keys: list[tuple[slice, int, RobotParams, PlantParams]] = []
-    for b in blocks:
-        if b.plant.odometry != 'encoders':
-            continue
-        if (enc_keys and enc_keys[-1][0].stop == b.rows.start
-                and enc_keys[-1][1] == b.plant.encoder_ticks and enc_keys[-1][2] == b.robot):
-            enc_keys[-1] = (slice(enc_keys[-1][0].start, b.rows.stop),) + enc_keys[-1][1:]
-        else:
-            enc_keys.append((b.rows, b.plant.encoder_ticks, b.robot, b.plant))
-    encoders: list[tuple[slice, Encoders, list[tuple[slice, slice, BatchEkf, SensorStreams]]]] = [
-        (sl, Encoders(pose[sl], pl, rb), []) for sl, _, rb, pl in enc_keys]
-    ekfs: list[tuple[slice, BatchEkf, SensorStreams, int, int, dict[int, FloatArray]]] = []
-    pose_rows = np.zeros(n, dtype=bool)
-    for b in blocks:
-        pl = b.plant
-        a = math.exp(-dt / pl.lag_tau) if pl.lag_tau > 0.0 else 0.0
-        a_row[b.rows] = a
-        r_right[b.rows] = b.robot.wheel_radius * (1.0 + pl.radius_error)
-        r_left[b.rows] = b.robot.wheel_radius * (1.0 - pl.radius_error)
-        sep_true[b.rows] = b.robot.wheel_separation * (1.0 + pl.separation_error)
-        direct[b.rows] = a == 0.0 and pl.radius_error == 0.0 and pl.separation_error == 0.0
-        if pl.odometry == 'encoders':
-            if pl.estimator == 'ekf' and b.sensors is not None:
-                d_s, _ = pl.delay_steps(dt)
-                ekf = BatchEkf(pose[b.rows], pl, dt, history=d_s + 1)
-                ekfs.append((b.rows, ekf, b.sensors, d_s, pl.fix_steps(dt), {}))
-                for sl, _, owned in encoders:
-                    if sl.start <= b.rows.start and b.rows.stop <= sl.stop:
-                        rel = slice(b.rows.start - sl.start, b.rows.stop - sl.start)
-                        owned.append((rel, b.rows, ekf, b.sensors))
-        else:
-            pose_rows[b.rows] = True
-    any_pose = bool(pose_rows.any())
-    all_direct = bool(direct.all())
-    wheels = np.zeros((n, 2))
+    plant = PlantStepper(pose, blocks, disturbances, robot, dt)
+    zero_cmd = plant.zero_cmd
     law_time = 0.0
     clock = time.perf_counter
     for k in range(k_total):
         if hist_pose is not None:
-            hist_pose[:, k] = pose
-        # the robot's sensing at step k (before its motion)
-        if any_pose and disturbances is not None:
-            m = disturbances.measure(k, pose)
-        else:
-            m = pose.copy()
-        for sl, enc, _ in encoders:
-            m[sl] = enc.pose
-        for sl, ekf, sensors, d_s, fix_every, pending in ekfs:
-            if k % fix_every == 0:
-                pending[k] = sensors.fix(k // fix_every, pose[sl])
-            j = k - d_s
-            if j >= 0 and j in pending:
-                ekf.correct(j, k, pending.pop(j))
-            m[sl] = ekf.pose(k)
-        meas_ring[k % meas_depth] = m
+            hist_pose[:, k] = plant.pose
+        plant.sense(k)
         raw = zero_cmd.copy() if not whole else zero_cmd
         new_state: dict[str, np.ndarray] | None = None
         for gi, (d_s, lead, idx) in enumerate(calls):
             if k < d_s:
                 continue
             j = k - d_s
-            seen = meas_ring[j % meas_depth]
+            seen = plant.measurement(j)
             if not whole:
                 seen = seen[idx]
             if lead >= 0:                      # the predictor, over d_s + d_a = d_s + lead
                 d_a = lead
-                hist = [cmd_ring[i % depth] if whole else cmd_ring[i % depth][idx]
+                hist = [plant.command(i) if whole else plant.command(i)[idx]
                         for i in range(j - d_a, k)]
                 seen = predict_pose(seen, hist, dt)
                 j = k + d_a
@@ -406,12 +503,7 @@ def simulate_plant(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
             used[gi, k] = j
         if new_state is not None:
             state = new_state
-        cmd, sat = saturate(raw, robot)
-        if limiters:
-            cmd = cmd.copy() if cmd is raw else cmd
-            for sl, rb in limiters:
-                cmd[sl], _ = rate_limit(cmd[sl], prev[sl], rb, dt)
-            prev = cmd
+        cmd, sat = plant.limit(raw)
         if told:
             called = used[group_of, k] >= 0
             if called.all():
@@ -422,37 +514,20 @@ def simulate_plant(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
                 state = {key: v.copy() for key, v in state.items()}
                 for key, v in sub.items():
                     state[key][idx] = v
-        cmd_ring[k % depth] = cmd
         if hist_cmd is not None and hist_sat is not None:
             hist_cmd[:, k] = cmd
             hist_sat[:, k] = sat
         if hist_raw is not None:
             hist_raw[:, k] = raw if sel is None else raw[sel]
-        wheel_cmd = cmd_ring[(k - da_row) % depth, every]
-        wheel_cmd[da_row > k] = 0.0
-        if all_direct and not encoders:
-            twist = wheel_cmd
-        else:
-            target = _wheel_targets(wheel_cmd, r, sep)
-            wheels = a_row * wheels + (1.0 - a_row) * target
-            twist = np.stack(((r_right * wheels[:, 1] + r_left * wheels[:, 0]) * 0.5,
-                              (r_right * wheels[:, 1] - r_left * wheels[:, 0]) / sep_true),
-                             axis=1)
-            if direct.any():
-                twist[direct] = wheel_cmd[direct]
-        exe = disturbances.actuate(k, twist) if disturbances is not None else twist
+        exe = plant.actuate(k, cmd)
         if hist_exec is not None:
             hist_exec[:, k] = exe if sel is None else exe[sel]
-        pose = integrate_arc(pose, exe, dt)
-        for sl, enc, owned in encoders:
-            ds, _ = enc.advance(wheels[sl], dt)
-            for rel, rows_, ekf_, sensors_ in owned:
-                ekf_.predict(k, ds[rel], sensors_.gyro(k, exe[rows_, 1]))
+    pose = plant.pose
     hist_err = np.full((nf, k_total, 3), np.nan) if full else None
     hist_v = np.full((nf, k_total), np.nan) if full else None
     meas_out = None
     if hist_meas is not None and hist_err is not None and hist_v is not None:
-        pick = every if sel is None else sel
+        pick = np.arange(n) if sel is None else sel
         meas_out = hist_meas[pick]
         for out_i, i in enumerate(pick):
             idx = np.flatnonzero(used[group_of[i]] >= 0)
