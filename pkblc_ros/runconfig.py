@@ -5,16 +5,25 @@ same everywhere. Override groups: ``<law>.<gain>`` (or a bare gain name of the c
 ``robot.<field>``, ``scenario.<field>``, ``plant.<field>`` (the realistic plant of protocol v3,
 :class:`~pkblc_ros.core.plant.PlantParams`), ``loop.<field>``, ``metrics.<field>`` and
 ``trajectory.<field>`` (or ``<trajectory name>.<field>``).
+
+A scenario is one of the core's (``ideal``, ``noise``, ``noise_slip``) or one of the realistic
+scenarios of ``config/study_realistic.yaml`` (``latency``, ``actuation``, ``encoder_slip``,
+``realistic``, ``realistic_ekf``): its base scenario, plant keys and robot rate limits, with any
+``--set`` on top.
 """
 from __future__ import annotations
 
 import dataclasses
+import functools
+import sys
 from collections.abc import Iterable, Mapping
-from typing import Any
+from pathlib import Path
+from typing import Any, TYPE_CHECKING
 
 import yaml
 
-from pkblc_ros.core.disturbances import Disturbances, make_scenario, ScenarioParams
+from pkblc_ros.core.disturbances import (Disturbances, make_scenario, SCENARIOS,
+                                         ScenarioParams)
 from pkblc_ros.core.laws import law_class, Law
 from pkblc_ros.core.metrics import MetricParams
 from pkblc_ros.core.params import Params
@@ -23,6 +32,36 @@ from pkblc_ros.core.robot import RobotParams
 from pkblc_ros.core.sim import initial_pose, LoopParams
 from pkblc_ros.core.trajectories import make_trajectory, Trajectory, TRAJECTORIES
 from pkblc_ros.errors import ConfigError
+
+if TYPE_CHECKING:
+    from pkblc_ros.study.config import ScenarioSpec
+
+REALISTIC_CONFIG = 'study_realistic.yaml'
+"""The study config whose scenarios a single run may name (in the package's ``config``)."""
+
+
+def config_dir() -> Path:
+    """The package's ``config`` folder: the source tree's, else the installed share folder."""
+    here = Path(__file__).resolve().parent.parent / 'config'
+    if (here / REALISTIC_CONFIG).exists():
+        return here
+    return Path(sys.prefix) / 'share' / 'pkblc_ros' / 'config'
+
+
+@functools.lru_cache(maxsize=1)
+def realistic_scenarios() -> dict[str, ScenarioSpec]:
+    """The scenarios of ``config/study_realistic.yaml`` beyond the core's, by name (empty when
+    the file is not there)."""
+    path = config_dir() / REALISTIC_CONFIG
+    if not path.exists():
+        return {}
+    from pkblc_ros.study.config import load_config
+    return {s.name: s for s in load_config(path).scenarios if s.name not in SCENARIOS}
+
+
+def scenario_names() -> tuple[str, ...]:
+    """Every scenario a run may name: the core's, then the realistic study's."""
+    return tuple(SCENARIOS) + tuple(realistic_scenarios())
 
 
 def parse_sets(items: Iterable[str]) -> dict[str, Any]:
@@ -95,7 +134,12 @@ def resolve_run(law: str, trajectory: str, scenario: str, *, seed: int = 0, tria
     cls = law_class(law)
     if trajectory not in TRAJECTORIES:
         make_trajectory(trajectory)   # raises the ConfigError listing valid names
-    make_scenario(scenario)
+    base = scenario
+    if scenario not in SCENARIOS:
+        realistic = realistic_scenarios()
+        if scenario not in realistic:
+            raise ConfigError(f'unknown scenario {scenario!r}; valid: '
+                              f'{", ".join(scenario_names())}')
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise ConfigError(f'seed with value {seed!r} must be an integer >= 0')
     if isinstance(trial, bool) or not isinstance(trial, int) or trial < 0:
@@ -104,6 +148,12 @@ def resolve_run(law: str, trajectory: str, scenario: str, *, seed: int = 0, tria
     groups: dict[str, dict[str, Any]] = {g: {} for g in
                                          ('law', 'robot', 'scenario', 'plant', 'loop',
                                           'metrics', 'trajectory')}
+    if scenario not in SCENARIOS:      # a realistic scenario's keys, the overrides on top
+        spec_ = realistic_scenarios()[scenario]
+        base = spec_.base
+        groups['scenario'].update(spec_.params.as_dict())
+        groups['plant'].update(spec_.plant.as_dict())
+        groups['robot'].update(dict(spec_.robot))
     for key, value in (sets or {}).items():
         prefix, dot, field = key.partition('.')
         if not dot:
@@ -133,7 +183,7 @@ def resolve_run(law: str, trajectory: str, scenario: str, *, seed: int = 0, tria
 
     law_params = build(cls.Params.from_mapping, groups['law'])
     traj = build(make_trajectory, trajectory, groups['trajectory'])
-    scen = build(make_scenario, scenario, groups['scenario'])
+    scen = build(make_scenario, base, groups['scenario'])
     robot = build(RobotParams.from_mapping, groups['robot'])
     loop = build(LoopParams.from_mapping, groups['loop'])
     metrics = build(MetricParams.from_mapping, groups['metrics'])

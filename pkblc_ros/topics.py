@@ -8,6 +8,9 @@ from pkblc_ros.core.tracking import TRACKING_FIELDS as _TRACKING_FIELDS
 
 ODOM = 'odom'
 GROUND_TRUTH = 'ground_truth/odom'
+IMU = 'imu'
+FIX = 'fix'
+ODOM_FILTERED = 'odometry/filtered'
 REFERENCE_PATH = 'reference/path'
 CMD_VEL = 'cmd_vel'
 WHEEL_SPEEDS = 'wheel_speeds'

@@ -31,7 +31,6 @@ from typing import Any, IO, NoReturn, TYPE_CHECKING
 import numpy as np
 import yaml
 
-from pkblc_ros.core.disturbances import SCENARIOS
 from pkblc_ros.core.laws import LAW_NAMES
 from pkblc_ros.core.metrics import METRIC_NAMES, run_record, sim_metrics
 from pkblc_ros.core.params import Params
@@ -39,7 +38,7 @@ from pkblc_ros.core.sim import simulate
 from pkblc_ros.core.trajectories import TRAJECTORIES
 from pkblc_ros.dds import claim_domain  # noqa: F401 (re-exported)
 from pkblc_ros.errors import ConfigError, PkblcError
-from pkblc_ros.runconfig import parse_sets, resolve_run, RunConfig
+from pkblc_ros.runconfig import parse_sets, resolve_run, RunConfig, scenario_names
 
 if TYPE_CHECKING:
     from pkblc_ros.ros.collector import Collector
@@ -99,7 +98,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument('--law', default='pkblc', help=f'one of: {", ".join(LAW_NAMES)}')
     p.add_argument('--trajectory', default='figure_eight',
                    help=f'one of: {", ".join(TRAJECTORIES)}')
-    p.add_argument('--scenario', default='noise_slip', help=f'one of: {", ".join(SCENARIOS)}')
+    p.add_argument('--scenario', default='noise_slip',
+                   help=f'one of: {", ".join(scenario_names())}')
     p.add_argument('--mode', default='lockstep', help='lockstep or realtime')
     p.add_argument('--rate', type=float, default=None,
                    help='control rate in Hz (dt = 1 / rate; default 1 / loop.dt = 50)')
@@ -214,7 +214,7 @@ def make_plan(args: argparse.Namespace, work: str, extras: Sequence[Extra]) -> P
            'sync_to_reference': not lockstep,
            'initial_dx': cfg.loop.initial_dx, 'initial_dy': cfg.loop.initial_dy,
            'initial_dtheta': cfg.loop.initial_dtheta, **_prefixed('robot', cfg.robot),
-           **_prefixed('scenario', cfg.scenario), **shape}
+           **_prefixed('scenario', cfg.scenario), **_prefixed('plant', cfg.plant), **shape}
     return Plan(cfg=cfg, mode=args.mode, dt=dt, steps=steps, report=report, reference=reference,
                 controller=controller, sim=sim)
 
@@ -284,7 +284,9 @@ def ros_metrics(report: dict[str, Any], cfg: RunConfig, tracking: list[dict[str,
     if report['mode'] == 'lockstep':
         by_stamp = {int(round(m['odom_stamp'] * 1e9)): m['saturated'] for m in tracking
                     if math.isfinite(m['odom_stamp'])}
-        for i, s in enumerate(stamps.tolist()):
+        # the odometry each step's command answered (t_{k-d_s} under a sensing delay; -1: none)
+        answered = report.get('odom_stamp_ns', report['stamp_ns'])
+        for i, s in enumerate(answered):
             saturated[i] = by_stamp.get(int(s), 0.0) > 0.5
     else:
         by_cmd = {(m['v'], m['omega']): m['saturated'] for m in tracking}
@@ -297,7 +299,9 @@ def ros_metrics(report: dict[str, Any], cfg: RunConfig, tracking: list[dict[str,
 def core_metrics(cfg: RunConfig, steps: int) -> dict[str, np.ndarray]:
     law = cfg.make_law()
     res = simulate(law, cfg.trajectory, cfg.initial_pose(1), disturbances=cfg.disturbances(),
-                   robot=cfg.robot, dt=cfg.loop.dt, steps=steps, record='metrics')
+                   robot=cfg.robot, dt=cfg.loop.dt, steps=steps, record='metrics',
+                   plant=cfg.plant,
+                   sensors=cfg.sensors() if cfg.plant.estimator == 'ekf' else None)
     return sim_metrics(res, cfg.trajectory, cfg.metrics)
 
 
@@ -385,7 +389,7 @@ def run(args: argparse.Namespace, extras: Sequence[Extra] = ()) -> int:
              'missed_periods': missed, 'sim_missed': report['missed'],
              'sim_late': report['late'], 'resent': report['resent'],
              'tracking_rows': len(collector_tracking), 'exit_codes': codes,
-             'domain_id': int(env['ROS_DOMAIN_ID'])}
+             'domain_id': int(env['ROS_DOMAIN_ID']), 'sim_report': plan.report}
     say(f'{facts["steps"]} steps in {report["loop_s"]:.2f} s ({facts["steps_per_s"]:.0f} steps/s; '
         f'{wall:.2f} s with start-up), '
         f'missed periods {missed}, exit codes {codes}')

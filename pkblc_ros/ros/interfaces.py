@@ -24,6 +24,7 @@ from pathlib import Path
 from pkblc_ros.core.disturbances import ScenarioParams
 from pkblc_ros.core.health import DiagnosticsParams
 from pkblc_ros.core.params import FieldInfo, Params
+from pkblc_ros.core.plant import PlantParams
 from pkblc_ros.core.robot import RobotParams
 from pkblc_ros.offline.writer import WriterParams
 
@@ -154,7 +155,15 @@ def _nodes() -> tuple[NodeInterface, ...]:
             Endpoint('sub', 'reference/path', path, LATCHED, 'the reference to start on',
                      'sync_to_reference'),
             Endpoint('pub', 'odom', odom, RELIABLE, 'measured odometry (with the noise '
-                     'covariance)'),
+                     'covariance): true pose + noise, or wheel-encoder dead reckoning '
+                     '(plant.odometry:=encoders), stamped when taken',
+                     'lock-step: the measurement of step k - d_s at step k'),
+            Endpoint('pub', 'imu', 'sensor_msgs/msg/Imu', RELIABLE, 'the gyro: '
+                     'angular_velocity.z over the step stamped, with its covariance',
+                     'lock-step, with the sensing delay'),
+            Endpoint('pub', 'fix', 'geometry_msgs/msg/PoseWithCovarianceStamped', RELIABLE,
+                     'the absolute fix, every plant.fix_period, stamped when taken',
+                     'lock-step, with the sensing delay'),
             Endpoint('pub', 'ground_truth/odom', odom, RELIABLE, 'the true pose',
                      'built only while it has a subscriber'),
             Endpoint('pub', '/clock', 'rosgraph_msgs/msg/Clock', RELIABLE, 'sim time',
@@ -164,6 +173,9 @@ def _nodes() -> tuple[NodeInterface, ...]:
             ParamGroup('robot', RobotParams, 'the robot model', read_only=True),
             ParamGroup('scenario', ScenarioParams, 'the disturbances; the defaults are those of '
                        'the named `scenario` (shown: ideal)', read_only=True),
+            ParamGroup('plant', PlantParams, 'the realistic plant (docs/protocol.md v3, '
+                       'lock-step only); the defaults are those of a realistic `scenario` '
+                       '(shown: every key off)', read_only=True),
             ParamGroup('<trajectory>', None, 'the shape of the selected trajectory (read-only)'),
         )),
         NodeInterface('recorder', (

@@ -21,6 +21,19 @@ arrives within a period takes effect from its arrival (the period is integrated 
 command older than ``cmd_timeout`` stops the robot. Odometry of step k is stamped
 ``start + k dt`` (start = the wall/ROS time of step 0).
 
+Realistic plant (lock-step): the node steps the core's plant (:class:`~pkblc_ros.core.plant.
+PlantStepper`, protocol v3) with the ``plant.*`` parameters, or the plant and rate limits of a
+realistic ``scenario`` of ``config/study_realistic.yaml``. Step k: the robot senses (odometry,
+the EKF's estimate with ``plant.estimator: ekf``); from step d_s on it publishes on ``odom`` the
+measurement of step k - d_s stamped t_{k-d_s} and waits for the command answering that stamp
+(before, the command is (0, 0)); saturation and the robot's rate limits (``robot.accel_*``, as
+diff_drive_controller's limiter: a command the controller has limited already passes unchanged);
+actuation delay, wheel lag, true geometry, slip, arc. With the sensing delay too: ``imu``
+(sensor_msgs/Imu, the gyro's rate over step i in angular_velocity.z, stamped t_i, published once
+step i is over) and ``fix`` (geometry_msgs/PoseWithCovarianceStamped, the absolute fix taken
+every ``plant.fix_period``, stamped when taken); ``ground_truth/odom`` carries the true pose of
+step k at t_k.
+
 At the end (``steps``, 0 = the trajectory's length) the node writes ``report_path`` (JSON: times,
 true and measured poses, commands, counts) and, with ``exit_on_end``, exits.
 """
@@ -35,7 +48,7 @@ from collections.abc import Sequence
 from pathlib import Path as FilePath
 from typing import Any
 
-from geometry_msgs.msg import Twist, TwistStamped
+from geometry_msgs.msg import PoseWithCovarianceStamped, Twist, TwistStamped
 from nav_msgs.msg import Odometry, Path
 import numpy as np
 from rclpy.executors import SingleThreadedExecutor
@@ -44,16 +57,19 @@ from rclpy.qos_overriding_options import QoSOverridingOptions
 from rclpy.serialization import deserialize_message
 from rclpy.timer import Timer
 from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import Imu
 from std_msgs.msg import Float64MultiArray
 
 from pkblc_ros import topics
 from pkblc_ros.cdr import twist_from_cdr
-from pkblc_ros.core.disturbances import Disturbances, make_scenario, SCENARIOS, ScenarioParams
+from pkblc_ros.core.disturbances import Disturbances, make_scenario, ScenarioParams
 from pkblc_ros.core.params import Params, spec
+from pkblc_ros.core.plant import PlantBlock, PlantParams, PlantStepper, SensorStreams
 from pkblc_ros.core.robot import integrate_arc, RobotParams, saturate, wheels_to_twist
 from pkblc_ros.core.sim import initial_pose, LoopParams, n_steps
 from pkblc_ros.core.trajectories import make_trajectory, TRAJECTORIES
 from pkblc_ros.errors import ConfigError
+from pkblc_ros.runconfig import realistic_scenarios, scenario_names
 from pkblc_ros.ros.conversions import ns_to_time, pose_covariance_6x6, seconds_to_ns, time_to_ns
 from pkblc_ros.ros.node_main import main_for, PkblcNode, SubscriptionWaiter, TICK
 from pkblc_ros.ros.params import ParamsBinding
@@ -79,8 +95,9 @@ class SimNodeParams(Params):
                      'command of each step', one_of=('realtime', 'lockstep'), read_only=True)
     trajectory: str = spec('figure_eight', description='trajectory name: seed key, initial pose '
                            'and length', one_of=tuple(TRAJECTORIES), read_only=True)
-    scenario: str = spec('ideal', description='disturbance scenario',
-                         one_of=tuple(SCENARIOS), read_only=True)
+    scenario: str = spec('ideal', description='disturbance scenario, or a realistic one of '
+                         'config/study_realistic.yaml (its plant and rate limits the defaults of '
+                         'plant.* and robot.*)', one_of=scenario_names(), read_only=True)
     seed: int = spec(0, description='base seed of the disturbance streams', gt_eq=0,
                      read_only=True)
     trial: int = spec(0, description='trial index (stream key)', gt_eq=0, read_only=True)
@@ -116,6 +133,7 @@ class SimNodeParams(Params):
     odom_frame: str = spec('odom', description='frame of the odometry pose', read_only=True)
     base_frame: str = spec('base_link', description='child frame of the odometry',
                            read_only=True)
+    fix_frame: str = spec('map', description='frame of the absolute fix', read_only=True)
     exit_on_end: bool = spec(False, description='exit when the last step is done',
                              read_only=True)
     report_path: str = spec('', description='JSON report written at the end (empty = none)',
@@ -140,9 +158,17 @@ class KinematicSim(PkblcNode):
         super().__init__('kinematic_sim', **kwargs)
         self.cfg = ParamsBinding(self, SimNodeParams, prefix='').value
         cfg = self.cfg
-        self.robot = ParamsBinding(self, RobotParams, prefix='robot',
+        realistic = realistic_scenarios().get(cfg.scenario)
+        robot_defaults = RobotParams().as_dict()
+        if realistic is not None:
+            robot_defaults.update(dict(realistic.robot))
+        self.robot = ParamsBinding(self, RobotParams, prefix='robot', defaults=robot_defaults,
                                    read_only=tuple(f.name for f in RobotParams.fields())).value
-        base = make_scenario(cfg.scenario)
+        self.plant: PlantParams = ParamsBinding(
+            self, PlantParams, prefix='plant',
+            defaults=(realistic.plant if realistic is not None else PlantParams()).as_dict(),
+            read_only=tuple(f.name for f in PlantParams.fields())).value
+        base = realistic.params if realistic is not None else make_scenario(cfg.scenario)
         self.scenario: ScenarioParams = ParamsBinding(
             self, ScenarioParams, prefix='scenario', defaults=base.as_dict(),
             read_only=tuple(f.name for f in ScenarioParams.fields())).value
@@ -163,6 +189,17 @@ class KinematicSim(PkblcNode):
         self.disturbances = Disturbances(self.scenario, trajectory=cfg.trajectory,
                                          trials=[cfg.trial], base_seed=cfg.seed)
         cov = pose_covariance_6x6(self.disturbances.pose_covariance())
+        plant = self.plant
+        if self.realtime and (plant.active or self.robot.rate_limited):
+            raise ConfigError('the realistic plant (plant.* keys, robot.accel_*) runs in '
+                              'lockstep mode only')
+        self.sensors = SensorStreams(plant, trajectory=cfg.trajectory, trials=[cfg.trial],
+                                     base_seed=cfg.seed)
+        block = PlantBlock(slice(0, 1), plant, self.robot,
+                           self.sensors if plant.estimator == 'ekf' else None)
+        self.stepper = PlantStepper(self.pose, [block], self.disturbances, self.robot, self.dt)
+        self.d_s, _ = plant.delay_steps(self.dt)
+        self.fix_every = plant.fix_steps(self.dt)
 
         reliable = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
                               durability=DurabilityPolicy.VOLATILE,
@@ -171,6 +208,17 @@ class KinematicSim(PkblcNode):
         self.odom_pub = self.create_publisher(Odometry, topics.ODOM, reliable,
                                               qos_overriding_options=qos_opts)
         self.truth_pub = self.create_publisher(Odometry, topics.GROUND_TRUTH, reliable)
+        self.imu_pub = self.create_publisher(Imu, topics.IMU, reliable)
+        self.fix_pub = self.create_publisher(PoseWithCovarianceStamped, topics.FIX, reliable)
+        self.imu_msg = Imu()
+        self.imu_msg.header.frame_id = cfg.base_frame
+        self.imu_msg.orientation_covariance[0] = -1.0        # no orientation
+        self.imu_msg.linear_acceleration_covariance[0] = -1.0
+        self.imu_msg.angular_velocity_covariance[8] = float(plant.gyro_sigma ** 2)
+        self.fix_msg = PoseWithCovarianceStamped()
+        self.fix_msg.header.frame_id = cfg.fix_frame
+        self.fix_msg.pose.covariance = [float(c) for c in pose_covariance_6x6(
+            [plant.fix_sigma_xy ** 2, plant.fix_sigma_xy ** 2, plant.fix_sigma_theta ** 2])]
         self.clock_pub = (self.create_publisher(Clock, topics.CLOCK, reliable)
                           if cfg.use_clock else None)
         self.odom_msg = self._odometry(cov)
@@ -201,6 +249,7 @@ class KinematicSim(PkblcNode):
         self.hist_meas = np.full((n, 3), np.nan)
         self.hist_cmd = np.full((n, 2), np.nan)
         self.hist_stamp = np.zeros(n, dtype=np.int64)
+        self.hist_odom_stamp = np.full(n, -1, dtype=np.int64)   # the odometry each step answered
         self.k = 0
         self.missed = 0
         self.resent = 0
@@ -338,39 +387,100 @@ class KinematicSim(PkblcNode):
             self.done = True
         super().run(executor, stop)
 
+    def _publish_sensors(self, k: int) -> None:
+        """Step k's fix (when one is taken) into the queue; the fix and the gyro sample due
+        now (taken d_s steps ago) out on ``fix`` and ``imu``."""
+        plant = self.stepper
+        if k % self.fix_every == 0:
+            if plant.fixes:
+                self._fixes[k] = plant.fixes[0][2][0].copy()
+            else:
+                self._fixes[k] = self.sensors.fix(k // self.fix_every, plant.pose)[0]
+        j = k - self.d_s
+        fix = self._fixes.pop(j, None)
+        if fix is not None:
+            msg = self.fix_msg
+            ns_to_time(seconds_to_ns(j * self.dt), msg.header.stamp)
+            p = msg.pose.pose
+            p.position.x, p.position.y = float(fix[0]), float(fix[1])
+            p.orientation.z, p.orientation.w = math.sin(0.5 * fix[2]), math.cos(0.5 * fix[2])
+            self.fix_pub.publish(msg)
+        rate = self._gyro.pop(j - 1, None)
+        if rate is not None:
+            ns_to_time(seconds_to_ns((j - 1) * self.dt), self.imu_msg.header.stamp)
+            self.imu_msg.angular_velocity.z = float(rate)
+            self.imu_pub.publish(self.imu_msg)
+
+    def _send_step(self, k: int, j: int | None) -> None:
+        """Publish the clock (t_k), the odometry of step j (None: none yet) and the ground truth
+        of step k (sent again, all of it, when the command is late)."""
+        stamp_ns = seconds_to_ns(k * self.dt)
+        if self.clock_pub is not None and self.clock_pub.get_subscription_count():
+            ns_to_time(stamp_ns, self.clock_msg.clock)
+            self.clock_pub.publish(self.clock_msg)
+        if j is not None:
+            self._publish_odom(self.odom_pub, self.odom_msg, self._odom_raw, self.hist_meas[j],
+                               seconds_to_ns(j * self.dt))
+        if self.truth_pub.get_subscription_count():
+            self._publish_odom(self.truth_pub, self.truth_msg, self._truth_raw,
+                               self.hist_pose[k], stamp_ns)
+
     def _run_lockstep(self, executor: SingleThreadedExecutor, stop: threading.Event) -> None:
         dt = self.dt
         resend = self.cfg.resend_timeout
         stamped = self._cmd_stamped
+        plant = self.stepper
+        d_s = self.d_s
+        self._fixes: dict[int, np.ndarray] = {}
+        self._gyro: dict[int, float] = {}
+        zero = np.zeros((1, 2))
         cmd = np.zeros((1, 2))
         waiter = SubscriptionWaiter(self, [self._cmd_sub], executor)
         clock = time.monotonic
         while self.k < self.steps and not stop.is_set():
             k = self.k
             stamp_ns = seconds_to_ns(k * dt)
-            self._cmd = None
-            self._cmd_event = False
-            self._publish_step(k, stamp_ns)
-            sent = clock()
-            t_wait = sent
-            while not stop.is_set():
-                if self._cmd_event:
-                    self._cmd_event = False
-                    c = self._cmd
-                    if c is not None and (not stamped or c[2] == stamp_ns):
-                        break
-                waiter.wait(TICK)
-                if not self._cmd_event and clock() - sent > resend:
-                    self.resent += 1
-                    self._send(k, stamp_ns)
-                    sent = clock()
+            self.hist_pose[k] = plant.pose[0]
+            self.hist_meas[k] = plant.sense(k)[0]
+            self.hist_stamp[k] = stamp_ns
+            self._publish_sensors(k)
+            raw = zero
+            if k >= d_s:
+                j = k - d_s
+                odom_ns = seconds_to_ns(j * dt)
+                self.hist_odom_stamp[k] = odom_ns
+                self._cmd = None
+                self._cmd_event = False
+                self._send_step(k, j)
+                sent = clock()
+                t_wait = sent
+                while not stop.is_set():
+                    if self._cmd_event:
+                        self._cmd_event = False
+                        c = self._cmd
+                        if c is not None and (not stamped or c[2] == odom_ns):
+                            break
+                    waiter.wait(TICK)
+                    if not self._cmd_event and clock() - sent > resend:
+                        self.resent += 1
+                        self._send_step(k, j)
+                        sent = clock()
+                else:
+                    return
+                self.wait_s += clock() - t_wait
+                cmd[0, 0] = c[0]
+                cmd[0, 1] = c[1]
+                raw = cmd
             else:
-                return
-            self.wait_s += clock() - t_wait
-            cmd[0, 0] = c[0]
-            cmd[0, 1] = c[1]
-            self.hist_cmd[k] = self._apply(k, cmd, dt)[0]
+                self._send_step(k, None)
+            limited, _ = plant.limit(raw)
+            self.hist_cmd[k] = limited[0]
+            exe = plant.actuate(k, limited)
+            self._last_exec = exe
+            self._gyro[k] = float(plant.gyro[0][1][0] if plant.gyro
+                                  else self.sensors.gyro(k, exe[:, 1])[0])
             self.k = k + 1
+        self.pose = plant.pose
 
     # ---- real time ------------------------------------------------------------------------
     def _run_realtime(self, executor: SingleThreadedExecutor, stop: threading.Event) -> None:
@@ -489,6 +599,9 @@ class KinematicSim(PkblcNode):
             'late': self.late, 'loop_s': self.loop_s, 'wait_s': self.wait_s,
             't': (np.arange(self.steps) * self.dt).tolist(),
             'stamp_ns': self.hist_stamp.tolist(),
+            'odom_stamp_ns': (self.hist_odom_stamp if not self.realtime
+                              else self.hist_stamp).tolist(),
+            'plant': self.plant.as_dict(),
             'pose': self.hist_pose.tolist(), 'pose_meas': self.hist_meas.tolist(),
             'cmd': self.hist_cmd.tolist(), 'final_pose': self.pose[0].tolist(),
         }
