@@ -31,6 +31,7 @@ setup(
             'controller = pkblc_ros.ros.controller_node:main',
             'recorder = pkblc_ros.ros.recorder_node:main',
             'replay = pkblc_ros.ros.replay_node:main',
+            'estimator = pkblc_ros.ros.estimator_node:main',
             # command-line tools
             'pkblc-sim = pkblc_ros.cli.sim:main',
             'pkblc-study = pkblc_ros.cli.study:main',

@@ -18,11 +18,15 @@ from launch_ros.actions import Node
 
 PACKAGE = 'pkblc_ros'
 PARAM_FILES = {'kinematic_sim': 'sim.yaml', 'reference': 'reference.yaml',
-               'controller': 'controller.yaml'}
+               'controller': 'controller.yaml', 'estimator': 'estimator.yaml'}
 ARGUMENTS = {
     'law': ('pkblc', 'tracking law'),
     'trajectory': ('figure_eight', 'reference trajectory'),
-    'scenario': ('noise_slip', 'disturbance scenario: ideal, noise, noise_slip'),
+    'scenario': ('noise_slip', 'disturbance scenario: ideal, noise, noise_slip, or a realistic '
+                 'one of study_realistic.yaml (lockstep): latency, actuation, encoder_slip, '
+                 'realistic, realistic_ekf'),
+    'estimator': ('false', 'true: the estimator node (EKF over odom, imu, fix) feeds the '
+                  'controller its odometry/filtered (with scenario:=realistic_ekf)'),
     'mode': ('lockstep', 'lockstep (sim time, as fast as possible) or realtime'),
     'rate_hz': ('50.0', 'control rate (dt = 1 / rate_hz)'),
     'seed': ('0', 'base seed of the disturbance streams'),
@@ -44,11 +48,18 @@ def _nodes(context, *args, **kwargs):
                  'delay': 0.0 if lockstep else 3.0, 'spacing': 1.0 / rate}
     controller = {'law': arg['law'], 'mode': arg['mode'], 'rate_hz': rate, 'dt': 1.0 / rate,
                   'enable_stamped_cmd_vel': True}
-    return [
+    with_estimator = arg['estimator'].lower() == 'true'
+    extra = []
+    if with_estimator:
+        extra.append(Node(package=PACKAGE, executable='estimator', name='estimator',
+                          output='screen', parameters=[files['estimator'], {
+                              'scenario': arg['scenario'], 'dt': 1.0 / rate}]))
+    return extra + [
         Node(package=PACKAGE, executable='reference', name='reference', output='screen',
              parameters=[files['reference'], reference]),
         Node(package=PACKAGE, executable='controller', name='controller', output='screen',
-             parameters=[files['controller'], controller]),
+             parameters=[files['controller'], controller],
+             remappings=[('odom', 'odometry/filtered')] if with_estimator else []),
         Node(package=PACKAGE, executable='kinematic_sim', name='kinematic_sim', output='screen',
              parameters=[files['kinematic_sim'], sim]),
     ]

@@ -31,6 +31,7 @@ from typing import Any, IO, NoReturn, TYPE_CHECKING
 import numpy as np
 import yaml
 
+from pkblc_ros import topics
 from pkblc_ros.core.laws import LAW_NAMES
 from pkblc_ros.core.metrics import METRIC_NAMES, run_record, sim_metrics
 from pkblc_ros.core.params import Params
@@ -48,6 +49,7 @@ MODULES = {
     'controller': 'pkblc_ros.ros.controller_node',
     'kinematic_sim': 'pkblc_ros.ros.kinematic_sim_node',
     'recorder': 'pkblc_ros.ros.recorder_node',
+    'estimator': 'pkblc_ros.ros.estimator_node',
 }
 DISCOVERY_RANGES = ('LOCALHOST', 'SUBNET', 'SYSTEM_DEFAULT', 'OFF')
 
@@ -179,6 +181,7 @@ class Plan:
     reference: dict[str, Any]
     controller: dict[str, Any]
     sim: dict[str, Any]
+    estimator: dict[str, Any] | None = None
 
 
 def make_plan(args: argparse.Namespace, work: str, extras: Sequence[Extra]) -> Plan:
@@ -215,8 +218,13 @@ def make_plan(args: argparse.Namespace, work: str, extras: Sequence[Extra]) -> P
            'initial_dx': cfg.loop.initial_dx, 'initial_dy': cfg.loop.initial_dy,
            'initial_dtheta': cfg.loop.initial_dtheta, **_prefixed('robot', cfg.robot),
            **_prefixed('scenario', cfg.scenario), **_prefixed('plant', cfg.plant), **shape}
+    estimator = None
+    if cfg.plant.estimator == 'ekf':      # the EKF over ROS; the controller reads its estimate
+        if not lockstep:
+            raise ConfigError('plant.estimator ekf runs in lockstep mode only')
+        estimator = {'dt': dt, **_prefixed('plant', cfg.plant)}
     return Plan(cfg=cfg, mode=args.mode, dt=dt, steps=steps, report=report, reference=reference,
-                controller=controller, sim=sim)
+                controller=controller, sim=sim, estimator=estimator)
 
 
 def controller_tracking(report_path: str) -> list[dict[str, float]]:
@@ -236,10 +244,13 @@ class Processes:
         self.procs: dict[str, subprocess.Popen[bytes]] = {}
         self._logs: dict[str, IO[bytes]] = {}
 
-    def start(self, name: str, module: str, params: dict[str, Any]) -> None:
+    def start(self, name: str, module: str, params: dict[str, Any],
+              remaps: Sequence[str] = ()) -> None:
         log = open(self.log_dir / f'{name}.log', 'wb')  # noqa: SIM115 (closed in stop_all)
         self._logs[name] = log
         cmd = [sys.executable, '-m', module, *ros_args(params)]
+        for remap in remaps:
+            cmd += ['-r', remap]
         self.procs[name] = subprocess.Popen(cmd, env=self.env, stdout=log,
                                             stderr=subprocess.STDOUT, start_new_session=True)
 
@@ -351,7 +362,12 @@ def run(args: argparse.Namespace, extras: Sequence[Extra] = ()) -> int:
     wall = float('nan')
     try:
         procs.start('reference', MODULES['reference'], plan.reference)
-        procs.start('controller', MODULES['controller'], plan.controller)
+        if plan.estimator is not None:
+            procs.start('estimator', MODULES['estimator'], plan.estimator)
+            procs.start('controller', MODULES['controller'], plan.controller,
+                        remaps=(f'odom:={topics.ODOM_FILTERED}',))
+        else:
+            procs.start('controller', MODULES['controller'], plan.controller)
         for extra in extras:
             procs.start(extra.name, extra.module, extra.params)
         failed = _wait_ready(procs, collector, extras)

@@ -33,6 +33,7 @@ _BLOCK = re.compile(re.escape(BEGIN) + r'.*?' + re.escape(END), re.S)
 
 LATCHED = 'reliable, transient-local, depth 1'
 RELIABLE = 'reliable, volatile, depth 10'
+DEEP = 'reliable, volatile, depth 100'
 SENSOR = 'best-effort, volatile, depth 10 (matches reliable and best-effort publishers)'
 
 
@@ -79,6 +80,7 @@ class NodeInterface:
 
 def _nodes() -> tuple[NodeInterface, ...]:
     from pkblc_ros.ros.controller_node import ControllerNodeParams
+    from pkblc_ros.ros.estimator_node import EstimatorParams
     from pkblc_ros.ros.kinematic_sim_node import SimNodeParams
     from pkblc_ros.ros.recorder_node import RecorderParams
     from pkblc_ros.ros.reference_node import ReferenceNodeParams
@@ -177,6 +179,19 @@ def _nodes() -> tuple[NodeInterface, ...]:
                        'lock-step only); the defaults are those of a realistic `scenario` '
                        '(shown: every key off)', read_only=True),
             ParamGroup('<trajectory>', None, 'the shape of the selected trajectory (read-only)'),
+        )),
+        NodeInterface('estimator', (
+            Endpoint('sub', 'odom', odom, DEEP, 'wheel-encoder odometry'),
+            Endpoint('sub', 'imu', 'sensor_msgs/msg/Imu', DEEP, 'the gyro (angular_velocity.z)'),
+            Endpoint('sub', 'fix', 'geometry_msgs/msg/PoseWithCovarianceStamped', DEEP,
+                     'the absolute fix'),
+            Endpoint('pub', 'odometry/filtered', odom, DEEP, 'the EKF\'s estimate with its pose '
+                     'covariance, stamped like the odometry it answers', 'one per odometry'),
+        ), (
+            ParamGroup('', EstimatorParams),
+            ParamGroup('plant', PlantParams, 'the plant the EKF is tuned to (sensing delay, fix '
+                       'period, noise, ekf_* keys); the defaults are those of `scenario`',
+                       read_only=True),
         )),
         NodeInterface('recorder', (
             Endpoint('sub', '(each recorded topic)', '(its type)', 'reliable (best-effort once '

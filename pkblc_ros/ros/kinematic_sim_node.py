@@ -28,11 +28,12 @@ the EKF's estimate with ``plant.estimator: ekf``); from step d_s on it publishes
 measurement of step k - d_s stamped t_{k-d_s} and waits for the command answering that stamp
 (before, the command is (0, 0)); saturation and the robot's rate limits (``robot.accel_*``, as
 diff_drive_controller's limiter: a command the controller has limited already passes unchanged);
-actuation delay, wheel lag, true geometry, slip, arc. With the sensing delay too: ``imu``
-(sensor_msgs/Imu, the gyro's rate over step i in angular_velocity.z, stamped t_i, published once
-step i is over) and ``fix`` (geometry_msgs/PoseWithCovarianceStamped, the absolute fix taken
-every ``plant.fix_period``, stamped when taken); ``ground_truth/odom`` carries the true pose of
-step k at t_k.
+actuation delay, wheel lag, true geometry, slip, arc. With the odometry of step j come ``imu``
+(sensor_msgs/Imu, the gyro's rate over step j - 1 in angular_velocity.z, stamped t_{j-1}) and,
+when one was taken then, ``fix`` (geometry_msgs/PoseWithCovarianceStamped, the absolute fix of
+step j - d_s, every ``plant.fix_period``, stamped t_{j-d_s}: the fix's own delay on top of the
+odometry's, as the core's EKF receives it), all sent again with a re-sent odometry;
+``ground_truth/odom`` carries the true pose of step k at t_k.
 
 At the end (``steps``, 0 = the trajectory's length) the node writes ``report_path`` (JSON: times,
 true and measured poses, commands, counts) and, with ``exit_on_end``, exits.
@@ -195,8 +196,9 @@ class KinematicSim(PkblcNode):
                               'lockstep mode only')
         self.sensors = SensorStreams(plant, trajectory=cfg.trajectory, trials=[cfg.trial],
                                      base_seed=cfg.seed)
-        block = PlantBlock(slice(0, 1), plant, self.robot,
-                           self.sensors if plant.estimator == 'ekf' else None)
+        # the robot: with plant.estimator ekf the EKF is the estimator node's, the robot's odom
+        # stays its encoders
+        block = PlantBlock(slice(0, 1), plant.replace(estimator='none'), self.robot)
         self.stepper = PlantStepper(self.pose, [block], self.disturbances, self.robot, self.dt)
         self.d_s, _ = plant.delay_steps(self.dt)
         self.fix_every = plant.fix_steps(self.dt)
@@ -387,25 +389,28 @@ class KinematicSim(PkblcNode):
             self.done = True
         super().run(executor, stop)
 
-    def _publish_sensors(self, k: int) -> None:
-        """Step k's fix (when one is taken) into the queue; the fix and the gyro sample due
-        now (taken d_s steps ago) out on ``fix`` and ``imu``."""
+    def _take_fix(self, k: int) -> None:
+        """Step k's fix, when one is taken, into the queue."""
         plant = self.stepper
         if k % self.fix_every == 0:
             if plant.fixes:
                 self._fixes[k] = plant.fixes[0][2][0].copy()
             else:
                 self._fixes[k] = self.sensors.fix(k // self.fix_every, plant.pose)[0]
-        j = k - self.d_s
-        fix = self._fixes.pop(j, None)
+
+    def _publish_sensors(self, j: int) -> None:
+        """With the odometry of step j: the gyro sample of step j - 1 on ``imu`` and the fix
+        taken at step i = j - d_s (when one was) on ``fix``, each stamped when taken."""
+        i = j - self.d_s
+        fix = self._fixes.get(i)
         if fix is not None:
             msg = self.fix_msg
-            ns_to_time(seconds_to_ns(j * self.dt), msg.header.stamp)
+            ns_to_time(seconds_to_ns(i * self.dt), msg.header.stamp)
             p = msg.pose.pose
             p.position.x, p.position.y = float(fix[0]), float(fix[1])
             p.orientation.z, p.orientation.w = math.sin(0.5 * fix[2]), math.cos(0.5 * fix[2])
             self.fix_pub.publish(msg)
-        rate = self._gyro.pop(j - 1, None)
+        rate = self._gyro.get(j - 1)
         if rate is not None:
             ns_to_time(seconds_to_ns((j - 1) * self.dt), self.imu_msg.header.stamp)
             self.imu_msg.angular_velocity.z = float(rate)
@@ -419,6 +424,7 @@ class KinematicSim(PkblcNode):
             ns_to_time(stamp_ns, self.clock_msg.clock)
             self.clock_pub.publish(self.clock_msg)
         if j is not None:
+            self._publish_sensors(j)
             self._publish_odom(self.odom_pub, self.odom_msg, self._odom_raw, self.hist_meas[j],
                                seconds_to_ns(j * self.dt))
         if self.truth_pub.get_subscription_count():
@@ -443,7 +449,7 @@ class KinematicSim(PkblcNode):
             self.hist_pose[k] = plant.pose[0]
             self.hist_meas[k] = plant.sense(k)[0]
             self.hist_stamp[k] = stamp_ns
-            self._publish_sensors(k)
+            self._take_fix(k)
             raw = zero
             if k >= d_s:
                 j = k - d_s
@@ -471,6 +477,8 @@ class KinematicSim(PkblcNode):
                 cmd[0, 0] = c[0]
                 cmd[0, 1] = c[1]
                 raw = cmd
+                self._fixes.pop(j - d_s, None)
+                self._gyro.pop(j - 1, None)
             else:
                 self._send_step(k, None)
             limited, _ = plant.limit(raw)
