@@ -10,6 +10,7 @@ from pkblc_ros.core.health import DiagnosticsParams
 from pkblc_ros.core.laws import LAW_NAMES, law_class
 from pkblc_ros.core.robot import RobotParams
 from pkblc_ros.ros.controller_node import ControllerNodeParams
+from pkblc_ros.ros.estimator_node import EstimatorParams
 from pkblc_ros.ros.kinematic_sim_node import SimNodeParams
 from pkblc_ros.ros.reference_node import ReferenceNodeParams
 
@@ -50,6 +51,8 @@ def test_sim_and_reference_yaml_load() -> None:
     SimNodeParams.from_mapping({k: v for k, v in p.items() if not isinstance(v, dict)})
     RobotParams.from_mapping(p['robot'])
     ReferenceNodeParams.from_mapping(_params('reference.yaml', 'reference'))
+    assert EstimatorParams.from_mapping(_params('estimator.yaml', 'estimator')) == \
+        EstimatorParams()
 
 
 def test_launch_file_compiles_and_names_existing_executables_and_files() -> None:
@@ -59,7 +62,7 @@ def test_launch_file_compiles_and_names_existing_executables_and_files() -> None
     executables = {kw.value.value for node in ast.walk(tree) if isinstance(node, ast.Call)
                    for kw in node.keywords
                    if kw.arg == 'executable' and isinstance(kw.value, ast.Constant)}
-    assert executables == {'kinematic_sim', 'reference', 'controller'}
+    assert executables == {'kinematic_sim', 'reference', 'controller', 'estimator'}
     assert executables <= _console_scripts()
     files = next(ast.literal_eval(n.value) for n in ast.walk(tree) if isinstance(n, ast.Assign)
                  and any(isinstance(t, ast.Name) and t.id == 'PARAM_FILES' for t in n.targets))
