@@ -95,32 +95,35 @@ controller:
       # time constant of the derivative low-pass filter; 0 = raw difference [s] (>= 0.0)
       tau_d: 0.1
     pure_pursuit:
-      # along-track timing gain, v = v_c + k_s (s_clock - s_c); 0 = the classic law, which keeps
-      # no time [1/s] (>= 0.0)
-      k_s: 0.0
       # first-step closest point: "clock" = window search around the reference point at t,
       # "global" = nearest point of the whole path (one of 'clock', 'global')
       initial_search: clock
+      k_s: 3.0  # along-track lag gain, v = v_c + k_s ds + k_i I, ds = s_clock - s_c [1/s] (>= 0.0)
+      # integral gain on the along-track lag, v += k_i I, I = integral of ds dt [1/s^2] (>= 0.0)
+      k_i: 1.0
+      i_max: 0.5  # clamp on the lag integrator |I| [m s] (> 0.0)
       # lookahead distance L_d along the path from the closest point [m] (> 0.0)
       lookahead: 0.4242640687119285
     adaptive_pure_pursuit:
-      # along-track timing gain, v = v_c + k_s (s_clock - s_c); 0 = the classic law, which keeps
-      # no time [1/s] (>= 0.0)
-      k_s: 0.0
       # first-step closest point: "clock" = window search around the reference point at t,
       # "global" = nearest point of the whole path (one of 'clock', 'global')
       initial_search: clock
+      k_s: 3.0  # along-track lag gain, v = v_c + k_s ds + k_i I, ds = s_clock - s_c [1/s] (>= 0.0)
+      # integral gain on the along-track lag, v += k_i I, I = integral of ds dt [1/s^2] (>= 0.0)
+      k_i: 1.0
+      i_max: 0.5  # clamp on the lag integrator |I| [m s] (> 0.0)
       lookahead_0: 0.3  # lookahead at zero speed L_0 (L_d = L_0 + k_v |v|, clipped) [m] (>= 0.0)
       k_v: 0.5  # lookahead per unit speed (L_d = L_0 + k_v |v|) [s] (>= 0.0)
       lookahead_min: 0.15  # lower clip L_min of the lookahead [m] (> 0.0)
       lookahead_max: 0.5  # upper clip L_max of the lookahead [m] (> 0.0)
     stanley:
-      # along-track timing gain, v = v_c + k_s (s_clock - s_c); 0 = the classic law, which keeps
-      # no time [1/s] (>= 0.0)
-      k_s: 0.0
       # first-step closest point: "clock" = window search around the reference point at t,
       # "global" = nearest point of the whole path (one of 'clock', 'global')
       initial_search: clock
+      k_s: 3.0  # along-track lag gain, v = v_c + k_s ds + k_i I, ds = s_clock - s_c [1/s] (>= 0.0)
+      # integral gain on the along-track lag, v += k_i I, I = integral of ds dt [1/s^2] (>= 0.0)
+      k_i: 1.0
+      i_max: 0.5  # clamp on the lag integrator |I| [m s] (> 0.0)
       k_e: 1.0  # cross-track gain k in arctan(k e / (k_soft + v)) [1/s] (>= 0.0)
       # softening speed k_soft in arctan(k e / (k_soft + v)) (keeps the term bounded at low speed)
       # [m/s] (> 0.0)
@@ -146,3 +149,29 @@ controller:
       w_theta: 0.01681792830507429
       w_v: 0.002  # effort weight on (v - v_d)^2 [s^2/m^2] (>= 0.0)
       w_omega: 0.002  # effort weight on (omega - omega_d)^2 [s^2/rad^2] (>= 0.0)
+    pure_pursuit_classic:
+      # first-step closest point: "clock" = window search around the reference point at t,
+      # "global" = nearest point of the whole path (one of 'clock', 'global')
+      initial_search: clock
+      # lookahead distance L_d along the path from the closest point [m] (> 0.0)
+      lookahead: 0.4242640687119285
+    adaptive_pure_pursuit_classic:
+      # first-step closest point: "clock" = window search around the reference point at t,
+      # "global" = nearest point of the whole path (one of 'clock', 'global')
+      initial_search: clock
+      lookahead_0: 0.3  # lookahead at zero speed L_0 (L_d = L_0 + k_v |v|, clipped) [m] (>= 0.0)
+      k_v: 0.5  # lookahead per unit speed (L_d = L_0 + k_v |v|) [s] (>= 0.0)
+      lookahead_min: 0.15  # lower clip L_min of the lookahead [m] (> 0.0)
+      lookahead_max: 0.5  # upper clip L_max of the lookahead [m] (> 0.0)
+    stanley_classic:
+      # first-step closest point: "clock" = window search around the reference point at t,
+      # "global" = nearest point of the whole path (one of 'clock', 'global')
+      initial_search: clock
+      k_e: 1.0  # cross-track gain k in arctan(k e / (k_soft + v)) [1/s] (>= 0.0)
+      # softening speed k_soft in arctan(k e / (k_soft + v)) (keeps the term bounded at low speed)
+      # [m/s] (> 0.0)
+      k_soft: 0.11892071150027211
+      k_delta: 0.75  # heading-rate gain, omega += k_delta delta [1/s] (> 0.0)
+      # weight of the path-curvature feedforward omega += k_ff v kappa_c (1 = Hoffmann
+      # steady-state yaw, 0 = none) [1] (>= 0.0)
+      k_ff: 1.0

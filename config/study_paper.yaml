@@ -40,15 +40,18 @@ scenarios:
 # Frozen default gains: written by `pkblc-study tune` (config/tuning.yaml), see docs/tuning_log.md.
 gains: tuned_gains.yaml
 
-laws:                 # the paper's eight, in its order; gains come from the gains file above
+laws:                 # the paper's eight in its order, then the additions; gains from the file above
   pkblc: {}
   lqr: {}
   sliding_mode: {}
   pid: {}
-  pure_pursuit: {}
+  pure_pursuit: {}            # the geometric laws keep to the clock (speed loop on the lag)
   adaptive_pure_pursuit: {}
   stanley: {}
   mpc_grid: {}
+  pure_pursuit_classic: {}    # the classic geometric laws, which keep no time
+  adaptive_pure_pursuit_classic: {}
+  stanley_classic: {}
 
 report:
   reference_law: pkblc      # paired comparisons: every law against P-KBLC

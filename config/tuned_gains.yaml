@@ -33,19 +33,25 @@ gains:
     i_max: 0.5
     tau_d: 0.1
   pure_pursuit:
-    k_s: 0.0
     initial_search: clock
+    k_s: 3.0
+    k_i: 1.0
+    i_max: 0.5
     lookahead: 0.4242640687119285
   adaptive_pure_pursuit:
-    k_s: 0.0
     initial_search: clock
+    k_s: 3.0
+    k_i: 1.0
+    i_max: 0.5
     lookahead_0: 0.3
     k_v: 0.5
     lookahead_min: 0.15
     lookahead_max: 0.5
   stanley:
-    k_s: 0.0
     initial_search: clock
+    k_s: 3.0
+    k_i: 1.0
+    i_max: 0.5
     k_e: 1.0
     k_soft: 0.11892071150027211
     k_delta: 0.75
@@ -61,6 +67,21 @@ gains:
     w_theta: 0.01681792830507429
     w_v: 0.002
     w_omega: 0.002
+  pure_pursuit_classic:
+    initial_search: clock
+    lookahead: 0.4242640687119285
+  adaptive_pure_pursuit_classic:
+    initial_search: clock
+    lookahead_0: 0.3
+    k_v: 0.5
+    lookahead_min: 0.15
+    lookahead_max: 0.5
+  stanley_classic:
+    initial_search: clock
+    k_e: 1.0
+    k_soft: 0.11892071150027211
+    k_delta: 0.75
+    k_ff: 1.0
 tuning:
   config: config/tuning.yaml
   train:
@@ -525,261 +546,6 @@ tuning:
         step: 1.4142135623730951
         rmse: 0.020215505281688848
         excess: 0.0
-    pure_pursuit:
-      law: pure_pursuit
-      tuned:
-      - lookahead
-      start:
-        k_s: 0.0
-        initial_search: clock
-        lookahead: 0.3
-      start_rmse: 0.08328860059463147
-      start_excess: 0.0
-      start_combos:
-      - trajectory: circle
-        scenario: ideal
-        rmse: 0.09991065030995776
-        energy: 5.280539473376911
-        budget: 7.402203270817019
-      - trajectory: circle
-        scenario: noise
-        rmse: 0.09970128897123252
-        energy: 6.217533728329231
-        budget: 7.402203270817019
-      - trajectory: figure_eight
-        scenario: ideal
-        rmse: 0.06605821120877746
-        energy: 7.4460823529811435
-        budget: 10.594300799934794
-      - trajectory: figure_eight
-        scenario: noise
-        rmse: 0.0674842518885582
-        energy: 8.471529157496787
-        budget: 10.594300799934794
-      final:
-        k_s: 0.0
-        initial_search: clock
-        lookahead: 0.4242640687119285
-      final_rmse: 0.06858036653015845
-      final_excess: 0.0
-      final_combos:
-      - trajectory: circle
-        scenario: ideal
-        rmse: 0.0851218565755518
-        energy: 5.083197769240314
-        budget: 7.402203270817019
-      - trajectory: circle
-        scenario: noise
-        rmse: 0.08487842704459508
-        energy: 5.356142860504831
-        budget: 7.402203270817019
-      - trajectory: figure_eight
-        scenario: ideal
-        rmse: 0.052598059632133314
-        energy: 7.172464759418197
-        budget: 10.594300799934794
-      - trajectory: figure_eight
-        scenario: noise
-        rmse: 0.051723122868353615
-        energy: 7.5242596978275245
-        budget: 10.594300799934794
-      evaluations: 8
-      stopped: min_step
-      moves:
-      - evaluation: 5
-        gain: lookahead
-        from: 0.3
-        to: 0.4242640687119285
-        step: 1.4142135623730951
-        rmse: 0.06858036653015845
-        excess: 0.0
-    adaptive_pure_pursuit:
-      law: adaptive_pure_pursuit
-      tuned:
-      - lookahead_0
-      - k_v
-      - lookahead_max
-      start:
-        k_s: 0.0
-        initial_search: clock
-        lookahead_0: 0.15
-        k_v: 0.5
-        lookahead_min: 0.15
-        lookahead_max: 1.0
-      start_rmse: 0.0837652122438265
-      start_excess: 0.0
-      start_combos:
-      - trajectory: circle
-        scenario: ideal
-        rmse: 0.09899140983239067
-        energy: 5.263289800766428
-        budget: 7.402203270817019
-      - trajectory: circle
-        scenario: noise
-        rmse: 0.09876927433217544
-        energy: 6.12469824731841
-        budget: 7.402203270817019
-      - trajectory: figure_eight
-        scenario: ideal
-        rmse: 0.06807895074193712
-        energy: 7.2951601103225485
-        budget: 10.594300799934794
-      - trajectory: figure_eight
-        scenario: noise
-        rmse: 0.0692212140688028
-        energy: 8.169958040340799
-        budget: 10.594300799934794
-      final:
-        k_s: 0.0
-        initial_search: clock
-        lookahead_0: 0.3
-        k_v: 0.5
-        lookahead_min: 0.15
-        lookahead_max: 0.5
-      final_rmse: 0.06829126776376544
-      final_excess: 0.0
-      final_combos:
-      - trajectory: circle
-        scenario: ideal
-        rmse: 0.08158908782080386
-        energy: 5.054410399983401
-        budget: 7.402203270817019
-      - trajectory: circle
-        scenario: noise
-        rmse: 0.08136284903908297
-        energy: 5.2650764454961525
-        budget: 7.402203270817019
-      - trajectory: figure_eight
-        scenario: ideal
-        rmse: 0.0558002206708261
-        energy: 7.093423481970862
-        budget: 10.594300799934794
-      - trajectory: figure_eight
-        scenario: noise
-        rmse: 0.05441291352434885
-        energy: 7.3415674723401505
-        budget: 10.594300799934794
-      evaluations: 24
-      stopped: min_step
-      moves:
-      - evaluation: 3
-        gain: lookahead_0
-        from: 0.15
-        to: 0.3
-        step: 2.0
-        rmse: 0.06844674649547441
-        excess: 0.0
-      - evaluation: 7
-        gain: lookahead_max
-        from: 1.0
-        to: 0.5
-        step: 2.0
-        rmse: 0.06829126776376544
-        excess: 0.0
-    stanley:
-      law: stanley
-      tuned:
-      - k_e
-      - k_soft
-      - k_delta
-      start:
-        k_s: 0.0
-        initial_search: clock
-        k_e: 1.0
-        k_soft: 0.1
-        k_delta: 3.0
-        k_ff: 1.0
-      start_rmse: 0.08712678757682121
-      start_excess: 0.0
-      start_combos:
-      - trajectory: circle
-        scenario: ideal
-        rmse: 0.08880058990039384
-        energy: 5.3174466516315855
-        budget: 7.402203270817019
-      - trajectory: circle
-        scenario: noise
-        rmse: 0.08797846361807635
-        energy: 6.350391855582911
-        budget: 7.402203270817019
-      - trajectory: figure_eight
-        scenario: ideal
-        rmse: 0.08714823881298293
-        energy: 7.305721548258832
-        budget: 10.594300799934794
-      - trajectory: figure_eight
-        scenario: noise
-        rmse: 0.08457985797583177
-        energy: 8.696532624667142
-        budget: 10.594300799934794
-      final:
-        k_s: 0.0
-        initial_search: clock
-        k_e: 1.0
-        k_soft: 0.11892071150027211
-        k_delta: 0.75
-        k_ff: 1.0
-      final_rmse: 0.08115435306100983
-      final_excess: 0.0
-      final_combos:
-      - trajectory: circle
-        scenario: ideal
-        rmse: 0.07917560120529522
-        energy: 4.992933740451782
-        budget: 7.402203270817019
-      - trajectory: circle
-        scenario: noise
-        rmse: 0.07824864817357301
-        energy: 5.050509021642383
-        budget: 7.402203270817019
-      - trajectory: figure_eight
-        scenario: ideal
-        rmse: 0.08432854773661977
-        energy: 7.062845331473342
-        budget: 10.594300799934794
-      - trajectory: figure_eight
-        scenario: noise
-        rmse: 0.08286461512855131
-        energy: 7.14583259190264
-        budget: 10.594300799934794
-      evaluations: 35
-      stopped: min_step
-      moves:
-      - evaluation: 5
-        gain: k_soft
-        from: 0.1
-        to: 0.2
-        step: 2.0
-        rmse: 0.08518247503443192
-        excess: 0.0
-      - evaluation: 7
-        gain: k_delta
-        from: 3.0
-        to: 1.5
-        step: 2.0
-        rmse: 0.08309277971194305
-        excess: 0.0
-      - evaluation: 12
-        gain: k_delta
-        from: 1.5
-        to: 0.75
-        step: 2.0
-        rmse: 0.08213430607614242
-        excess: 0.0
-      - evaluation: 16
-        gain: k_soft
-        from: 0.2
-        to: 0.1
-        step: 2.0
-        rmse: 0.08127856153674667
-        excess: 0.0
-      - evaluation: 30
-        gain: k_soft
-        from: 0.1
-        to: 0.11892071150027211
-        step: 1.189207115002721
-        rmse: 0.08115435306100983
-        excess: 0.0
     mpc_grid:
       law: mpc_grid
       tuned:
@@ -879,4 +645,253 @@ tuning:
         to: 0.01681792830507429
         step: 1.189207115002721
         rmse: 0.02396379630000455
+        excess: 0.0
+    pure_pursuit_classic:
+      law: pure_pursuit
+      tuned:
+      - lookahead
+      start:
+        initial_search: clock
+        lookahead: 0.3
+      start_rmse: 0.08328860059463147
+      start_excess: 0.0
+      start_combos:
+      - trajectory: circle
+        scenario: ideal
+        rmse: 0.09991065030995776
+        energy: 5.280539473376911
+        budget: 7.402203270817019
+      - trajectory: circle
+        scenario: noise
+        rmse: 0.09970128897123252
+        energy: 6.217533728329231
+        budget: 7.402203270817019
+      - trajectory: figure_eight
+        scenario: ideal
+        rmse: 0.06605821120877746
+        energy: 7.4460823529811435
+        budget: 10.594300799934794
+      - trajectory: figure_eight
+        scenario: noise
+        rmse: 0.0674842518885582
+        energy: 8.471529157496787
+        budget: 10.594300799934794
+      final:
+        initial_search: clock
+        lookahead: 0.4242640687119285
+      final_rmse: 0.06858036653015845
+      final_excess: 0.0
+      final_combos:
+      - trajectory: circle
+        scenario: ideal
+        rmse: 0.0851218565755518
+        energy: 5.083197769240314
+        budget: 7.402203270817019
+      - trajectory: circle
+        scenario: noise
+        rmse: 0.08487842704459508
+        energy: 5.356142860504831
+        budget: 7.402203270817019
+      - trajectory: figure_eight
+        scenario: ideal
+        rmse: 0.052598059632133314
+        energy: 7.172464759418197
+        budget: 10.594300799934794
+      - trajectory: figure_eight
+        scenario: noise
+        rmse: 0.051723122868353615
+        energy: 7.5242596978275245
+        budget: 10.594300799934794
+      evaluations: 8
+      stopped: min_step
+      moves:
+      - evaluation: 5
+        gain: lookahead
+        from: 0.3
+        to: 0.4242640687119285
+        step: 1.4142135623730951
+        rmse: 0.06858036653015845
+        excess: 0.0
+    adaptive_pure_pursuit_classic:
+      law: adaptive_pure_pursuit
+      tuned:
+      - lookahead_0
+      - k_v
+      - lookahead_max
+      start:
+        initial_search: clock
+        lookahead_0: 0.15
+        k_v: 0.5
+        lookahead_min: 0.15
+        lookahead_max: 1.0
+      start_rmse: 0.0837652122438265
+      start_excess: 0.0
+      start_combos:
+      - trajectory: circle
+        scenario: ideal
+        rmse: 0.09899140983239067
+        energy: 5.263289800766428
+        budget: 7.402203270817019
+      - trajectory: circle
+        scenario: noise
+        rmse: 0.09876927433217544
+        energy: 6.12469824731841
+        budget: 7.402203270817019
+      - trajectory: figure_eight
+        scenario: ideal
+        rmse: 0.06807895074193712
+        energy: 7.2951601103225485
+        budget: 10.594300799934794
+      - trajectory: figure_eight
+        scenario: noise
+        rmse: 0.0692212140688028
+        energy: 8.169958040340799
+        budget: 10.594300799934794
+      final:
+        initial_search: clock
+        lookahead_0: 0.3
+        k_v: 0.5
+        lookahead_min: 0.15
+        lookahead_max: 0.5
+      final_rmse: 0.06829126776376544
+      final_excess: 0.0
+      final_combos:
+      - trajectory: circle
+        scenario: ideal
+        rmse: 0.08158908782080386
+        energy: 5.054410399983401
+        budget: 7.402203270817019
+      - trajectory: circle
+        scenario: noise
+        rmse: 0.08136284903908297
+        energy: 5.2650764454961525
+        budget: 7.402203270817019
+      - trajectory: figure_eight
+        scenario: ideal
+        rmse: 0.0558002206708261
+        energy: 7.093423481970862
+        budget: 10.594300799934794
+      - trajectory: figure_eight
+        scenario: noise
+        rmse: 0.05441291352434885
+        energy: 7.3415674723401505
+        budget: 10.594300799934794
+      evaluations: 24
+      stopped: min_step
+      moves:
+      - evaluation: 3
+        gain: lookahead_0
+        from: 0.15
+        to: 0.3
+        step: 2.0
+        rmse: 0.06844674649547441
+        excess: 0.0
+      - evaluation: 7
+        gain: lookahead_max
+        from: 1.0
+        to: 0.5
+        step: 2.0
+        rmse: 0.06829126776376544
+        excess: 0.0
+    stanley_classic:
+      law: stanley
+      tuned:
+      - k_e
+      - k_soft
+      - k_delta
+      start:
+        initial_search: clock
+        k_e: 1.0
+        k_soft: 0.1
+        k_delta: 3.0
+        k_ff: 1.0
+      start_rmse: 0.08712678757682121
+      start_excess: 0.0
+      start_combos:
+      - trajectory: circle
+        scenario: ideal
+        rmse: 0.08880058990039384
+        energy: 5.3174466516315855
+        budget: 7.402203270817019
+      - trajectory: circle
+        scenario: noise
+        rmse: 0.08797846361807635
+        energy: 6.350391855582911
+        budget: 7.402203270817019
+      - trajectory: figure_eight
+        scenario: ideal
+        rmse: 0.08714823881298293
+        energy: 7.305721548258832
+        budget: 10.594300799934794
+      - trajectory: figure_eight
+        scenario: noise
+        rmse: 0.08457985797583177
+        energy: 8.696532624667142
+        budget: 10.594300799934794
+      final:
+        initial_search: clock
+        k_e: 1.0
+        k_soft: 0.11892071150027211
+        k_delta: 0.75
+        k_ff: 1.0
+      final_rmse: 0.08115435306100983
+      final_excess: 0.0
+      final_combos:
+      - trajectory: circle
+        scenario: ideal
+        rmse: 0.07917560120529522
+        energy: 4.992933740451782
+        budget: 7.402203270817019
+      - trajectory: circle
+        scenario: noise
+        rmse: 0.07824864817357301
+        energy: 5.050509021642383
+        budget: 7.402203270817019
+      - trajectory: figure_eight
+        scenario: ideal
+        rmse: 0.08432854773661977
+        energy: 7.062845331473342
+        budget: 10.594300799934794
+      - trajectory: figure_eight
+        scenario: noise
+        rmse: 0.08286461512855131
+        energy: 7.14583259190264
+        budget: 10.594300799934794
+      evaluations: 35
+      stopped: min_step
+      moves:
+      - evaluation: 5
+        gain: k_soft
+        from: 0.1
+        to: 0.2
+        step: 2.0
+        rmse: 0.08518247503443192
+        excess: 0.0
+      - evaluation: 7
+        gain: k_delta
+        from: 3.0
+        to: 1.5
+        step: 2.0
+        rmse: 0.08309277971194305
+        excess: 0.0
+      - evaluation: 12
+        gain: k_delta
+        from: 1.5
+        to: 0.75
+        step: 2.0
+        rmse: 0.08213430607614242
+        excess: 0.0
+      - evaluation: 16
+        gain: k_soft
+        from: 0.2
+        to: 0.1
+        step: 2.0
+        rmse: 0.08127856153674667
+        excess: 0.0
+      - evaluation: 30
+        gain: k_soft
+        from: 0.1
+        to: 0.11892071150027211
+        step: 1.189207115002721
+        rmse: 0.08115435306100983
         excess: 0.0

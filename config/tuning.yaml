@@ -27,18 +27,27 @@ laws:                        # which gains are tuned; the rest keep their docume
   pid:                       # i_max, tau_d structural; k_dx stays 0 (the kinematic PID)
     tune: [k_px, k_ix, k_py, k_iy, k_ptheta, k_dtheta]
     start: {k_px: 1.5, k_ix: 0.3, k_py: 6.0, k_iy: 0.5, k_ptheta: 2.5, k_dtheta: 0.05}
-  pure_pursuit:              # k_s stays 0: the classic law keeps no time
-    tune: [lookahead]
-    start: {lookahead: 0.3}
+  pure_pursuit:
+    tune: [k_s, k_i, lookahead]
+    start: {k_s: 1.0, k_i: 0.1, lookahead: 0.3}
   adaptive_pure_pursuit:
-    tune: [lookahead_0, k_v, lookahead_max]
-    start: {lookahead_0: 0.15, lookahead_max: 1.0}
+    tune: [k_s, k_i, lookahead_0, k_v, lookahead_max]
+    start: {k_s: 1.0, k_i: 0.1, lookahead_0: 0.15, lookahead_max: 1.0}
   stanley:
-    tune: [k_e, k_soft, k_delta]
-    start: {k_soft: 0.1, k_delta: 3.0}
+    tune: [k_s, k_i, k_e, k_soft, k_delta]
+    start: {k_s: 1.0, k_i: 0.1, k_soft: 0.1, k_delta: 3.0}
   mpc_grid:                  # w_pos fixes the cost scale; grid sizes and horizon structural
     tune: [v_span, omega_span, w_theta, w_v, w_omega]
     start: {v_span: 0.4, omega_span: 2.0, w_theta: 0.02}
+  pure_pursuit_classic:      # the classic laws keep no time
+    tune: [lookahead]
+    start: {lookahead: 0.3}
+  adaptive_pure_pursuit_classic:
+    tune: [lookahead_0, k_v, lookahead_max]
+    start: {lookahead_0: 0.15, lookahead_max: 1.0}
+  stanley_classic:
+    tune: [k_e, k_soft, k_delta]
+    start: {k_soft: 0.1, k_delta: 3.0}
 output:
   gains: tuned_gains.yaml
   log: ../docs/tuning_log.md

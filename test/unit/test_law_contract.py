@@ -20,10 +20,14 @@ MODEL_BASED = [n for n in LAW_NAMES if law_class(n).model_based]
 WITH_FF = [n for n in LAW_NAMES if law_class(n).has_feedforward]
 
 
-def test_registry_knows_the_papers_eight_laws():
-    assert set(LAW_NAMES) == {'pkblc', 'lqr', 'sliding_mode', 'pid', 'pure_pursuit',
-                              'adaptive_pure_pursuit', 'stanley', 'mpc_grid'}
-    assert {'pkblc', 'lqr', 'sliding_mode'} <= set(MODEL_BASED)
+def test_registry_knows_the_papers_eight_laws_and_the_classic_geometric_ones():
+    assert LAW_NAMES[:8] == ('pkblc', 'lqr', 'sliding_mode', 'pid', 'pure_pursuit',
+                             'adaptive_pure_pursuit', 'stanley', 'mpc_grid')
+    assert {'pure_pursuit_classic', 'adaptive_pure_pursuit_classic',
+            'stanley_classic'} <= set(LAW_NAMES)
+    assert {'pkblc', 'lqr', 'sliding_mode', 'pure_pursuit', 'adaptive_pure_pursuit',
+            'stanley'} <= set(MODEL_BASED)
+    assert not {n for n in LAW_NAMES if n.endswith('_classic')} & set(MODEL_BASED)
 
 
 def test_unknown_law_is_a_config_error_listing_the_valid_ones():

@@ -22,10 +22,14 @@ _MODULES = {
                               'AdaptivePurePursuit'),
     'stanley': ('pkblc_ros.core.laws.stanley', 'Stanley'),
     'mpc_grid': ('pkblc_ros.core.laws.mpc_grid', 'MpcGrid'),
+    'pure_pursuit_classic': ('pkblc_ros.core.laws.pure_pursuit', 'PurePursuitClassic'),
+    'adaptive_pure_pursuit_classic': ('pkblc_ros.core.laws.adaptive_pure_pursuit',
+                                      'AdaptivePurePursuitClassic'),
+    'stanley_classic': ('pkblc_ros.core.laws.stanley', 'StanleyClassic'),
 }
 
 LAW_NAMES: tuple[str, ...] = tuple(_MODULES)
-"""Every registered law, in the paper's order of presentation."""
+"""Every registered law: the paper's eight in its order of presentation, then the additions."""
 
 
 def law_class(name: str) -> type[Law[Any]]:

@@ -12,28 +12,45 @@ They follow the PATH GEOMETRY (:class:`~pkblc_ros.core.trajectories.PathGeometry
   puts the robot closer to the wrong branch, which a global search picks) and on closed paths
   (circle, ellipse: start and end coincide, and a global search may pick the end).
 * **Reference speed at the closest point**: ``v_c = v_d(t_c)``, the trajectory's speed at the time
-  ``t_c`` of the closest point.
-* **Optional along-track timing term** (beyond the classic laws, docs/protocol.md 'Laws')::
+  ``t_c`` of the closest point. The classic laws (``*_classic``, :class:`PathFollower`) command
+  ``v = v_c`` and keep no time: under slip they fall behind the clock and stay behind.
+* **Keeping to the clock** (:class:`TimedPathFollower`, the laws without ``_classic``): a speed
+  loop on the along-track lag to the timed point, the "virtual vehicle" of Egerstedt, Hu and
+  Stotsky ("Path planning and flight controller scheduling for a virtual vehicle", IEEE TAC 46(11),
+  2001), as Stanley's authors (Hoffmann et al., ACC 2007) and Autoware's pure pursuit run a
+  separate speed controller beside the steering law::
 
-      v = v_c + k_s (s_clock(t) - s_c)
+      ds    = s_clock(t) - s_c                 (m; positive when the robot lags the clock)
+      I    += ds dt,   |I| <= i_max            (conditional integration, see below)
+      v     = max(0, v_c + k_s ds + k_i I)
 
-  where ``s_clock(t)`` is the arc length of the timed reference point at t and ``s_c`` that of the
-  closest point (metres; positive when the robot lags the clock). ``k_s = 0`` (default) is the
-  classic law, which keeps no time.
+  ``s_clock(t)`` is the arc length of the timed reference point at t and ``s_c`` that of the
+  closest point. The robot never reverses to fall back onto the clock (``v >= 0``): ahead of the
+  clock it slows down or waits. The integrator's increment of a step is taken back when the
+  command actually sent (:meth:`Law.commanded`: after the floor, saturation and the rate limit)
+  falls short of the law's speed in the direction the increment pushed (anti-windup by
+  conditional integration). A constant along-track speed loss (a constant slip on v) is removed
+  by the integrator: at rest in the loop, ``ds -> 0`` and ``k_i I`` supplies the lost speed.
+* **Measured speed**: the laws' lookahead and softening terms are scheduled on the robot's own
+  speed, which a pose-only loop knows as the command it sent last step (told by
+  :meth:`Law.commanded`; the law's own last speed when a loop does not tell it; 0 at start),
+  not on this step's commanded speed (which the lag term would inflate).
 * **Lookahead point** at arc length ``s_c + L_d``, clamped to the path end by
   ``PathGeometry.at_arclength``.
 
-These laws have no exact feedforward (``has_feedforward = False``) and are not model based.
+These laws have no exact feedforward (``has_feedforward = False``). The classic ones follow only
+the geometry (``model_based = False``); the timed ones follow the timed reference as well
+(``model_based = True``: they enter the band from the contract's grid of initial errors).
 """
 from __future__ import annotations
 
 import dataclasses
-from typing import TypeVar
+from typing import Any, TypeVar
 
 import numpy as np
 import numpy.typing as npt
 
-from pkblc_ros.core.arrays import FloatArray
+from pkblc_ros.core.arrays import clip, FloatArray
 from pkblc_ros.core.laws.base import Law, Reference, State
 from pkblc_ros.core.params import Params, spec
 from pkblc_ros.core.trajectories import Closest, PathGeometry, Trajectory
@@ -43,11 +60,35 @@ from pkblc_ros.core.trajectories import Closest, PathGeometry, Trajectory
 class PathFollowerParams(Params):
     """Fields every geometric law has (its own gains follow in the subclass)."""
 
-    k_s: float = spec(0.0, description='along-track timing gain, v = v_c + k_s (s_clock - s_c); '
-                      '0 = the classic law, which keeps no time', unit='1/s', gt_eq=0.0)
     initial_search: str = spec('clock', description='first-step closest point: "clock" = '
                                'window search around the reference point at t, "global" = '
                                'nearest point of the whole path', one_of=('clock', 'global'))
+
+
+def k_s_spec(default: float) -> Any:
+    """The along-track lag gain (each timed law declares it with its own tuned default)."""
+    return spec(default, description='along-track lag gain, v = v_c + k_s ds + k_i I, '
+                'ds = s_clock - s_c', unit='1/s', gt_eq=0.0)
+
+
+def k_i_spec(default: float) -> Any:
+    """The integral gain on the along-track lag."""
+    return spec(default, description='integral gain on the along-track lag, v += k_i I, '
+                'I = integral of ds dt', unit='1/s^2', gt_eq=0.0)
+
+
+def i_max_spec(default: float) -> Any:
+    """The clamp on the lag integrator."""
+    return spec(default, description='clamp on the lag integrator |I|', unit='m s', gt=0.0)
+
+
+@dataclasses.dataclass(frozen=True)
+class TimedPathFollowerParams(PathFollowerParams):
+    """The speed loop on the along-track lag of the timed geometric laws."""
+
+    k_s: float = k_s_spec(3.0)
+    k_i: float = k_i_spec(1.0)
+    i_max: float = i_max_spec(0.5)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -55,9 +96,10 @@ class Progress:
     """The path quantities of one step for N robots."""
 
     closest: Closest
-    v: FloatArray          # commanded speed: v_c + k_s (s_clock - s_c), (N,)
+    v: FloatArray          # commanded speed, (N,)
     v_ref: FloatArray      # v_d(t_c), (N,)
     omega_ref: FloatArray  # omega_d(t_c), (N,)
+    v_sched: FloatArray    # speed the lookahead / softening is scheduled on, (N,)
 
 
 def _clock_segment(geometry: PathGeometry, t: float, n: int) -> npt.NDArray[np.intp]:
@@ -82,6 +124,7 @@ def body_point(pose: FloatArray, point: FloatArray) -> tuple[FloatArray, FloatAr
 
 
 PF = TypeVar('PF', bound=PathFollowerParams)
+TPF = TypeVar('TPF', bound=TimedPathFollowerParams)
 
 
 class PathFollower(Law[PF]):
@@ -112,19 +155,13 @@ class PathFollower(Law[PF]):
             return first
         return _select(fresh, first, geometry.closest(xy, np.where(fresh, 0, segment)))
 
-    def progress(self, t: float, pose: FloatArray, ref: Reference,
-                 state: State) -> tuple[Progress, State]:
+    def progress(self, t: float, pose: FloatArray, ref: Reference, state: State,
+                 dt: float) -> tuple[Progress, State]:
         """Closest point, reference speed there, commanded speed; and the new state."""
         geometry = ref.geometry
         cl = self.closest(t, pose, geometry, state['segment'])
         v_ref, omega_ref = ref.trajectory.speed_and_turn_rate(cl.t)
-        k_s = self.params.k_s
-        if k_s > 0.0:
-            s_clock = np.interp(t, geometry.t, geometry.s)
-            v = v_ref + k_s * (s_clock - cl.s)
-        else:
-            v = v_ref
-        prog = Progress(closest=cl, v=v, v_ref=v_ref, omega_ref=omega_ref)
+        prog = Progress(closest=cl, v=v_ref, v_ref=v_ref, omega_ref=omega_ref, v_sched=v_ref)
         return prog, {'segment': np.asarray(cl.index, dtype=np.intp).copy()}
 
     @staticmethod
@@ -132,3 +169,42 @@ class PathFollower(Law[PF]):
                         distance: FloatArray) -> FloatArray:
         """Point (N, 2) at arc length s_c + distance, clamped to the path end."""
         return geometry.at_arclength(cl.s + distance)[0]
+
+
+class TimedPathFollower(PathFollower[TPF]):
+    """Base of the timed geometric laws: the classic geometry plus the along-track speed loop."""
+
+    model_based = True
+
+    def init_state(self, n: int) -> State:
+        return {'segment': np.full(n, -1, dtype=np.intp), 'integral': np.zeros(n),
+                'increment': np.zeros(n), 'v_law': np.zeros(n), 'v_meas': np.zeros(n)}
+
+    def progress(self, t: float, pose: FloatArray, ref: Reference, state: State,
+                 dt: float) -> tuple[Progress, State]:
+        p = self.params
+        geometry = ref.geometry
+        cl = self.closest(t, pose, geometry, state['segment'])
+        v_ref, omega_ref = ref.trajectory.speed_and_turn_rate(cl.t)
+        lag = np.interp(t, geometry.t, geometry.s) - cl.s
+        old = state['integral']
+        integral = clip(old + lag * dt, -p.i_max, p.i_max)
+        v_law = v_ref + p.k_s * lag + p.k_i * old
+        prog = Progress(closest=cl, v=np.maximum(v_law, 0.0), v_ref=v_ref, omega_ref=omega_ref,
+                        v_sched=state['v_meas'])
+        new_state = {'segment': np.asarray(cl.index, dtype=np.intp).copy(),
+                     'integral': integral, 'increment': integral - old, 'v_law': v_law,
+                     'v_meas': prog.v.copy()}
+        return prog, new_state
+
+    def commanded(self, state: State, cmd: FloatArray) -> State:
+        """Anti-windup: take back the step's increment where the speed sent fell short of the
+        law's in the direction the increment pushed; remember the speed sent."""
+        sent = cmd[:, 0]
+        short = state['v_law'] - sent
+        undo = (np.abs(short) > 1e-12) & (short * state['increment'] > 0.0)
+        out = dict(state)
+        out['integral'] = np.where(undo, state['integral'] - state['increment'],
+                                   state['integral'])
+        out['v_meas'] = np.array(sent, dtype=np.float64)
+        return out

@@ -10,22 +10,29 @@ the robot tangent to its heading and through the goal has curvature (Coulter eq.
 
 and the law commands::
 
-    v     = v_c + k_s (s_clock - s_c)     (v_c: reference speed at the closest point)
+    v     = v_c                            (classic: reference speed at the closest point)
+    v     = max(0, v_c + k_s ds + k_i I)   (timed: the speed loop of :mod:`._geometric`)
     omega = v kappa
 
 Near the path end the goal clamps to the end point and comes closer than ``L_d``; the denominator
 is then floored at ``(L_d / 2)^2`` so that omega stays bounded as the robot reaches the end.
-Signs: y_l > 0 (goal to the left) turns left (omega > 0 for v > 0). Not model based, no exact
-feedforward: on a curved path the chord to the goal differs from the tangent arc of omega_d.
+Signs: y_l > 0 (goal to the left) turns left (omega > 0 for v > 0). No exact feedforward: on a
+curved path the chord to the goal differs from the tangent arc of omega_d.
+
+Two laws: ``pure_pursuit`` keeps to the clock (:class:`PurePursuit`), ``pure_pursuit_classic``
+is Coulter's law, which keeps no time (:class:`PurePursuitClassic`).
 """
 from __future__ import annotations
 
 import dataclasses
+from typing import Any
 
 import numpy as np
 
 from pkblc_ros.core.arrays import FloatArray
-from pkblc_ros.core.laws._geometric import body_point, PathFollower, PathFollowerParams, PF
+from pkblc_ros.core.laws._geometric import (body_point, i_max_spec, k_i_spec, k_s_spec,
+                                            PathFollower, PathFollowerParams, PF,
+                                            TimedPathFollower, TimedPathFollowerParams)
 from pkblc_ros.core.laws.base import Reference, State, stack_cmd
 from pkblc_ros.core.params import spec
 
@@ -33,16 +40,30 @@ GOAL_FLOOR = 0.5
 """Floor of the goal distance in the curvature, as a fraction of the lookahead distance."""
 
 
+def _lookahead(default: float) -> Any:
+    return spec(default, description='lookahead distance L_d along the path from the closest '
+                'point', unit='m', gt=0.0)
+
+
 @dataclasses.dataclass(frozen=True)
-class PurePursuitParams(PathFollowerParams):
+class PurePursuitClassicParams(PathFollowerParams):
     """Lookahead distance and the shared geometric-law fields."""
+
+    PREFIX = 'pure_pursuit_classic'
+
+    lookahead: float = _lookahead(0.4242640687119285)
+
+
+@dataclasses.dataclass(frozen=True)
+class PurePursuitParams(TimedPathFollowerParams):
+    """Lookahead distance and the speed loop on the along-track lag."""
 
     PREFIX = 'pure_pursuit'
 
-    lookahead: float = spec(
-        0.4242640687119285,
-        description='lookahead distance L_d along the path from the closest point', unit='m',
-        gt=0.0)
+    k_s: float = k_s_spec(3.0)
+    k_i: float = k_i_spec(1.0)
+    i_max: float = i_max_spec(0.5)
+    lookahead: float = _lookahead(0.4242640687119285)
 
 
 def pursuit_curvature(pose: FloatArray, goal: FloatArray, lookahead: FloatArray) -> FloatArray:
@@ -56,24 +77,35 @@ class Pursuit(PathFollower[PF]):
     """Pure pursuit's step, whatever rule sets the lookahead distance."""
 
     def lookahead_distance(self, v: FloatArray) -> FloatArray:
-        """L_d for the commanded speed v."""
+        """L_d for the speed v it is scheduled on."""
         raise NotImplementedError
 
     def step(self, t: float, pose: FloatArray, ref: Reference, state: State,
              dt: float) -> tuple[FloatArray, State]:
-        prog, new_state = self.progress(t, pose, ref, state)
-        dist = self.lookahead_distance(prog.v)
+        prog, new_state = self.progress(t, pose, ref, state, dt)
+        dist = self.lookahead_distance(prog.v_sched)
         goal = self.lookahead_point(ref.geometry, prog.closest, dist)
         omega = prog.v * pursuit_curvature(pose, goal, dist)
         return stack_cmd(prog.v, omega), new_state
 
 
-class PurePursuit(Pursuit[PurePursuitParams]):
-    """Classic pure pursuit with a fixed lookahead distance."""
+class PurePursuitClassic(Pursuit[PurePursuitClassicParams]):
+    """Classic pure pursuit with a fixed lookahead distance (keeps no time)."""
+
+    name = 'pure_pursuit_classic'
+    Params = PurePursuitClassicParams
+
+    def lookahead_distance(self, v: FloatArray) -> FloatArray:
+        """L_d (constant)."""
+        return np.full(v.shape, self.params.lookahead)
+
+
+class PurePursuit(TimedPathFollower[PurePursuitParams], Pursuit[PurePursuitParams]):
+    """Pure pursuit with a fixed lookahead that keeps to the clock (speed loop on the lag)."""
 
     name = 'pure_pursuit'
     Params = PurePursuitParams
 
     def lookahead_distance(self, v: FloatArray) -> FloatArray:
-        """L_d for the commanded speed v (constant here)."""
+        """L_d (constant)."""
         return np.full(v.shape, self.params.lookahead)
