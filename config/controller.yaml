@@ -175,3 +175,22 @@ controller:
       # weight of the path-curvature feedforward omega += k_ff v kappa_c (1 = Hoffmann
       # steady-state yaw, 0 = none) [1] (>= 0.0)
       k_ff: 1.0
+    pkblc_i:
+      # longitudinal gain at zero error, k_x(0); v += k_x e_x [1/s] (> 0.0)
+      k_x0: 4.242640687119286
+      # slope of the scheduled longitudinal gain, k_x = k_x0 + k_x1 |e_x| [1/(m s)] (>= 0.0)
+      k_x1: 1.0
+      k_y: 25.0  # lateral gain (constant); omega += v_d k_y e_y [1/m^2] (> 0.0)
+      # heading gain at zero error; omega += v_d k_theta sin(e_theta) [1/m] (> 0.0)
+      k_theta0: 4.756828460010884
+      # slope of the scheduled heading gain, k_theta = k_theta0 + k_theta1 |e_theta| [1/(m rad)]
+      # (>= 0.0)
+      k_theta1: 2.0
+      # integral gain of the speed channel, v += k_iv z_v, z_v = integral of e_x dt [1/s^2] (>=
+      # 0.0)
+      k_iv: 3.0
+      # integral gain of the turn-rate channel, omega += k_iw z_w, z_w = integral of (k_y e_y +
+      # k_theta sin e_theta) dt [1/(m s)] (>= 0.0)
+      k_iw: 0.2
+      u_v_max: 0.3  # clamp on the speed integral contribution |k_iv z_v| [m/s] (> 0.0)
+      u_w_max: 0.5  # clamp on the turn-rate integral contribution |k_iw z_w| [rad/s] (> 0.0)

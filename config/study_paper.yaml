@@ -52,6 +52,7 @@ laws:                 # the paper's eight in its order, then the additions; gain
   pure_pursuit_classic: {}    # the classic geometric laws, which keep no time
   adaptive_pure_pursuit_classic: {}
   stanley_classic: {}
+  pkblc_i: {}                 # P-KBLC with integral action
 
 report:
   reference_law: pkblc      # paired comparisons: every law against P-KBLC

@@ -82,6 +82,16 @@ gains:
     k_soft: 0.11892071150027211
     k_delta: 0.75
     k_ff: 1.0
+  pkblc_i:
+    k_x0: 4.242640687119286
+    k_x1: 1.0
+    k_y: 25.0
+    k_theta0: 4.756828460010884
+    k_theta1: 2.0
+    k_iv: 3.0
+    k_iw: 0.2
+    u_v_max: 0.3
+    u_w_max: 0.5
 tuning:
   config: config/tuning.yaml
   train:

@@ -48,6 +48,9 @@ laws:                        # which gains are tuned; the rest keep their docume
   stanley_classic:
     tune: [k_e, k_soft, k_delta]
     start: {k_soft: 0.1, k_delta: 3.0}
+  pkblc_i:                   # from P-KBLC's documented start, small integral gains
+    tune: [k_x0, k_x1, k_y, k_theta0, k_theta1, k_iv, k_iw]
+    start: {k_x0: 1.5, k_theta0: 8.0, k_iv: 0.3, k_iw: 0.05}
 output:
   gains: tuned_gains.yaml
   log: ../docs/tuning_log.md

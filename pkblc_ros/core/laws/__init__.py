@@ -26,6 +26,7 @@ _MODULES = {
     'adaptive_pure_pursuit_classic': ('pkblc_ros.core.laws.adaptive_pure_pursuit',
                                       'AdaptivePurePursuitClassic'),
     'stanley_classic': ('pkblc_ros.core.laws.stanley', 'StanleyClassic'),
+    'pkblc_i': ('pkblc_ros.core.laws.pkblc_i', 'PkblcI'),
 }
 
 LAW_NAMES: tuple[str, ...] = tuple(_MODULES)
