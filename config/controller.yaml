@@ -194,3 +194,26 @@ controller:
       k_iw: 0.2
       u_v_max: 0.3  # clamp on the speed integral contribution |k_iv z_v| [m/s] (> 0.0)
       u_w_max: 0.5  # clamp on the turn-rate integral contribution |k_iw z_w| [rad/s] (> 0.0)
+    mppi:
+      samples: 1000  # sampled control sequences K (Nav2 batch_size) (> 0)
+      # prediction horizon H in control periods (Nav2 time_steps, with model_dt = the control
+      # period) (> 0)
+      horizon: 30
+      std_v: 0.2  # sampling standard deviation of v (Nav2 vx_std) [m/s] (> 0.0)
+      std_omega: 0.4  # sampling standard deviation of omega (Nav2 wz_std) [rad/s] (> 0.0)
+      # softmax temperature of the sample weights exp(-(S - min S) / temperature) [1] (> 0.0)
+      temperature: 0.3
+      # weight of the control cost gamma (u . eps) / std^2 (Williams et al. 2018; Nav2 gamma) [1]
+      # (>= 0.0)
+      gamma: 0.015
+      # weight of the squared position error to the timed reference, summed over the horizon
+      # [1/m^2] (>= 0.0)
+      w_pos: 200.0
+      # weight of the heading error 1 - cos(theta - theta_d), summed over the horizon [1] (>= 0.0)
+      w_theta: 2.0
+      # weight of (v - v_d)^2 + (omega - omega_d)^2, summed over the horizon [s^2/m^2] (>= 0.0)
+      w_effort: 0.5
+      # weight of the squared command rate |U_j - U_{j-1}|^2 / dt, summed over the horizon
+      # [s^3/m^2] (>= 0.0)
+      w_smooth: 0.0005
+      seed: 0  # seed of the sampling noise (the stream is keyed by (seed, call counter)) (>= 0)

@@ -92,6 +92,18 @@ gains:
     k_iw: 0.2
     u_v_max: 0.3
     u_w_max: 0.5
+  mppi:
+    samples: 1000
+    horizon: 30
+    std_v: 0.2
+    std_omega: 0.4
+    temperature: 0.3
+    gamma: 0.015
+    w_pos: 200.0
+    w_theta: 2.0
+    w_effort: 0.5
+    w_smooth: 0.0005
+    seed: 0
 tuning:
   config: config/tuning.yaml
   train:

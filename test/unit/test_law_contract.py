@@ -17,6 +17,10 @@ from pkblc_ros.errors import ConfigError
 
 TRAJ = sorted(TRAJECTORIES)
 MODEL_BASED = [n for n in LAW_NAMES if law_class(n).model_based]
+# The sampling and solver laws cost a thousand times more per robot-step than the others: their
+# band test runs the first 10 s of each trajectory (inside by 5 s and staying), MPPI with 100
+# samples (the structure, not the sample count, is under test).
+COSTLY = {'mppi': ({'samples': 100}, 10.0), 'nmpc': ({}, 10.0)}
 WITH_FF = [n for n in LAW_NAMES if law_class(n).has_feedforward]
 
 
@@ -90,13 +94,14 @@ def test_zero_error_gives_exactly_the_feedforward_command(name, traj_name):
 @pytest.mark.parametrize('name', MODEL_BASED)
 @pytest.mark.parametrize('traj_name', TRAJ)
 def test_model_based_laws_converge_into_the_band_from_a_grid_of_initial_errors(name, traj_name):
-    traj = make_trajectory(traj_name)
+    gains, duration = COSTLY.get(name, ({}, None))
+    traj = make_trajectory(traj_name, None if duration is None else {'duration': duration})
     grid = [(dx, dy, dth) for dx in (-0.5, 0.0, 0.5) for dy in (-0.5, 0.5)
             for dth in (-0.5, 0.5)]
     offsets = [LoopParams(initial_dx=dx, initial_dy=dy, initial_dtheta=dth)
                for dx, dy, dth in grid]
     pose0 = np.concatenate([initial_pose(traj, off) for off in offsets])
-    res = simulate(make_law(name), traj, pose0, record='metrics')
+    res = simulate(make_law(name, gains), traj, pose0, record='metrics')
     m = sim_metrics(res, traj)
     settle = m['settling_time']
     bad = [(grid[i], settle[i]) for i in range(len(grid))

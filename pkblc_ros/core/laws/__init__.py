@@ -27,6 +27,7 @@ _MODULES = {
                                       'AdaptivePurePursuitClassic'),
     'stanley_classic': ('pkblc_ros.core.laws.stanley', 'StanleyClassic'),
     'pkblc_i': ('pkblc_ros.core.laws.pkblc_i', 'PkblcI'),
+    'mppi': ('pkblc_ros.core.laws.mppi', 'Mppi'),
 }
 
 LAW_NAMES: tuple[str, ...] = tuple(_MODULES)

@@ -1,0 +1,52 @@
+"""MPPI: deterministic sampling keyed by (seed, call), samples inside the robot's limits, and the
+timed reference tracked."""
+from __future__ import annotations
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from pkblc_ros.core.laws import make_law, Reference
+from pkblc_ros.core.laws.mppi import bound_commands
+from pkblc_ros.core.robot import RobotParams, saturate
+from pkblc_ros.core.sim import initial_pose, LoopParams, simulate
+from pkblc_ros.core.trajectories import make_trajectory
+
+SMALL = {'samples': 64, 'horizon': 15}
+
+
+@settings(max_examples=60, deadline=None)
+@given(v=st.floats(-5.0, 5.0), w=st.floats(-10.0, 10.0))
+def test_samples_are_bounded_like_the_robot_bounds_a_command(v, w):
+    robot = RobotParams()
+    want = saturate(np.array([[v, w]]), robot)[0][0]
+    got = bound_commands(np.array([v]), np.array([w]), robot)
+    np.testing.assert_allclose([got[0][0], got[1][0]], want, rtol=1e-12, atol=1e-12)
+
+
+def test_the_noise_is_a_function_of_seed_and_call_only():
+    law = make_law('mppi', SMALL)
+    assert np.array_equal(law.noise(3), make_law('mppi', SMALL).noise(3))
+    assert not np.array_equal(law.noise(3), law.noise(4))
+    assert not np.array_equal(law.noise(3), make_law('mppi', {**SMALL, 'seed': 1}).noise(3))
+
+
+def test_runs_repeat_bit_for_bit_and_the_seed_changes_them():
+    traj = make_trajectory('circle', {'duration': 2.0})
+    pose0 = initial_pose(traj, LoopParams())
+    a = simulate(make_law('mppi', SMALL), traj, pose0, record='full')
+    b = simulate(make_law('mppi', SMALL), traj, pose0, record='full')
+    c = simulate(make_law('mppi', {**SMALL, 'seed': 7}), traj, pose0, record='full')
+    assert np.array_equal(a.cmd_raw, b.cmd_raw)
+    assert not np.array_equal(a.cmd_raw, c.cmd_raw)
+
+
+def test_on_the_reference_the_command_stays_near_the_feedforward():
+    traj = make_trajectory('figure_eight')
+    law = make_law('mppi')
+    t = 7.0
+    ref = Reference.of(traj, t)
+    s = ref.sample
+    cmd, state = law.step(t, np.array([[s.x, s.y, s.theta]]), ref, law.init_state(1), 0.02)
+    assert abs(cmd[0, 0] - s.v) < 0.02 and abs(cmd[0, 1] - s.omega) < 0.1
+    assert state['count'][0] == 1 and state['sequence'].shape == (1, 30, 2)
