@@ -35,6 +35,8 @@
   <exec_depend>python3-mcap-pip</exec_depend>
   <exec_depend>python3-rosbags-pip</exec_depend>
   <exec_depend>python3-rerun-sdk-pip</exec_depend>
+  <exec_depend>python3-casadi-pip</exec_depend>
+  <exec_depend>python3-cma-pip</exec_depend>
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>python3-mypy</test_depend>

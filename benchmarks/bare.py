@@ -325,7 +325,7 @@ def _polyline(traj: Any, back: float = 0.1, ahead: float = 0.25,
 
 def _bare_pursuit(law: str, n: int, steps: int, noisy: bool, trajectory: str, dt: float,
                   pose0: np.ndarray | None) -> BareRun:
-    """Pure pursuit (``law = 'pure_pursuit'``: fixed L_d) or adaptive pure pursuit
+    """Pure pursuit (``law = 'pure_pursuit_classic'``: fixed L_d) or adaptive pure pursuit
     (L_d = clip(L_0 + k_v |v|, L_min, L_max)).
 
     Per step: the closest point in the progress window [hint - nb, hint + na] (u = clip(rel . d
@@ -337,9 +337,9 @@ def _bare_pursuit(law: str, n: int, steps: int, noisy: bool, trajectory: str, dt
     vmax, wmax, sep, rad, whmax = _robot()
     two_r = 2.0 * rad
     g = _gains(law)
-    if g.k_s != 0.0 or g.initial_search != 'clock':
-        raise ValueError('the bare loop has the default k_s = 0 and clock start only')
-    adaptive = law == 'adaptive_pure_pursuit'
+    if g.initial_search != 'clock':
+        raise ValueError('the bare loop has the clock start only')
+    adaptive = law == 'adaptive_pure_pursuit_classic'
     lk = g.lookahead_0 if adaptive else g.lookahead
     k_v = g.k_v if adaptive else 0.0
     l_min = g.lookahead_min if adaptive else 0.0
@@ -420,13 +420,14 @@ def _bare_pursuit(law: str, n: int, steps: int, noisy: bool, trajectory: str, dt
 def bare_pure_pursuit(n: int, steps: int, noisy: bool, trajectory: str = 'figure_eight',
                       dt: float = 0.02, pose0: np.ndarray | None = None) -> BareRun:
     """Pure pursuit with the fixed lookahead L_d (see :func:`_bare_pursuit`)."""
-    return _bare_pursuit('pure_pursuit', n, steps, noisy, trajectory, dt, pose0)
+    return _bare_pursuit('pure_pursuit_classic', n, steps, noisy, trajectory, dt, pose0)
 
 
 def bare_adaptive_pure_pursuit(n: int, steps: int, noisy: bool, trajectory: str = 'figure_eight',
                                dt: float = 0.02, pose0: np.ndarray | None = None) -> BareRun:
     """Pure pursuit with L_d = clip(L_0 + k_v |v|, L_min, L_max) (see :func:`_bare_pursuit`)."""
-    return _bare_pursuit('adaptive_pure_pursuit', n, steps, noisy, trajectory, dt, pose0)
+    return _bare_pursuit('adaptive_pure_pursuit_classic', n, steps, noisy, trajectory, dt,
+                         pose0)
 
 
 def bare_stanley(n: int, steps: int, noisy: bool, trajectory: str = 'figure_eight',
@@ -438,9 +439,9 @@ def bare_stanley(n: int, steps: int, noisy: bool, trajectory: str = 'figure_eigh
     traj, (tr, _, _, _, _, _), (x, y, th) = _start(trajectory, n, steps, dt, pose0)
     vmax, wmax, sep, rad, whmax = _robot()
     two_r = 2.0 * rad
-    g = _gains('stanley')
-    if g.k_s != 0.0 or g.initial_search != 'clock':
-        raise ValueError('the bare loop has the default k_s = 0 and clock start only')
+    g = _gains('stanley_classic')
+    if g.initial_search != 'clock':
+        raise ValueError('the bare loop has the clock start only')
     k_e, k_soft, k_delta, k_ff = g.k_e, g.k_soft, g.k_delta, g.k_ff
     geo = _polyline(traj)
     win, nb, last = geo['win'], geo['nb'], geo['nseg'] - 1
@@ -574,10 +575,11 @@ def bare_mpc_grid(n: int, steps: int, noisy: bool, trajectory: str = 'figure_eig
 
 
 BARE = {'pkblc': bare_pkblc, 'lqr': bare_lqr, 'sliding_mode': bare_sliding_mode,
-        'pid': bare_pid, 'pure_pursuit': bare_pure_pursuit,
-        'adaptive_pure_pursuit': bare_adaptive_pure_pursuit, 'stanley': bare_stanley,
-        'mpc_grid': bare_mpc_grid}
-"""The bare ceiling of every law, by law name."""
+        'pid': bare_pid, 'pure_pursuit_classic': bare_pure_pursuit,
+        'adaptive_pure_pursuit_classic': bare_adaptive_pure_pursuit,
+        'stanley_classic': bare_stanley, 'mpc_grid': bare_mpc_grid}
+"""The bare ceiling of the paper's eight laws (the geometric ones in their classic, no-clock form,
+which is what the paper ran), by law name."""
 
 
 def bare_loop(n: int, steps: int, noisy: bool, dt: float = 0.02, *, law: str = 'pkblc',

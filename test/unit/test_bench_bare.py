@@ -33,12 +33,16 @@ def _poses(trajectory):
     return base + offsets
 
 
-def test_every_law_has_a_bare_ceiling():
-    assert set(BARE) == set(LAW_NAMES)
+PAPER = ('pkblc', 'lqr', 'sliding_mode', 'pid', 'pure_pursuit_classic',
+         'adaptive_pure_pursuit_classic', 'stanley_classic', 'mpc_grid')
+
+
+def test_the_papers_eight_laws_have_a_bare_ceiling():
+    assert set(BARE) == set(PAPER) and set(PAPER) <= set(LAW_NAMES)
 
 
 @pytest.mark.parametrize('trajectory', ['figure_eight', 'circle', 'sine'])
-@pytest.mark.parametrize('law', LAW_NAMES)
+@pytest.mark.parametrize('law', PAPER)
 def test_bare_loop_is_the_core_law(law, trajectory):
     traj = make_trajectory(trajectory)
     pose0 = _poses(traj)
@@ -50,10 +54,10 @@ def test_bare_loop_is_the_core_law(law, trajectory):
     assert np.abs(bare - core.final_pose).max() <= TOL
 
 
-NEVER_SATURATE = {'pure_pursuit', 'adaptive_pure_pursuit'}
+NEVER_SATURATE = {'pure_pursuit_classic', 'adaptive_pure_pursuit_classic'}
 
 
-@pytest.mark.parametrize('law', sorted(set(LAW_NAMES) - NEVER_SATURATE))
+@pytest.mark.parametrize('law', sorted(set(PAPER) - NEVER_SATURATE))
 def test_the_far_robots_saturate(law):
     """The check above covers the clipped branch: from the far starts of _poses, the law's
     commands reach a limit on at least one of the trajectories it is checked on."""
@@ -65,7 +69,7 @@ def test_the_far_robots_saturate(law):
     assert hit
 
 
-@pytest.mark.parametrize('law', LAW_NAMES)
+@pytest.mark.parametrize('law', PAPER)
 def test_noisy_bare_loop_runs(law):
     """With noise and slip the loop runs the same law on disturbed poses and commands: finite,
     and not the ideal run."""

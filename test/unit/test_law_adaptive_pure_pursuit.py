@@ -30,16 +30,19 @@ def test_a_constant_lookahead_reduces_to_pure_pursuit_bit_for_bit():
 
 def test_faster_reference_looks_further_ahead_and_turns_less_sharply():
     """Same geometry, double the speed: the lookahead grows, so the curvature towards an offset
-    path is gentler."""
+    path is gentler (the classic law schedules on this step's speed, the timed one on the speed
+    it sent last step)."""
     slow = make_trajectory('line', {'speed': 0.2})
     fast = make_trajectory('line', {'speed': 0.8, 'duration': 7.5})
-    law = make_law('adaptive_pure_pursuit')
-    kappa = []
-    for traj in (slow, fast):
-        pose = initial_pose(traj, LoopParams(initial_dx=0.0, initial_dy=0.2, initial_dtheta=0.0))
-        res = simulate(law, traj, pose, steps=1, record='full')
-        kappa.append(abs(res.cmd_raw[0, 0, 1] / res.cmd_raw[0, 0, 0]))
-    assert kappa[1] < 0.7 * kappa[0]
+    for name, steps in (('adaptive_pure_pursuit_classic', 1), ('adaptive_pure_pursuit', 2)):
+        law = make_law(name)
+        kappa = []
+        for traj in (slow, fast):
+            pose = initial_pose(traj, LoopParams(initial_dx=0.0, initial_dy=0.2,
+                                                 initial_dtheta=0.0))
+            res = simulate(law, traj, pose, steps=steps, record='full')
+            kappa.append(abs(res.cmd_raw[0, -1, 1] / res.cmd_raw[0, -1, 0]))
+        assert kappa[1] < 0.7 * kappa[0], name
 
 
 def test_inverted_lookahead_bounds_are_a_config_error():

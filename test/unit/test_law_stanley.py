@@ -30,7 +30,8 @@ def test_on_the_path_it_turns_at_the_paths_curvature():
 def test_stanley_terms_and_signs_on_a_straight_path():
     traj = make_trajectory('line')
     p = {'k_e': 2.0, 'k_soft': 0.2, 'k_delta': 1.5}
-    law = make_law('stanley', p)
+    # the classic law softens with this step's speed (the timed one with the speed sent last step)
+    law = make_law('stanley_classic', p)
     ref = Reference.of(traj, 10.0)
     s = ref.sample
     for left, dth in ((0.1, 0.0), (-0.1, 0.0), (0.0, 0.2), (0.05, -0.1)):

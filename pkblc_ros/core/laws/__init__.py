@@ -28,6 +28,7 @@ _MODULES = {
     'stanley_classic': ('pkblc_ros.core.laws.stanley', 'StanleyClassic'),
     'pkblc_i': ('pkblc_ros.core.laws.pkblc_i', 'PkblcI'),
     'mppi': ('pkblc_ros.core.laws.mppi', 'Mppi'),
+    'nmpc': ('pkblc_ros.core.laws.nmpc', 'Nmpc'),
 }
 
 LAW_NAMES: tuple[str, ...] = tuple(_MODULES)
