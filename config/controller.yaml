@@ -217,3 +217,17 @@ controller:
       # [s^3/m^2] (>= 0.0)
       w_smooth: 0.0005
       seed: 0  # seed of the sampling noise (the stream is keyed by (seed, call counter)) (>= 0)
+    nmpc:
+      horizon: 20  # shooting intervals H (> 0)
+      interval: 0.05  # length h of a shooting interval (horizon H h) [s] (> 0.0)
+      w_pos: 100.0  # weight of the squared position error at each node [1/m^2] (>= 0.0)
+      # weight of the heading error 2 (1 - cos(theta - theta_d)) at each node [1] (>= 0.0)
+      w_theta: 1.0
+      w_v: 0.1  # weight of (v - v_d)^2 at each node [s^2/m^2] (>= 0.0)
+      w_omega: 0.02  # weight of (omega - omega_d)^2 at each node [s^2/rad^2] (>= 0.0)
+      w_dv: 0.1  # weight of the speed change (v_k - v_{k-1})^2 [s^2/m^2] (>= 0.0)
+      # weight of the turn-rate change (omega_k - omega_{k-1})^2 [s^2/rad^2] (>= 0.0)
+      w_domega: 0.01
+      w_terminal: 100.0  # weight of the terminal position and heading error [1/m^2] (>= 0.0)
+      sqp_iterations: 1  # SQP iterations per control step (1 = real-time iteration) (> 0)
+      first_iterations: 10  # SQP iterations of the first (cold) solve (> 0)

@@ -104,6 +104,18 @@ gains:
     w_effort: 0.5
     w_smooth: 0.0005
     seed: 0
+  nmpc:
+    horizon: 20
+    interval: 0.05
+    w_pos: 100.0
+    w_theta: 1.0
+    w_v: 0.1
+    w_omega: 0.02
+    w_dv: 0.1
+    w_domega: 0.01
+    w_terminal: 100.0
+    sqp_iterations: 1
+    first_iterations: 10
 tuning:
   config: config/tuning.yaml
   train:

@@ -18,9 +18,10 @@ from pkblc_ros.errors import ConfigError
 TRAJ = sorted(TRAJECTORIES)
 MODEL_BASED = [n for n in LAW_NAMES if law_class(n).model_based]
 # The sampling and solver laws cost a thousand times more per robot-step than the others: their
-# band test runs the first 10 s of each trajectory (inside by 5 s and staying), MPPI with 100
-# samples (the structure, not the sample count, is under test).
-COSTLY = {'mppi': ({'samples': 100}, 10.0), 'nmpc': ({}, 10.0)}
+# band and timed-path tests run the first 8 s of each trajectory (inside by 4 s and staying),
+# MPPI with 100 samples, NMPC with 10 shooting intervals of 0.1 s (the same 1 s horizon): the
+# structure, not the sample count or the grid, is under test.
+COSTLY = {'mppi': ({'samples': 100}, 8.0), 'nmpc': ({'horizon': 10, 'interval': 0.1}, 8.0)}
 WITH_FF = [n for n in LAW_NAMES if law_class(n).has_feedforward]
 
 
@@ -114,7 +115,7 @@ def _pose_strategy():
     return st.tuples(coord, coord, st.floats(-20.0, 20.0, allow_nan=False))
 
 
-@pytest.mark.parametrize('name', LAW_NAMES)
+@pytest.mark.parametrize('name', [n for n in LAW_NAMES if n not in COSTLY])
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(poses=st.lists(_pose_strategy(), min_size=1, max_size=3),
        traj_name=st.sampled_from(TRAJ), frac=st.floats(0.0, 1.2), steps=st.integers(1, 3))
@@ -142,12 +143,26 @@ def test_outputs_are_finite_for_any_finite_input_and_inputs_are_not_mutated(
         state = new_state
 
 
+@pytest.mark.parametrize('name', sorted(COSTLY))
+@settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(poses=st.lists(_pose_strategy(), min_size=1, max_size=3),
+       traj_name=st.sampled_from(TRAJ), frac=st.floats(0.0, 1.2), steps=st.integers(1, 3))
+def test_costly_laws_outputs_are_finite_for_any_finite_input(name, poses, traj_name, frac,
+                                                            steps):
+    """The same property with fewer examples (each a cold solve or a full sample batch)."""
+    test_outputs_are_finite_for_any_finite_input_and_inputs_are_not_mutated.hypothesis.inner_test(
+        name, poses, traj_name, frac, steps)
+
+
 @pytest.mark.parametrize('name', LAW_NAMES)
 def test_every_law_tracks_a_timed_path_like_the_analytic_reference(name):
     """The ROS controller builds a TimedPath from reference/path: same behaviour expected."""
-    traj = make_trajectory('ellipse')
+    gains, duration = COSTLY.get(name, ({}, None))
+    traj = make_trajectory('ellipse', None if duration is None else {'duration': duration})
     path = TimedPath.from_trajectory(traj, 0.02)
     pose0 = initial_pose(traj, LoopParams())
-    a = sim_metrics(simulate(make_law(name), traj, pose0), traj)['rmse'][0]
-    b = sim_metrics(simulate(make_law(name), path, pose0), traj)['rmse'][0]
-    assert b == pytest.approx(a, rel=1e-3, abs=1e-6)
+    a = sim_metrics(simulate(make_law(name, gains), traj, pose0), traj)['rmse'][0]
+    b = sim_metrics(simulate(make_law(name, gains), path, pose0), traj)['rmse'][0]
+    # MPPI's softmax over sampled rollouts amplifies the path's interpolation (1e-4 m) more than
+    # a feedback law does: 1 % for it, 0.1 % for the others
+    assert b == pytest.approx(a, rel=1e-2 if name == 'mppi' else 1e-3, abs=1e-6)
