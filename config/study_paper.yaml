@@ -53,6 +53,8 @@ laws:                 # the paper's eight in its order, then the additions; gain
   adaptive_pure_pursuit_classic: {}
   stanley_classic: {}
   pkblc_i: {}                 # P-KBLC with integral action
+  mppi: {trials: 1}           # sampling MPC (Nav2's MPPI) and solver NMPC: their cost per run puts
+  nmpc: {trials: 1}           # them on the first trial only (15 runs each; the tables say so)
 
 report:
   reference_law: pkblc      # paired comparisons: every law against P-KBLC

@@ -1,20 +1,20 @@
-# The protocol's tuning procedure (pkblc_ros/study/tuning.py): `pkblc-study tune config/tuning.yaml`.
-# Minimum mean RMSE on the training subset, subject to mean E_u <= 1.5 x E_ref per training
-# (trajectory, scenario); multiplicative coordinate search from each law's documented starting
-# gains (`start` below, with the remaining Params defaults). Its output is the Params defaults.
+# The protocol's tuning procedure (v3, pkblc_ros/study/tuning.py):
+# `pkblc-study tune config/tuning.yaml --apply-defaults`. Minimum mean RMSE on the training subset,
+# subject to mean E_u <= 1.5 x E_ref per training (trajectory, scenario); CMA-ES in log-gain space
+# from each law's documented starting gains (`start` below, with the remaining Params defaults).
+# Its output is the Params defaults, tuned_gains.yaml and the controller.yaml law sections.
 study: study_paper.yaml      # robot, loop, trajectories, scenarios, metrics (its gains are not used)
 train:
   trajectories: circle,figure_eight
-  scenarios: ideal,noise
+  scenarios: ideal,noise,noise_slip
   trials: 4
   seed: 1                    # training draws differ from the study's (seed 0)
 search:
   budget_factor: 1.5
-  initial_step: 2.0
-  min_step: 1.1
-  max_evaluations: 150
-  probe: 0.1
-  min_improvement: 0.001     # a move must cut the mean RMSE by 0.1 % (no drifting on flats)
+  evaluations: 64            # gain sets per law, the start included (the fixed budget)
+  popsize: 8                 # one generation = one batch through the study executor
+  sigma0: 0.5                # initial CMA-ES step in log-gain units (a factor of 1.65)
+  seed: 1
 laws:                        # which gains are tuned; the rest keep their documented values
   pkblc:
     tune: [k_x0, k_x1, k_y, k_theta0, k_theta1]
@@ -51,6 +51,11 @@ laws:                        # which gains are tuned; the rest keep their docume
   pkblc_i:                   # from P-KBLC's documented start, small integral gains
     tune: [k_x0, k_x1, k_y, k_theta0, k_theta1, k_iv, k_iw]
     start: {k_x0: 1.5, k_theta0: 8.0, k_iv: 0.3, k_iw: 0.05}
+  mppi:                      # 1 000 samples x 30 steps per robot-step: out of the budget
+    hand_set: Nav2's default sampling and the documented critic weights (one evaluation costs
+      minutes)
+  nmpc:                      # one solve per robot-step (N robots = N solves): out of the budget
+    hand_set: the documented weights (one evaluation costs minutes)
 output:
   gains: tuned_gains.yaml
   log: ../docs/tuning_log.md

@@ -5,6 +5,7 @@
     pkblc-study run config/study_paper.yaml --out results/paper [--trials N] [--laws a,b]
                 [--workers W] [--scheduler tcp://host:8786] [--docs docs/study.md]
     pkblc-study tune [config/tuning.yaml] [--laws a,b] [--workers W] [--scheduler URL]
+                     [--apply-defaults]
     pkblc-study sweep config/study_realistic.yaml --out results/sweep [--trials N] [--laws a,b]
                 [--docs docs/realistic.md]
 
@@ -83,6 +84,9 @@ def build_parser() -> argparse.ArgumentParser:
     tune.add_argument('--gains-out', help='frozen gains YAML (default: the tuning config\'s)')
     tune.add_argument('--log', help='tuning log Markdown (default: the tuning config\'s)')
     tune.add_argument('--quiet', action='store_true', help='no progress output')
+    tune.add_argument('--apply-defaults', action='store_true',
+                      help='also write the tuned gains as the defaults of the law classes and of '
+                      'config/controller.yaml (next to the tuning config)')
     return parser
 
 
@@ -157,7 +161,8 @@ def _tune(args: argparse.Namespace) -> int:
     _check_workers(args.workers)
     cfg = tuning.load_tuning(args.config, laws=args.laws)
     tuning.run_tuning(cfg, workers=args.workers, scheduler=args.scheduler,
-                      gains_out=args.gains_out, log_out=args.log, progress=not args.quiet)
+                      gains_out=args.gains_out, log_out=args.log, progress=not args.quiet,
+                      apply=args.apply_defaults)
     return 0
 
 

@@ -10,7 +10,7 @@ Layout (every section optional except ``laws``; see ``config/study_paper.yaml``)
     scenarios:    {name: {base?, <scenario overrides>, plant?, robot?}}  (core make_scenario;
                   plant: core PlantParams keys; robot: the rate limits accel_v, accel_omega)
     gains:        path of a gains YAML (relative to this file) or {law: {gain: value}}
-    laws:         {label: {law?, gains?}}                             (law_class(law).Params)
+    laws:         {label: {law?, gains?, trials?}}                    (law_class(law).Params)
     report:       reference law, bootstrap, figures, Rerun            (ReportParams)
 
 Everything is checked when the file is loaded, before anything runs: an unknown key (with the
@@ -124,11 +124,20 @@ class ScenarioSpec:
 
 @dataclasses.dataclass(frozen=True)
 class LawSpec:
-    """A law of the study: ``label`` names it in every table, ``law`` is the registry name."""
+    """A law of the study: ``label`` names it in every table, ``law`` is the registry name.
+
+    ``trials`` (optional) runs the law on the first ``trials`` trials only, for laws whose cost
+    per run is out of the study's budget (the tables say so); the pairs it has are still paired.
+    """
 
     label: str
     law: str
     params: Params
+    trials: int | None = None
+
+    def trial_count(self, study_trials: int) -> int:
+        """The trials this law runs in a study of ``study_trials``."""
+        return study_trials if self.trials is None else min(self.trials, study_trials)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -174,7 +183,9 @@ class StudyConfig:
             'trajectories': {s.name: {'type': s.type, **s.params.as_dict()}
                              for s in self.trajectories},
             'scenarios': {s.name: s.as_mapping() for s in self.scenarios},
-            'laws': {s.label: {'law': s.law, 'gains': s.params.as_dict()} for s in self.laws},
+            'laws': {s.label: {'law': s.law, 'gains': s.params.as_dict(),
+                               **({} if s.trials is None else {'trials': s.trials})}
+                     for s in self.laws},
             'report': self.report.as_dict(),
         }
 
@@ -380,7 +391,11 @@ def _laws(value: Any, gains: Mapping[str, Mapping[str, Any]],
     for label, entry in data.items():
         where = f'laws.{label}'
         item = _mapping(entry, where)
-        unknown_keys(f'{where}.', item, ['law', 'gains'])
+        unknown_keys(f'{where}.', item, ['law', 'gains', 'trials'])
+        trials = item.get('trials')
+        if trials is not None and (isinstance(trials, bool) or not isinstance(trials, int)
+                                   or trials < 1):
+            raise ConfigError(f'{where}.trials with value {trials!r} must be an integer >= 1')
         name = item.get('law', label)
         if not isinstance(name, str) or name not in LAW_NAMES:
             raise ConfigError(f'{where}: unknown law {name!r}; valid laws: {", ".join(LAW_NAMES)}')
@@ -394,7 +409,7 @@ def _laws(value: Any, gains: Mapping[str, Mapping[str, Any]],
             params = cls.Params.from_mapping({**shared, **inline})
         except ConfigError as err:
             raise ConfigError(f'{where}: {err}') from err
-        out.append(LawSpec(label=label, law=name, params=params))
+        out.append(LawSpec(label=label, law=name, params=params, trials=trials))
     return tuple(out)
 
 

@@ -9,8 +9,6 @@ command. The source rewrite only changes the literal default of a field declared
 """
 from __future__ import annotations
 
-import dataclasses
-import importlib
 import re
 import textwrap
 from collections.abc import Mapping
@@ -82,7 +80,7 @@ def rewrite_source(source: str, prefix: str, gains: Mapping[str, Any]) -> str:
         pat = re.compile(rf'^(    {re.escape(name)}: \w+ = \w+\(\s*)([^,()\s]+)', flags=re.M)
         if not pat.search(body):
             raise ConfigError(f'{prefix}.{name}: no literal default in its Params class body')
-        text = repr(value) if not isinstance(value, str) else repr(value)
+        text = repr(value)
         body = pat.sub(lambda m, t=text: m.group(1) + t, body, count=1)
     return source[:start] + body + source[end:]
 
@@ -98,9 +96,8 @@ def apply_defaults(gains: Mapping[str, Mapping[str, Any]], controller: Path,
         diff = {k: v for k, v in values.items() if current.get(k) != v}
         if not diff:
             continue
-        module = importlib.import_module(cls.__module__)
         path = package / Path(*cls.__module__.split('.')[1:]).with_suffix('.py')
-        if module.__file__ is None or not path.exists():
+        if not path.exists():
             raise ConfigError(f'{law}: cannot find the source of {cls.__module__}')
         src = path.read_text(encoding='utf-8')
         new = rewrite_source(src, cls.Params.PREFIX, diff)
@@ -110,7 +107,7 @@ def apply_defaults(gains: Mapping[str, Mapping[str, Any]], controller: Path,
     params = {}
     for law in LAW_NAMES:
         cls = law_class(law)
-        base = dataclasses.asdict(cls.Params()) if False else cls.Params().as_dict()
+        base = cls.Params().as_dict()
         params[law] = cls.Params.from_mapping({**base, **dict(gains.get(law, {}))})
     text = controller.read_text(encoding='utf-8')
     new_text = controller_yaml(text, params)

@@ -27,10 +27,15 @@ from pkblc_ros.study.runner import RunTable, StudyResult
 
 DISPLAY_NAMES = {
     'pkblc': 'P-KBLC', 'lqr': 'LQR', 'sliding_mode': 'Sliding Mode Control',
-    'pid': 'PID Kinematic', 'mpc_grid': 'MPC Simplified', 'stanley': 'Stanley',
-    'adaptive_pure_pursuit': 'Adaptive Pure Pursuit', 'pure_pursuit': 'Pure Pursuit',
+    'pid': 'PID Kinematic', 'mpc_grid': 'MPC Simplified', 'stanley': 'Stanley (timed)',
+    'adaptive_pure_pursuit': 'Adaptive Pure Pursuit (timed)',
+    'pure_pursuit': 'Pure Pursuit (timed)', 'stanley_classic': 'Stanley (classic)',
+    'adaptive_pure_pursuit_classic': 'Adaptive Pure Pursuit (classic)',
+    'pure_pursuit_classic': 'Pure Pursuit (classic)', 'pkblc_i': 'P-KBLC + integral',
+    'mppi': 'MPPI', 'nmpc': 'NMPC',
 }
-"""Registry name -> the paper's controller name."""
+"""Registry name -> the controller's name in the tables (the paper's names for its eight; its
+geometric laws kept no time, which our ``*_classic`` laws reproduce)."""
 
 PAPER_TABLE1: dict[str, tuple[float, float, float, float, float]] = {
     # law: (RMSE mean, RMSE std, MAE mean, In tol. mean %, Acceptance rate %); the seed paper's
@@ -40,9 +45,9 @@ PAPER_TABLE1: dict[str, tuple[float, float, float, float, float]] = {
     'sliding_mode': (0.0580, 0.0112, 0.0518, 63.31, 0.83),
     'pid': (0.1245, 0.0377, 0.1057, 21.46, 0.00),
     'mpc_grid': (0.3122, 0.1289, 0.2889, 6.74, 0.00),
-    'stanley': (0.3195, 0.1328, 0.2926, 8.21, 0.00),
-    'adaptive_pure_pursuit': (0.3250, 0.1391, 0.3010, 0.34, 0.00),
-    'pure_pursuit': (0.3255, 0.1397, 0.3025, 1.19, 0.00),
+    'stanley_classic': (0.3195, 0.1328, 0.2926, 8.21, 0.00),
+    'adaptive_pure_pursuit_classic': (0.3250, 0.1391, 0.3010, 0.34, 0.00),
+    'pure_pursuit_classic': (0.3255, 0.1397, 0.3025, 1.19, 0.00),
 }
 
 TABLE1_HEADER = ('Controller', 'RMSE mean', 'RMSE std', 'MAE mean', 'In tol. mean (%)',
@@ -148,6 +153,13 @@ def table1_markdown(result: StudyResult) -> str:
              f'RMSE std is the population standard deviation over runs. '
              f'Paper columns: the seed paper\'s Table 1 as published. ' + acceptance_note(cfg),
              '']
+    subset = [s for s in cfg.laws if s.trial_count(st.trials) < st.trials]
+    if subset:
+        lines[-1:-1] = [
+            'Run on a subset (their cost per run is out of the study\'s budget; the Runs column '
+            'counts them): ' + ', '.join(
+                f'{display_name(cfg, s.label)} on the first {s.trial_count(st.trials)} of the '
+                f'{st.trials} trials' for s in subset) + '.', '']
     return '\n'.join(lines)
 
 

@@ -138,7 +138,8 @@ def plan(config: StudyConfig, *, keep: bool = True) -> list[WorkUnit]:
     units: list[WorkUnit] = []
     for law in config.laws:
         for traj in config.trajectories:
-            rows = [(si, j) for si in range(len(scenarios)) for j in range(st.trials)]
+            rows = [(si, j) for si in range(len(scenarios))
+                    for j in range(law.trial_count(st.trials))]
             n_batches = math.ceil(len(rows) / st.batch_rows)
             steps = n_steps(traj.trajectory, config.loop.dt)
             for chunk in np.array_split(np.arange(len(rows)), n_batches):

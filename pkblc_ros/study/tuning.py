@@ -1,22 +1,32 @@
-"""The protocol's gain tuning: one documented, deterministic procedure for every law.
+"""The protocol's gain tuning (v3, "Fair tuning"): one documented, deterministic procedure for
+every law.
 
-Objective (docs/protocol.md 'Laws and their default gains'): the minimum mean RMSE over a training
-subset (by default circle and figure_eight under ideal and noise, with their own seed), subject to
-a control-energy budget: for every training (trajectory, scenario), the mean E_u of the law must
-not exceed ``budget_factor`` (1.5) times the reference's own ``E_ref = sum (v_d^2 + omega_d^2) dt``
-over the same samples, so that no law wins by chattering.
+Objective: the minimum mean RMSE over a training subset (by default circle and figure_eight under
+ideal, noise AND noise_slip, with their own seed), subject to a control-energy budget: for every
+training (trajectory, scenario), the mean E_u of the law must not exceed ``budget_factor`` (1.5)
+times the reference's own ``E_ref = sum (v_d^2 + omega_d^2) dt`` over the same samples, so that no
+law wins by chattering. Score = (budget excess, mean RMSE), compared lexicographically: a feasible
+gain set beats every infeasible one.
 
-Search: a multiplicative coordinate search from the law's documented starting point (its Params
-defaults, or ``start`` in the tuning config). For each tuned gain in turn, the two candidates
-``g * step`` and ``g / step`` are evaluated (in parallel); the best one is taken if it improves
-the score ``(budget excess, mean RMSE)`` (lexicographic: feasible beats infeasible; an RMSE gain
-must exceed ``min_improvement``, 0.1 %). Sweeps repeat
-until none improves, then ``step`` becomes ``sqrt(step)``, down to ``min_step``, within
-``max_evaluations``. A gain at 0 is probed at ``probe`` instead. Everything is deterministic: the
-same config gives the same gains on any machine and any number of workers.
+Search: CMA-ES (Hansen and Ostermeier, Evol. Comput. 9(2), 2001; Hansen, "The CMA evolution
+strategy: a tutorial", arXiv:1604.00772) from the ``cma`` package, in log-gain space
+``x = log(g / g_start)`` from the law's documented starting point (its Params defaults, or
+``start`` in the tuning config), initial step ``sigma0`` (in log units), population ``popsize``,
+seeded, and a fixed budget of ``evaluations`` per law. Each generation is one batch of runs
+through the study executor. CMA-ES uses only the ranking of the candidates, so the lexicographic
+score is passed as the number ``rmse`` (feasible) or ``1e6 (1 + excess)`` (infeasible); a gain set
+the law's Params reject (a cross-field rule) ranks last. The result is the best gain set
+evaluated (not the final mean). A one-gain law gets a second, unused coordinate (``cma`` needs
+two). Everything is deterministic: the same config gives the same gains on any machine and any
+number of workers.
 
-Output: the frozen gains (a YAML the study config references as ``gains:``) and the tuning log
-(Markdown: every accepted move, the final per-combination RMSE and energy against the budget).
+Laws whose cost per run puts them out of the budget are listed with ``hand_set: <reason>``: their
+documented Params defaults are frozen as they are, and the log says so.
+
+Output: the frozen gains (a YAML the study configs reference as ``gains:``) and the tuning log
+(Markdown: every generation's best, the final per-combination RMSE and energy against the budget).
+With ``apply_defaults`` the gains are also written back as the defaults of the law sources and of
+``config/controller.yaml`` (:mod:`pkblc_ros.study.defaults`).
 """
 from __future__ import annotations
 
@@ -50,7 +60,7 @@ class TrainParams(Params):
     PREFIX = 'train'
 
     trajectories: str = spec('circle,figure_eight', description='comma-separated trajectories')
-    scenarios: str = spec('ideal,noise', description='comma-separated scenarios')
+    scenarios: str = spec('ideal,noise,noise_slip', description='comma-separated scenarios')
     trials: int = spec(4, description='trials per (trajectory, scenario)', gt=0)
     seed: int = spec(1, description='base seed of the training draws (not the study seed)',
                      gt_eq=0)
@@ -58,18 +68,18 @@ class TrainParams(Params):
 
 @dataclasses.dataclass(frozen=True)
 class SearchParams(Params):
-    """The coordinate search."""
+    """The CMA-ES search."""
 
     PREFIX = 'search'
 
     budget_factor: float = spec(1.5, description='energy budget as a multiple of E_ref', gt=0.0)
-    initial_step: float = spec(2.0, description='first multiplicative step', gt=1.0)
-    min_step: float = spec(1.1, description='stop once the step falls below this', gt=1.0)
-    max_evaluations: int = spec(120, description='evaluations per law at most', gt=0)
-    probe: float = spec(0.1, description='value tried for a gain that starts at 0', gt=0.0)
-    min_improvement: float = spec(1e-3, description='a move must lower the mean RMSE by at least '
-                                  'this fraction (stops drifting along flat directions)',
-                                  gt_eq=0.0, lt=1.0)
+    evaluations: int = spec(96, description='gain sets evaluated per law (the fixed budget)',
+                            gt=0)
+    popsize: int = spec(8, description='CMA-ES population (candidates per generation, one batch)',
+                        gt=1)
+    sigma0: float = spec(0.5, description='initial CMA-ES step in log-gain units (0.5: a factor '
+                         'of e^0.5 = 1.65)', gt=0.0)
+    seed: int = spec(1, description='seed of the CMA-ES sampling', gt=0)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -77,6 +87,7 @@ class LawTuning:
     law: str
     tune: tuple[str, ...]
     start: Params
+    hand_set: str = ''
 
 
 @dataclasses.dataclass(frozen=True)
@@ -102,8 +113,6 @@ def load_tuning(path: str | Path, *, laws: Sequence[str] | None = None) -> Tunin
     study = load_config(base_dir / study_path)
     train = _params(TrainParams, top.get('train'), 'train')
     search = _params(SearchParams, top.get('search'), 'search')
-    if search.min_step >= search.initial_step:
-        raise ConfigError('search.min_step must be less than search.initial_step')
     trajs = _names(train.trajectories, study.trajectory_names, 'train.trajectories')
     scens = _names(train.scenarios, study.scenario_names, 'train.scenarios')
     study = dataclasses.replace(
@@ -120,9 +129,17 @@ def load_tuning(path: str | Path, *, laws: Sequence[str] | None = None) -> Tunin
         if name not in LAW_NAMES:
             raise ConfigError(f'{where}: unknown law {name!r}; valid laws: {", ".join(LAW_NAMES)}')
         item = _mapping(entry, where)
-        unknown_keys(f'{where}.', item, ['tune', 'start'])
+        unknown_keys(f'{where}.', item, ['tune', 'start', 'hand_set'])
         cls = _load_law_class(name, where)
         fields = {f.name: f for f in cls.Params.fields()}
+        hand_set = item.get('hand_set', '')
+        if not isinstance(hand_set, str):
+            raise ConfigError(f'{where}.hand_set must be the reason, as a string')
+        if hand_set:
+            if 'tune' in item or 'start' in item:
+                raise ConfigError(f'{where}: a hand-set law has no tune or start')
+            out.append(LawTuning(law=name, tune=(), start=cls.Params(), hand_set=hand_set))
+            continue
         tune = item.get('tune')
         if not isinstance(tune, list) or not tune:
             raise ConfigError(f'{where}.tune must be a non-empty list of gains')
@@ -233,67 +250,83 @@ class Evaluator:
         return [self._cache[tuple(sorted(c.as_dict().items()))] for c in candidates]
 
 
-def _better(a: Evaluation, b: Evaluation, min_improvement: float = 0.0) -> bool:
-    """a better than b: less budget excess, or the same excess and an RMSE lower by at least
-    the fraction ``min_improvement``."""
+_INFEASIBLE = 1e6
+_REJECTED = 1e12
+
+
+def _rank_value(e: Evaluation | None) -> float:
+    """The lexicographic score as one number with the same order (CMA-ES uses ranks only)."""
+    if e is None:
+        return _REJECTED
+    return e.rmse if e.excess <= 0.0 else _INFEASIBLE * (1.0 + e.excess)
+
+
+def _better(a: Evaluation, b: Evaluation) -> bool:
+    """a better than b: less budget excess, or the same excess and a lower mean RMSE."""
     if a.excess < b.excess - 1e-12:
         return True
-    return (abs(a.excess - b.excess) <= 1e-12
-            and a.rmse < b.rmse * (1.0 - max(min_improvement, 1e-12)))
+    return abs(a.excess - b.excess) <= 1e-12 and a.rmse < b.rmse
+
+
+def _candidate(start: Params, tune: Sequence[str], x: Sequence[float]) -> Params | None:
+    values = {g: float(getattr(start, g) * math.exp(float(xi))) for g, xi in zip(tune, x)}
+    try:
+        return start.replace(**values)
+    except ConfigError:
+        return None
 
 
 def tune_law(cfg: TuningConfig, lt: LawTuning, executor: Executor,
              progress: bool = False) -> dict[str, Any]:
-    """Coordinate search for one law; returns the record written to the gains file."""
+    """CMA-ES for one law; returns the record written to the gains file."""
+    import cma  # the optimiser, only when tuning
+
+    if lt.hand_set:
+        gains = lt.start.as_dict()
+        return {'law': lt.law, 'hand_set': lt.hand_set, 'tuned': [], 'start': gains,
+                'final': gains, 'evaluations': 0}
     ev = Evaluator(cfg, lt.law, executor)
     sp = cfg.search
-    current = lt.start
-    best = ev.evaluate([current])[0]
-    start_eval = best
-    moves: list[dict[str, Any]] = []
-    step = sp.initial_step
-    while step >= sp.min_step and ev.count < sp.max_evaluations:
-        improved = True
-        while improved and ev.count < sp.max_evaluations:
-            improved = False
-            for g in lt.tune:
-                value = getattr(current, g)
-                values = [sp.probe] if value == 0.0 else [value * step, value / step]
-                cands = []
-                for v in values:
-                    try:
-                        cands.append(current.replace(**{g: float(v)}))
-                    except ConfigError:
-                        continue
-                cands = cands[:max(sp.max_evaluations - ev.count, 0)]
-                if not cands:
-                    continue
-                evals = ev.evaluate(cands)
-                pick = None
-                for c, e in zip(cands, evals):
-                    if (_better(e, best, sp.min_improvement)
-                            and (pick is None or _better(e, pick[1]))):
-                        pick = (c, e)
-                if pick is not None:
-                    moves.append({'evaluation': ev.count, 'gain': g, 'from': float(value),
-                                  'to': float(getattr(pick[0], g)), 'step': float(step),
-                                  'rmse': pick[1].rmse, 'excess': pick[1].excess})
-                    current, best = pick
-                    improved = True
-                    if progress:
-                        print(f'  {lt.law}: {g} {value:.6g} -> {getattr(current, g):.6g}  '
-                              f'rmse {best.rmse:.5f}  excess {best.excess:.3f}', file=sys.stderr)
-                if ev.count >= sp.max_evaluations:
-                    break
-        step = math.sqrt(step)
+    start_eval = ev.evaluate([lt.start])[0]
+    best_params, best = lt.start, start_eval
+    dim = max(len(lt.tune), 2)
+    es = cma.CMAEvolutionStrategy([0.0] * dim, sp.sigma0, {
+        'seed': sp.seed, 'popsize': sp.popsize, 'verbose': -9, 'maxfevals': sp.evaluations,
+        'tolfun': 0.0, 'tolx': 1e-6, 'tolflatfitness': sp.evaluations})
+    generations: list[dict[str, Any]] = []
+    used = 1
+    while used < sp.evaluations and not es.stop():
+        xs = es.ask()
+        xs = xs[:sp.evaluations - used]
+        cands = [_candidate(lt.start, lt.tune, x[:len(lt.tune)]) for x in xs]
+        valid = [c for c in cands if c is not None]
+        evals = dict(zip([id(c) for c in valid], ev.evaluate(valid))) if valid else {}
+        scores = [_rank_value(evals.get(id(c)) if c is not None else None) for c in cands]
+        used += len(xs)
+        if len(xs) == sp.popsize:
+            es.tell(xs, scores)
+        gen_best = None
+        for c in valid:
+            e = evals[id(c)]
+            if gen_best is None or _better(e, gen_best[1]):
+                gen_best = (c, e)
+            if _better(e, best):
+                best_params, best = c, e
+        generations.append({'generation': len(generations) + 1, 'evaluations': used,
+                            'best_rmse': gen_best[1].rmse if gen_best else float('nan'),
+                            'best_excess': gen_best[1].excess if gen_best else float('nan'),
+                            'so_far_rmse': best.rmse, 'so_far_excess': best.excess})
+        if progress:
+            print(f'  {lt.law}: generation {len(generations)}  best so far rmse '
+                  f'{best.rmse:.5f}  excess {best.excess:.3f}', file=sys.stderr)
+        if len(xs) < sp.popsize:
+            break
     return {
         'law': lt.law, 'tuned': list(lt.tune), 'start': lt.start.as_dict(),
         'start_rmse': start_eval.rmse, 'start_excess': start_eval.excess,
         'start_combos': start_eval.combos,
-        'final': current.as_dict(), 'final_rmse': best.rmse, 'final_excess': best.excess,
-        'final_combos': best.combos, 'evaluations': ev.count,
-        'stopped': 'max_evaluations' if ev.count >= sp.max_evaluations else 'min_step',
-        'moves': moves,
+        'final': best_params.as_dict(), 'final_rmse': best.rmse, 'final_excess': best.excess,
+        'final_combos': best.combos, 'evaluations': used, 'generations': generations,
     }
 
 
@@ -311,8 +344,9 @@ def _plain(value: Any) -> Any:
 
 def run_tuning(cfg: TuningConfig, *, workers: int | None = None, scheduler: str | None = None,
                gains_out: str | None = None, log_out: str | None = None,
-               progress: bool = True) -> dict[str, Any]:
-    """Tune every law of the config, then write the frozen gains and the tuning log."""
+               progress: bool = True, apply: bool = False) -> dict[str, Any]:
+    """Tune every law of the config, then write the frozen gains and the tuning log (and, with
+    ``apply``, make them the defaults of the law sources and of config/controller.yaml)."""
     gains_path = Path(gains_out) if gains_out else cfg.gains_out
     log_path = Path(log_out) if log_out else cfg.log_out
     previous: dict[str, Any] = {}
@@ -324,7 +358,8 @@ def run_tuning(cfg: TuningConfig, *, workers: int | None = None, scheduler: str 
     with Executor(workers=workers, scheduler=scheduler) as ex:
         for lt in cfg.laws:
             if progress:
-                print(f'tuning {lt.law} ({", ".join(lt.tune)})', file=sys.stderr)
+                what = ", ".join(lt.tune) if lt.tune else f'hand-set: {lt.hand_set}'
+                print(f'tuning {lt.law} ({what})', file=sys.stderr)
             records[lt.law] = _plain(tune_law(cfg, lt, ex, progress=progress))
     ordered = {law: records[law] for law in LAW_NAMES if law in records}
     meta = {
@@ -343,6 +378,13 @@ def run_tuning(cfg: TuningConfig, *, workers: int | None = None, scheduler: str 
                           encoding='utf-8')
     log_path.parent.mkdir(parents=True, exist_ok=True)
     log_path.write_text(tuning_log(meta, cfg), encoding='utf-8')
+    if apply:
+        from pkblc_ros.study import defaults
+        package = Path(__file__).resolve().parents[1]
+        controller = Path(cfg.source).resolve().parent / 'controller.yaml'
+        for path in defaults.apply_defaults(doc['gains'], controller, package):
+            if progress:
+                print(f'defaults written: {path}', file=sys.stderr)
     return doc
 
 
@@ -356,8 +398,8 @@ def tuning_log(meta: Mapping[str, Any], cfg: TuningConfig) -> str:
     lines = [
         '# Tuning log', '',
         'Generated by `pkblc-study tune ' + cfg.source + '`; do not edit by hand. The frozen '
-        'gains are in `' + str(cfg.gains_out.name) + '`, which `config/study_paper.yaml` '
-        'references.',
+        'gains are in `' + str(cfg.gains_out.name) + '`, which the study configs reference; '
+        'they are also the defaults of the law classes and of `config/controller.yaml`.',
         '',
         '## Procedure', '',
         f'- Training subset: trajectories {tr["trajectories"]}, scenarios {tr["scenarios"]}, '
@@ -366,39 +408,43 @@ def tuning_log(meta: Mapping[str, Any], cfg: TuningConfig) -> str:
         f'for every training (trajectory, scenario) the mean E_u <= {sp["budget_factor"]:g} x '
         'E_ref, E_ref = sum (v_d^2 + omega_d^2) dt of the reference over the same samples. '
         'Score = (budget excess, mean RMSE), compared lexicographically.',
-        f'- Search: multiplicative coordinate search from each law\'s documented starting point '
-        f'(its Params defaults unless `start` is given): for each tuned gain, try g x step and '
-        f'g / step, keep the better if it improves the score (less excess, or the mean RMSE lower '
-        f'by at least {100 * sp["min_improvement"]:g} %); sweep until no gain improves, then '
-        f'step <- sqrt(step); initial step {sp["initial_step"]:g}, stop below {sp["min_step"]:g} '
-        f'or after {sp["max_evaluations"]} evaluations. A gain at 0 is probed at '
-        f'{sp["probe"]:g}. Deterministic.',
+        '- Search: CMA-ES (the `cma` package) in log-gain space x = log(g / g_start) from each '
+        'law\'s documented starting point (its Params defaults unless `start` is given), initial '
+        f'step {sp["sigma0"]:g} (log units), population {sp["popsize"]} (one generation = one '
+        f'batch of runs through the study executor), seed {sp["seed"]}, a fixed budget of '
+        f'{sp["evaluations"]} evaluations per law (the start included). The result is the best '
+        'gain set evaluated. Deterministic.',
         '- E_ref per trajectory: ' + ', '.join(f'{k} {v:.4f}' for k, v in
                                                meta['reference_energy'].items()) + '.',
         '',
         '## Result', '',
-        '| Law | Tuned gains | Start RMSE | Final RMSE | Final excess | Evaluations | Stop |',
-        '| --- | --- | ---: | ---: | ---: | ---: | --- |',
+        '| Law | Tuned gains | Start RMSE | Final RMSE | Final excess | Evaluations |',
+        '| --- | --- | ---: | ---: | ---: | ---: |',
     ]
     for law, rec in meta['laws'].items():
+        if rec.get('hand_set'):
+            lines.append(f'| {law} | hand-set: {rec["hand_set"]} | | | | 0 |')
+            continue
         gains = ', '.join(f'{g} {_g(rec["start"][g])} -> {_g(rec["final"][g])}'
                           for g in rec['tuned'])
         lines.append(f'| {law} | {gains} | {rec["start_rmse"]:.5f} | {rec["final_rmse"]:.5f} | '
-                     f'{rec["final_excess"]:.3f} | {rec["evaluations"]} | {rec["stopped"]} |')
+                     f'{rec["final_excess"]:.3f} | {rec["evaluations"]} |')
     for law, rec in meta['laws'].items():
         lines += ['', f'## {law}', '',
-                  'Final gains: ' + ', '.join(f'`{k} = {v!r}`' for k, v in rec['final'].items()),
-                  '', '| Trajectory | Scenario | RMSE start | RMSE final | E_u final | Budget |',
+                  'Final gains: ' + ', '.join(f'`{k} = {v!r}`' for k, v in rec['final'].items())]
+        if rec.get('hand_set'):
+            lines += ['', f'Not tuned (hand-set): {rec["hand_set"]}.']
+            continue
+        lines += ['', '| Trajectory | Scenario | RMSE start | RMSE final | E_u final | Budget |',
                   '| --- | --- | ---: | ---: | ---: | ---: |']
         for a, b in zip(rec['start_combos'], rec['final_combos']):
             lines.append(f'| {b["trajectory"]} | {b["scenario"]} | {a["rmse"]:.5f} | '
                          f'{b["rmse"]:.5f} | {b["energy"]:.4f} | {b["budget"]:.4f} |')
-        lines += ['', '| Evaluation | Gain | From | To | Step | RMSE | Excess |',
-                  '| ---: | --- | ---: | ---: | ---: | ---: | ---: |']
-        for m in rec['moves']:
-            lines.append(f'| {m["evaluation"]} | {m["gain"]} | {_g(m["from"])} | {_g(m["to"])} '
-                         f'| {m["step"]:.4f} | {m["rmse"]:.5f} | {m["excess"]:.3f} |')
-        if not rec['moves']:
-            lines.append('| - | (no move improved the starting point) | | | | | |')
+        lines += ['', '| Generation | Evaluations | Generation best RMSE | Excess | Best so far '
+                  'RMSE | Excess |', '| ---: | ---: | ---: | ---: | ---: | ---: |']
+        for g in rec.get('generations', []):
+            lines.append(f'| {g["generation"]} | {g["evaluations"]} | {g["best_rmse"]:.5f} | '
+                         f'{g["best_excess"]:.3f} | {g["so_far_rmse"]:.5f} | '
+                         f'{g["so_far_excess"]:.3f} |')
     lines.append('')
     return '\n'.join(lines)

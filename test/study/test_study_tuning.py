@@ -1,4 +1,4 @@
-"""pkblc-study tune: the protocol procedure, deterministic, energy-bounded, frozen in config."""
+"""pkblc-study tune: CMA-ES by the protocol, deterministic, energy-bounded, frozen in config."""
 from __future__ import annotations
 
 import math
@@ -21,7 +21,7 @@ def _tuning(tmp_path, small_data, **search):
         'study': study.name,
         'train': {'trajectories': 'circle,figure_eight', 'scenarios': 'ideal,noise',
                   'trials': 2, 'seed': 1},
-        'search': {'max_evaluations': 7, **search},
+        'search': {'evaluations': 9, 'popsize': 4, **search},
         'laws': {'pkblc': {'tune': ['k_x0', 'k_theta0'],
                            'start': {'k_x0': 1.5, 'k_theta0': 8.0}}},
         'output': {'gains': 'gains.yaml', 'log': 'log.md'},
@@ -40,14 +40,16 @@ def test_tuning_is_deterministic_and_improves(tmp_path, small_data):
     assert (tmp_path / 'log.md').read_text() == log
     doc = yaml.safe_load(first)
     rec = doc['tuning']['laws']['pkblc']
-    assert rec['evaluations'] <= 7 and rec['final_rmse'] <= rec['start_rmse']
-    assert rec['final_excess'] == 0.0
+    assert rec['evaluations'] == 9                      # the start + 2 generations of 4
+    assert [g['evaluations'] for g in rec['generations']] == [5, 9]
+    assert rec['final_excess'] == 0.0 and rec['final_rmse'] < rec['start_rmse']
     assert rec['start']['k_x0'] == 1.5 and rec['start']['k_theta0'] == 8.0
     untouched = {'k_x1', 'k_y', 'k_theta1'}
     assert all(doc['gains']['pkblc'][g] == rec['start'][g] for g in untouched)
-    for move in rec['moves']:
-        assert move['gain'] in ('k_x0', 'k_theta0') and move['excess'] == 0.0
-    assert '## pkblc' in log and 'E_ref' in log
+    assert doc['gains']['pkblc']['k_x0'] != 1.5
+    so_far = [g['so_far_rmse'] for g in rec['generations']]
+    assert so_far == sorted(so_far, reverse=True) and so_far[-1] == rec['final_rmse']
+    assert '## pkblc' in log and 'E_ref' in log and 'CMA-ES' in log
     # the study consumes the frozen gains
     small_data['gains'] = 'gains.yaml'
     cfg = load_config(write_config(tmp_path, small_data, 'with_gains.yaml'))
@@ -55,13 +57,28 @@ def test_tuning_is_deterministic_and_improves(tmp_path, small_data):
 
 
 def test_budget_beats_rmse(tmp_path, small_data):
-    """With a budget below the start's energy, only moves that cut the excess are taken."""
-    path = _tuning(tmp_path, small_data, budget_factor=0.5)
+    """With a budget below the start's energy, the search lowers the excess first, whatever the
+    RMSE costs."""
+    path = _tuning(tmp_path, small_data, budget_factor=0.5, evaluations=25, sigma0=1.0)
     assert cli.main(['tune', str(path), '--workers', '1', '--quiet']) == 0
     rec = yaml.safe_load((tmp_path / 'gains.yaml').read_text())['tuning']['laws']['pkblc']
     assert rec['start_excess'] > 0.0
-    excess = [rec['start_excess']] + [m['excess'] for m in rec['moves']]
-    assert all(b < a for a, b in zip(excess, excess[1:]))
+    assert rec['final_excess'] < rec['start_excess']
+    excess = [g['so_far_excess'] for g in rec['generations']]
+    assert excess == sorted(excess, reverse=True)
+
+
+def test_a_hand_set_law_keeps_its_documented_gains(tmp_path, small_data):
+    path = _tuning(tmp_path, small_data, budget_factor=3.0)
+    data = yaml.safe_load(path.read_text())
+    data['laws'] = {'mppi': {'hand_set': 'too costly to evaluate'}}
+    write_config(tmp_path, data, 'tuning.yaml')
+    assert cli.main(['tune', str(path), '--workers', '1', '--quiet']) == 0
+    doc = yaml.safe_load((tmp_path / 'gains.yaml').read_text())
+    from pkblc_ros.core.laws import law_class
+    assert doc['gains']['mppi'] == law_class('mppi').Params().as_dict()
+    assert doc['tuning']['laws']['mppi']['evaluations'] == 0
+    assert 'hand-set: too costly to evaluate' in (tmp_path / 'log.md').read_text()
 
 
 def test_reference_energy_of_the_circle(tmp_path, small_data):

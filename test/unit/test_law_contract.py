@@ -147,8 +147,8 @@ def test_outputs_are_finite_for_any_finite_input_and_inputs_are_not_mutated(
 @settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(poses=st.lists(_pose_strategy(), min_size=1, max_size=3),
        traj_name=st.sampled_from(TRAJ), frac=st.floats(0.0, 1.2), steps=st.integers(1, 3))
-def test_costly_laws_outputs_are_finite_for_any_finite_input(name, poses, traj_name, frac,
-                                                            steps):
+def test_costly_laws_outputs_are_finite_for_any_finite_input(
+        name, poses, traj_name, frac, steps):
     """The same property with fewer examples (each a cold solve or a full sample batch)."""
     test_outputs_are_finite_for_any_finite_input_and_inputs_are_not_mutated.hypothesis.inner_test(
         name, poses, traj_name, frac, steps)

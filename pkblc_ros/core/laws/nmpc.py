@@ -26,9 +26,10 @@ Optim. 43(5), 2005; Gros, Zanon, Quirynen, Bemporad, Diehl, "From linear to nonl
 bridging the gap via the real-time iteration", Int. J. Control 93(1), 2020): ``sqp_iterations``
 (default 1) SQP steps per control step with CasADi's ``sqpmethod`` (Andersson, Gillis, Horn,
 Rawlings, Diehl, "CasADi: a software framework for nonlinear optimization and optimal control",
-Math. Prog. Comp. 11, 2019) and its sparse active-set QP solver ``qrqp``, warm started from the previous solution shifted by one control period (primal
-variables and multipliers). The first call, which has no previous solution, starts from the
-reference and takes ``first_iterations`` SQP steps.
+Math. Prog. Comp. 11, 2019) and its sparse active-set QP solver ``qrqp``, warm started from the
+previous solution shifted by one control period (primal variables and multipliers). The first
+call, which has no previous solution, starts from the reference and takes ``first_iterations``
+SQP steps.
 
 Batch: N robots are N independent solves (a loop), each with its own warm start in the state, so
 a batch row equals the same robot run alone. Model based; no exact feedforward at zero error only
