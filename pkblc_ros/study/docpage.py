@@ -23,6 +23,31 @@ BENCH = ('## Compute time\n\nThis run\'s own wall-clock figures are in its `timi
          'are in [benchmarks.md](benchmarks.md) (`python -m benchmarks.bench_study --docs '
          'docs/benchmarks.md`).\n')
 GEOMETRIC = ('pure_pursuit', 'adaptive_pure_pursuit', 'stanley')
+CLASSIC = tuple(g + '_classic' for g in GEOMETRIC)
+
+
+def leaders(values: dict[str, float], text: dict[str, str], *, highest: bool) -> str:
+    """The law(s) with the best value as shown (``text``): one name, or a tie named as a tie
+    (never "best" for one of several equal values)."""
+    best = (max if highest else min)(values.values())
+    shown = {k: t for k, t in text.items()}
+    best_text = next(shown[k] for k, v in values.items() if v == best)
+    tied = [k for k in values if shown[k] == best_text]
+    if len(tied) == 1:
+        return f'{tied[0]} ({best_text})'
+    return (f'a {len(tied)}-way tie between ' + ', '.join(tied[:-1]) + f' and {tied[-1]} '
+            f'({best_text} each)')
+
+
+def _ranked(values: dict[str, float], text: dict[str, str]) -> str:
+    """Names in increasing order, equal shown values joined by '='."""
+    groups: list[list[str]] = []
+    for k in sorted(values, key=lambda k: values[k]):
+        if groups and text[groups[-1][0]] == text[k]:
+            groups[-1].append(k)
+        else:
+            groups.append([k])
+    return ', '.join(' = '.join(g) + f' {text[g[0]]}' for g in groups)
 
 
 def _rows_by_law(result: StudyResult) -> dict[str, dict[str, Any]]:
@@ -39,14 +64,16 @@ def _observations(result: StudyResult) -> list[str]:
     cfg = result.config
     rows = _rows_by_law(result)
     name = {lab: report.display_name(cfg, lab) for lab in cfg.law_labels}
-    ranked = sorted(rows.values(), key=lambda r: r['rmse_mean'])
-    out = ['Ranking by mean RMSE: ' + ', '.join(
-        f'{name[r["law"]]} {r["rmse_mean"]:.4f} m' for r in ranked) + '.']
-    best_tol = max(rows.values(), key=lambda r: r['in_tolerance_mean'])
-    best_acc = max(rows.values(), key=lambda r: r['acceptance_pct'])
-    out.append(f'Highest in-tolerance mean: {name[best_tol["law"]]} '
-               f'({best_tol["in_tolerance_mean"]:.2f} %); highest acceptance rate (our rule): '
-               f'{name[best_acc["law"]]} ({best_acc["acceptance_pct"]:.2f} %).')
+    rmse = {name[k]: r['rmse_mean'] for k, r in rows.items()}
+    out = ['Ranking by mean RMSE (equal values to the digits shown joined by "="; a difference '
+           'is only a finding where the paired comparison below distinguishes it): '
+           + _ranked(rmse, {k: f'{v:.4f} m' for k, v in rmse.items()}) + '.']
+    tol = {name[k]: r['in_tolerance_mean'] for k, r in rows.items()}
+    acc = {name[k]: r['acceptance_pct'] for k, r in rows.items()}
+    out.append('Highest in-tolerance mean: '
+               + leaders(tol, {k: f'{v:.2f} %' for k, v in tol.items()}, highest=True)
+               + '; highest acceptance rate (our rule): '
+               + leaders(acc, {k: f'{v:.2f} %' for k, v in acc.items()}, highest=True) + '.')
     ref = cfg.report.reference_law
     comps = [c for c in report.comparisons(result) if c['group'] == 'all']
     if comps:
@@ -61,7 +88,7 @@ def _observations(result: StudyResult) -> list[str]:
         for s in cfg.scenario_names:
             per.append(f'{s} {_mean(result, ref, "rmse", scenario=s):.4f} m')
         out.append(f'{name[ref]} mean RMSE per scenario: ' + ', '.join(per) + '.')
-    geo = [g for g in GEOMETRIC if g in rows]
+    geo = [g for g in GEOMETRIC + CLASSIC if g in rows]
     if geo:
         parts = [f'{name[g]} timed RMSE {rows[g]["rmse_mean"]:.4f} m vs contour RMSE '
                  f'{_mean(result, g, "cross_track_rmse"):.4f} m' for g in geo]
@@ -79,7 +106,7 @@ def _observations(result: StudyResult) -> list[str]:
 
 def _geometric_note(result: StudyResult) -> str:
     rows = _rows_by_law(result)
-    geo = [g for g in GEOMETRIC if g in rows]
+    geo = [g for g in CLASSIC if g in rows]
     if not geo:
         return ''
     ours = [rows[g]['rmse_mean'] for g in geo]
@@ -87,11 +114,20 @@ def _geometric_note(result: StudyResult) -> str:
     paper = [report.PAPER_TABLE1[g][0] for g in geo]
     scen = {s: np.mean([_mean(result, g, 'rmse', scenario=s) for g in geo])
             for s in result.config.scenario_names}
-    return (f'Here their mean timed RMSE is {min(ours):.3f}-{max(ours):.3f} m (paper: '
+    note = (f'Here the classic laws\' mean timed RMSE is {min(ours):.3f}-{max(ours):.3f} m '
+            f'(paper: '
             f'{min(paper):.3f}-{max(paper):.3f} m) while their contour RMSE is '
             f'{min(contour):.3f}-{max(contour):.3f} m; their timed RMSE per scenario (mean of the '
             'three): ' + ', '.join(f'{k} {v:.3f} m' for k, v in scen.items()) + ', hence '
             'the large std.')
+    timed = [g for g in GEOMETRIC if g in rows]
+    if timed:
+        t_rmse = [rows[g]['rmse_mean'] for g in timed]
+        note += (' The same laws with a speed loop on the along-track lag (the timed rows, '
+                 f'Pure Pursuit, Adaptive Pure Pursuit and Stanley) reach {min(t_rmse):.3f}-'
+                 f'{max(t_rmse):.3f} m: the paper\'s gap between the geometric laws and the '
+                 'model-based ones is mostly the missing clock, not the steering law.')
+    return note
 
 
 def _mpc_note(result: StudyResult) -> str:
@@ -114,12 +150,12 @@ def _slip_note(result: StudyResult) -> str:
     cfg = result.config
     if 'noise_slip' not in cfg.scenario_names:
         return ''
-    per = {lab: _mean(result, lab, 'rmse', scenario='noise_slip') for lab in cfg.law_labels}
-    best = min(per, key=lambda k: per[k])
-    parts = ', '.join(f'{report.display_name(cfg, k)} {per[k]:.4f} m'
-                      for k in sorted(per, key=lambda k: per[k]))
-    return (f'Mean RMSE under noise_slip: {parts}; the best there is '
-            f'{report.display_name(cfg, best)}.')
+    per = {report.display_name(cfg, lab): _mean(result, lab, 'rmse', scenario='noise_slip')
+           for lab in cfg.law_labels}
+    text = {k: f'{v:.4f} m' for k, v in per.items()}
+    return (f'Mean RMSE under noise_slip: {_ranked(per, text)}; the lowest there: '
+            f'{leaders(per, text, highest=False)} (see the paired comparisons for which '
+            'differences are distinguishable).')
 
 
 def _breakdown_md(result: StudyResult, by: str) -> str:
@@ -192,10 +228,12 @@ problems, where a multi-threaded BLAS is about 4x slower). Trials scale to thous
   protocol (sigma 0.02 m / 0.02 rad, slip U(0.05, 0.25) per trial plus N(0, 0.05^2) jitter, wheel
   limit 25 rad/s, initial offset (-0.10 m, +0.15 m, +0.15 rad)), so absolute values cannot match;
   the ordering and the ratios are what can be compared.
-- **Every law is tuned by the same procedure** (minimum RMSE on circle and figure-eight under ideal
-  and noise, energy budget 1.5 x the reference's own E_u, coordinate search from the documented
-  starting point; `docs/tuning_log.md`). The paper does not say how its baseline gains were chosen;
-  with one procedure for all, the model-based laws end up within millimetres of each other.
+- **Every law is tuned by the same procedure** (protocol v3: minimum RMSE on circle and
+  figure-eight under ideal, noise and noise_slip, energy budget 1.5 x the reference's own E_u,
+  CMA-ES in log-gain space from the documented starting point with a fixed budget per law;
+  `docs/tuning_log.md`; MPPI and NMPC keep documented hand-set gains, their cost per run is out of
+  the budget). The paper does not say how its baseline gains were chosen; with one procedure for
+  all, the model-based laws end up within millimetres of each other.
 - **The initial offset is part of every run.** The first second or two of each run is spent
   outside the band, so the in-tolerance share is bounded below 100 % even in `ideal`, and the
   acceptance rule (>= {100 * cfg.metrics.accept_fraction:g} % of samples within
@@ -205,11 +243,12 @@ problems, where a multi-threaded BLAS is about 4x slower). Trials scale to thous
   integral action keeps a steady lag that grows with the loss, a law with integral action removes
   most of it, and the laws that ignore the along-track error (the geometric ones) fall ever
   further behind; this scenario dominates the RMSE spread. {slip}
-- **The geometric laws do not follow the clock.** Pure Pursuit, Adaptive Pure Pursuit and Stanley
-  steer to the path and command the reference speed at the closest point (`k_s = 0`, the classic
-  laws). Their distance to the path (contour RMSE) stays small, but the error to the TIMED
-  reference, which is what the paper's RMSE measures, grows whenever they fall behind (wheel slip,
-  the initial offset) and is never recovered. {geo}
+- **The paper's geometric laws do not follow the clock.** The classic Pure Pursuit, Adaptive
+  Pure Pursuit and Stanley (the `*_classic` rows, beside which the paper's numbers stand) steer to
+  the path and command the reference speed at the closest point. Their distance to the path
+  (contour RMSE) stays small, but the error to the TIMED reference, which is what the paper's RMSE
+  measures, grows whenever they fall behind (wheel slip, the initial offset) and is never
+  recovered. {geo}
 - **The simplified MPC** is a grid search over constant (v, omega) candidates around the
   feedforward, with a short horizon, on the TIMED reference (the paper's 'simplified' baseline,
   named as such). {mpc}

@@ -16,6 +16,25 @@ e_y' = v_d sin e_theta - omega e_x, e_theta' = omega_d - omega, the omega e_x e_
 v-term gives -k_x e_x^2, and (sin e_theta / k_y)(omega_d - omega) = -v_d e_y sin e_theta
 - v_d (k_theta / k_y) sin^2 e_theta, whose first part cancels e_y v_d sin e_theta.
 
+What this proves, and under which conditions (the paper states the result without them):
+
+* V_dot <= 0 is only negative SEMI-definite: it contains neither e_y nor, where v_d = 0, e_theta.
+  It alone gives boundedness (every error stays in the level set V <= V(0)), not convergence.
+* Convergence of e_x and sin(e_theta) to 0, and then of e_y (from e_theta' -> 0), needs Barbalat's
+  lemma: v_d >= v_min > 0 and v_d, omega_d and their derivatives bounded, so that V_ddot is
+  bounded (V_dot uniformly continuous). It holds on the protocol's five trajectories (the
+  speed never drops to 0), not for a reference that stops.
+* Guaranteed convergence needs V(0) < 2 / k_y (0.08 at k_y = 25): the heading term
+  (1 - cos e_theta) / k_y reaches 2 / k_y only at e_theta = pi, so V(t) <= V(0) < 2 / k_y keeps
+  |e_theta| < pi, where sin(e_theta) = 0 means e_theta = 0. Outside it, (0, 0, pi) is an
+  (unstable) equilibrium: the law drives the reference backwards, v = -v_d, omega = omega_d.
+* Under slip or any other disturbance the nominal closed loop is not the real one: only
+  ultimate boundedness holds (the errors settle in a neighbourhood set by the disturbance), and
+  the discrete 50 Hz loop with saturation follows the continuous argument only approximately.
+
+``test/unit/test_lyapunov_conditions.py`` runs inside and outside V(0) < 2 / k_y and shows what
+is guaranteed and what is only observed.
+
 Gain scheduling (section 4.2) keeps k_y constant so V is unchanged and the bound holds pointwise::
 
     k_x(e_x) = k_x0 + k_x1 |e_x|,   k_theta(e_theta) = k_theta0 + k_theta1 |e_theta|
