@@ -35,8 +35,8 @@ def leaders(values: dict[str, float], text: dict[str, str], *, highest: bool) ->
     tied = [k for k in values if shown[k] == best_text]
     if len(tied) == 1:
         return f'{tied[0]} ({best_text})'
-    return (f'a {len(tied)}-way tie between ' + ', '.join(tied[:-1]) + f' and {tied[-1]} '
-            f'({best_text} each)')
+    return (f'{len(tied)} laws tied at {best_text}: ' + ', '.join(tied[:-1])
+            + f' and {tied[-1]}')
 
 
 def _ranked(values: dict[str, float], text: dict[str, str]) -> str:
@@ -64,10 +64,18 @@ def _observations(result: StudyResult) -> list[str]:
     cfg = result.config
     rows = _rows_by_law(result)
     name = {lab: report.display_name(cfg, lab) for lab in cfg.law_labels}
-    rmse = {name[k]: r['rmse_mean'] for k, r in rows.items()}
+    st = cfg.study
+    subset = {name[s.label] for s in cfg.laws if s.trial_count(st.trials) < st.trials}
+    rmse = {name[k]: r['rmse_mean'] for k, r in rows.items() if name[k] not in subset}
     out = ['Ranking by mean RMSE (equal values to the digits shown joined by "="; a difference '
            'is only a finding where the paired comparison below distinguishes it): '
            + _ranked(rmse, {k: f'{v:.4f} m' for k, v in rmse.items()}) + '.']
+    if subset:
+        parts = [f'{name[k]} {r["rmse_mean"]:.4f} m over {r["runs"]} runs'
+                 for k, r in rows.items() if name[k] in subset]
+        out.append('Run on a subset of the trials (their means are over other runs, so they are '
+                   'not ranked with the rest; their paired comparisons below use only the runs '
+                   'they share): ' + ', '.join(parts) + '.')
     tol = {name[k]: r['in_tolerance_mean'] for k, r in rows.items()}
     acc = {name[k]: r['acceptance_pct'] for k, r in rows.items()}
     out.append('Highest in-tolerance mean: '

@@ -3,6 +3,8 @@ from __future__ import annotations
 
 import pathlib
 
+from pkblc_ros.study.config import load_config
+
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 
@@ -24,7 +26,8 @@ def test_readme_table_1_is_the_generated_one():
     readme = (ROOT / 'README.md').read_text()
     block = readme.split('<!-- table1:begin -->')[1].split('<!-- table1:end -->')[0]
     rows = [line for line in block.splitlines() if line.startswith('|')]
-    assert len(study) == 10 and rows == study
+    laws = load_config(ROOT / 'config' / 'study_paper.yaml').laws
+    assert len(study) == 2 + len(laws) and rows == study
 
 
 def test_readme_table_2_is_the_generated_one():
@@ -33,4 +36,5 @@ def test_readme_table_2_is_the_generated_one():
     readme = (ROOT / 'README.md').read_text()
     block = readme.split('<!-- table2:begin -->')[1].split('<!-- table2:end -->')[0]
     rows = [line for line in block.splitlines() if line.startswith('|')]
-    assert len(page) == 10 and rows == page
+    laws = load_config(ROOT / 'config' / 'study_realistic.yaml').laws
+    assert len(page) == 2 + len(laws) and rows == page
