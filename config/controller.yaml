@@ -120,10 +120,6 @@ controller:
       # first-step closest point: "clock" = window search around the reference point at t,
       # "global" = nearest point of the whole path (one of 'clock', 'global')
       initial_search: clock
-      k_s: 3.0  # along-track lag gain, v = v_c + k_s ds + k_i I, ds = s_clock - s_c [1/s] (>= 0.0)
-      # integral gain on the along-track lag, v += k_i I, I = integral of ds dt [1/s^2] (>= 0.0)
-      k_i: 1.0
-      i_max: 0.5  # clamp on the lag integrator |I| [m s] (> 0.0)
       k_e: 1.0  # cross-track gain k in arctan(k e / (k_soft + v)) [1/s] (>= 0.0)
       # softening speed k_soft in arctan(k e / (k_soft + v)) (keeps the term bounded at low speed)
       # [m/s] (> 0.0)
@@ -132,6 +128,10 @@ controller:
       # weight of the path-curvature feedforward omega += k_ff v kappa_c (1 = Hoffmann
       # steady-state yaw, 0 = none) [1] (>= 0.0)
       k_ff: 1.0
+      k_s: 3.0  # along-track lag gain, v = v_c + k_s ds + k_i I, ds = s_clock - s_c [1/s] (>= 0.0)
+      # integral gain on the along-track lag, v += k_i I, I = integral of ds dt [1/s^2] (>= 0.0)
+      k_i: 1.0
+      i_max: 0.5  # clamp on the lag integrator |I| [m s] (> 0.0)
     mpc_grid:
       n_v: 11  # number of speed candidates (odd: the centre is v_d) (>= 1)
       n_omega: 21  # number of turn-rate candidates (odd: the centre is omega_d) (>= 1)

@@ -49,13 +49,13 @@ gains:
     lookahead_max: 0.5
   stanley:
     initial_search: clock
-    k_s: 3.0
-    k_i: 1.0
-    i_max: 0.5
     k_e: 1.0
     k_soft: 0.11892071150027211
     k_delta: 0.75
     k_ff: 1.0
+    k_s: 3.0
+    k_i: 1.0
+    i_max: 0.5
   mpc_grid:
     n_v: 11
     n_omega: 21

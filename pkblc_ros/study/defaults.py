@@ -81,7 +81,10 @@ def rewrite_source(source: str, prefix: str, gains: Mapping[str, Any]) -> str:
         if not pat.search(body):
             raise ConfigError(f'{prefix}.{name}: no literal default in its Params class body')
         text = repr(value)
-        body = pat.sub(lambda m, t=text: m.group(1) + t, body, count=1)
+
+        def put(m: re.Match[str], literal: str = text) -> str:
+            return m.group(1) + literal
+        body = pat.sub(put, body, count=1)
     return source[:start] + body + source[end:]
 
 

@@ -46,6 +46,7 @@ model based (it predicts the timed reference).
 from __future__ import annotations
 
 import dataclasses
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -87,8 +88,8 @@ class MppiParams(Params):
                      '(seed, call counter))', gt_eq=0)
 
 
-def bound_commands(v: FloatArray, omega: FloatArray,
-                   robot: RobotParams) -> tuple[FloatArray, FloatArray]:
+def bound_commands(v: npt.NDArray[Any], omega: npt.NDArray[Any],
+                   robot: RobotParams) -> tuple[npt.NDArray[Any], npt.NDArray[Any]]:
     """Clip (v, omega) arrays of any shape as the robot does (box, then each wheel speed), in
     their own dtype; the inputs are overwritten."""
     np.minimum(np.maximum(v, -robot.v_max, out=v), robot.v_max, out=v)
@@ -109,7 +110,7 @@ def bound_commands(v: FloatArray, omega: FloatArray,
     return v, omega
 
 
-class Mppi(Law):
+class Mppi(Law[MppiParams]):
     """MPPI with Nav2-style critics adapted to a timed reference."""
 
     name = 'mppi'
@@ -118,13 +119,13 @@ class Mppi(Law):
     model_based = True
 
     def init_state(self, n: int) -> State:
-        p: MppiParams = self.params  # type: ignore[assignment]
+        p = self.params
         return {'sequence': np.zeros((n, p.horizon, 2)), 'fresh': np.ones(n, dtype=bool),
                 'last': np.zeros((n, 2)), 'count': np.zeros(n, dtype=np.int64)}
 
     def noise(self, count: int) -> npt.NDArray[np.float32]:
         """The sampling noise ``(2, K, H)`` (v, omega; std applied) of call number ``count``."""
-        p: MppiParams = self.params  # type: ignore[assignment]
+        p = self.params
         eps = np.random.default_rng([p.seed, count]).standard_normal(
             (2, p.samples, p.horizon), dtype=np.float32)
         eps[0] *= np.float32(p.std_v)
@@ -133,7 +134,7 @@ class Mppi(Law):
 
     def step(self, t: float, pose: FloatArray, ref: Reference, state: State,
              dt: float) -> tuple[FloatArray, State]:
-        p: MppiParams = self.params  # type: ignore[assignment]
+        p = self.params
         n, h = pose.shape[0], p.horizon
         times = t + dt * np.arange(2 * h + 1, dtype=np.float64) * 0.5
         fut = ref.at(times)                       # every half step: poses, mid-step headings
@@ -182,11 +183,11 @@ class Mppi(Law):
         return cmd, {'sequence': shifted, 'fresh': np.zeros(n, dtype=bool), 'last': cmd.copy(),
                      'count': counts + 1}
 
-    def _cost(self, pose: FloatArray, v: npt.NDArray[np.float32], w: npt.NDArray[np.float32],
+    def _cost(self, pose: FloatArray, v: npt.NDArray[Any], w: npt.NDArray[Any],
               fut: RefSample, v_ff: FloatArray, w_ff: FloatArray, last: FloatArray,
               dt: float) -> FloatArray:
         """S^k of every sample (N, K) without the control cost; v, w are (N, K, H) float32."""
-        p: MppiParams = self.params  # type: ignore[assignment]
+        p = self.params
         f32 = np.float32
         x_d = np.asarray(fut.x, dtype=f32)[2::2]
         y_d = np.asarray(fut.y, dtype=f32)[2::2]

@@ -39,6 +39,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
@@ -92,8 +93,8 @@ def _solver(horizon: int, interval: float, weights: tuple[float, ...], robot: Ro
     ref_q = ca.SX.sym('ref_q', 3, horizon + 1)
     ref_u = ca.SX.sym('ref_u', 2, horizon)
     prev = ca.SX.sym('prev', 2)
-    cost = 0
-    g = []
+    cost: Any = 0
+    g: list[Any] = []
     u_last = prev
     for k in range(horizon):
         dx = q[0, k] - ref_q[0, k]
@@ -125,16 +126,17 @@ def _solver(horizon: int, interval: float, weights: tuple[float, ...], robot: Ro
             u_last = u[:, k]
     w = ca.vertcat(ca.reshape(q, -1, 1), ca.reshape(u, -1, 1))
     p = ca.vertcat(ca.reshape(ref_q, -1, 1), ca.reshape(ref_u, -1, 1), prev)
-    nlp = {'x': w, 'p': p, 'f': cost, 'g': ca.vertcat(*g)}
-    opts = {'qpsol': 'qrqp', 'max_iter': iterations, 'print_header': False,
-            'print_iteration': False, 'print_status': False, 'print_time': False,
-            'error_on_fail': False, 'tol_pr': 1e-9, 'tol_du': 1e-9, 'min_step_size': 1e-12,
-            'qpsol_options': {'print_iter': False, 'print_header': False, 'print_info': False,
-                              'error_on_fail': False}}
+    nlp: dict[str, Any] = {'x': w, 'p': p, 'f': cost, 'g': ca.vertcat(*g)}
+    opts: dict[str, Any] = {
+        'qpsol': 'qrqp', 'max_iter': iterations, 'print_header': False,
+        'print_iteration': False, 'print_status': False, 'print_time': False,
+        'error_on_fail': False, 'tol_pr': 1e-9, 'tol_du': 1e-9, 'min_step_size': 1e-12,
+        'qpsol_options': {'print_iter': False, 'print_header': False, 'print_info': False,
+                          'error_on_fail': False}}
     return ca.nlpsol('nmpc', 'sqpmethod', nlp, opts), rate
 
 
-class Nmpc(Law):
+class Nmpc(Law[NmpcParams]):
     """Multiple-shooting NMPC, solved by real-time iteration (CasADi SQP + qrqp)."""
 
     name = 'nmpc'
@@ -142,10 +144,10 @@ class Nmpc(Law):
     has_feedforward = False
     model_based = True
 
-    def __init__(self, params: Params | dict[str, Any] | None = None,
+    def __init__(self, params: NmpcParams | Mapping[str, Any] | None = None,
                  robot: RobotParams | None = None) -> None:
         super().__init__(params, robot)
-        p: NmpcParams = self.params  # type: ignore[assignment]
+        p = self.params
         h = p.horizon
         self._nq = 3 * (h + 1)
         self._nw = self._nq + 2 * h
@@ -161,7 +163,7 @@ class Nmpc(Law):
         self._ng = 3 * h + 2 * h + (2 * h if r.accel_v > 0.0 or r.accel_omega > 0.0 else 0)
 
     def _get(self, iterations: int) -> Any:
-        p: NmpcParams = self.params  # type: ignore[assignment]
+        p = self.params
         return _solver(p.horizon, p.interval, self._weights, self.robot, iterations)[0]
 
     def init_state(self, n: int) -> State:
@@ -170,7 +172,7 @@ class Nmpc(Law):
                 'last': np.zeros((n, 2)), 'status': np.zeros(n, dtype=np.int64)}
 
     def _bounds_g(self, dt: float, last: FloatArray) -> tuple[FloatArray, FloatArray]:
-        p: NmpcParams = self.params  # type: ignore[assignment]
+        p = self.params
         h, r = p.horizon, self.robot
         lbg = np.zeros(self._ng)
         ubg = np.zeros(self._ng)
@@ -206,7 +208,7 @@ class Nmpc(Law):
 
     def step(self, t: float, pose: FloatArray, ref: Reference, state: State,
              dt: float) -> tuple[FloatArray, State]:
-        p: NmpcParams = self.params  # type: ignore[assignment]
+        p = self.params
         h = p.horizon
         nodes = t + p.interval * np.arange(h + 1, dtype=np.float64)
         fut = ref.at(nodes)
@@ -249,7 +251,7 @@ class Nmpc(Law):
     def _shift(self, w: FloatArray, dt: float) -> FloatArray:
         """The solution moved forward by one control period (linear interpolation between nodes,
         the last node and control held), as the next call's initial guess."""
-        p: NmpcParams = self.params  # type: ignore[assignment]
+        p = self.params
         h = p.horizon
         a = dt / p.interval
         q = w[:self._nq].reshape(h + 1, 3)

@@ -103,7 +103,7 @@ def _columns(a: FloatArray, b: FloatArray) -> FloatArray:
     return out
 
 
-class PkblcI(Law):
+class PkblcI(Law[PkblcIParams]):
     """P-KBLC plus integral action on the speed and turn-rate channels."""
 
     name = 'pkblc_i'
@@ -114,7 +114,7 @@ class PkblcI(Law):
 
     def step(self, t: float, pose: FloatArray, ref: Reference, state: State,
              dt: float) -> tuple[FloatArray, State]:
-        p: PkblcIParams = self.params  # type: ignore[assignment]
+        p = self.params
         r = ref.sample
         e_x, e_y, e_th = body_errors(pose, r)
         z = state['z']
@@ -149,5 +149,5 @@ class PkblcI(Law):
 
     def lyapunov(self, errors: tuple[FloatArray, FloatArray, FloatArray]) -> FloatArray:
         """The P-KBLC part V of V_I (the estimate term needs the unknown disturbance)."""
-        p: PkblcIParams = self.params  # type: ignore[assignment]
+        p = self.params
         return lyapunov(errors[0], errors[1], errors[2], p.k_y)
