@@ -201,8 +201,9 @@ controller:
       horizon: 30
       std_v: 0.2  # sampling standard deviation of v (Nav2 vx_std) [m/s] (> 0.0)
       std_omega: 0.4  # sampling standard deviation of omega (Nav2 wz_std) [rad/s] (> 0.0)
-      # softmax temperature of the sample weights exp(-(S - min S) / temperature) [1] (> 0.0)
-      temperature: 0.3
+      # softmax temperature of the sample weights exp(-(S - min S) / temperature) (Nav2: 0.3) [1]
+      # (> 0.0)
+      temperature: 1.0
       # weight of the control cost gamma (u . eps) / std^2 (Williams et al. 2018; Nav2 gamma) [1]
       # (>= 0.0)
       gamma: 0.015
@@ -220,14 +221,14 @@ controller:
     nmpc:
       horizon: 20  # shooting intervals H (> 0)
       interval: 0.05  # length h of a shooting interval (horizon H h) [s] (> 0.0)
-      w_pos: 100.0  # weight of the squared position error at each node [1/m^2] (>= 0.0)
+      w_pos: 50.0  # weight of the squared position error at each node [1/m^2] (>= 0.0)
       # weight of the heading error 2 (1 - cos(theta - theta_d)) at each node [1] (>= 0.0)
       w_theta: 1.0
       w_v: 0.1  # weight of (v - v_d)^2 at each node [s^2/m^2] (>= 0.0)
       w_omega: 0.02  # weight of (omega - omega_d)^2 at each node [s^2/rad^2] (>= 0.0)
-      w_dv: 0.1  # weight of the speed change (v_k - v_{k-1})^2 [s^2/m^2] (>= 0.0)
+      w_dv: 1.0  # weight of the speed change (v_k - v_{k-1})^2 [s^2/m^2] (>= 0.0)
       # weight of the turn-rate change (omega_k - omega_{k-1})^2 [s^2/rad^2] (>= 0.0)
-      w_domega: 0.01
+      w_domega: 3.0
       w_terminal: 100.0  # weight of the terminal position and heading error [1/m^2] (>= 0.0)
       sqp_iterations: 1  # SQP iterations per control step (1 = real-time iteration) (> 0)
       first_iterations: 10  # SQP iterations of the first (cold) solve (> 0)

@@ -97,7 +97,7 @@ gains:
     horizon: 30
     std_v: 0.2
     std_omega: 0.4
-    temperature: 0.3
+    temperature: 1.0
     gamma: 0.015
     w_pos: 200.0
     w_theta: 2.0
@@ -107,12 +107,12 @@ gains:
   nmpc:
     horizon: 20
     interval: 0.05
-    w_pos: 100.0
+    w_pos: 50.0
     w_theta: 1.0
     w_v: 0.1
     w_omega: 0.02
-    w_dv: 0.1
-    w_domega: 0.01
+    w_dv: 1.0
+    w_domega: 3.0
     w_terminal: 100.0
     sqp_iterations: 1
     first_iterations: 10

@@ -71,8 +71,8 @@ class MppiParams(Params):
                         unit='m/s', gt=0.0)
     std_omega: float = spec(0.4, description='sampling standard deviation of omega (Nav2 '
                             'wz_std)', unit='rad/s', gt=0.0)
-    temperature: float = spec(0.3, description='softmax temperature of the sample weights '
-                              'exp(-(S - min S) / temperature)', unit='1', gt=0.0)
+    temperature: float = spec(1.0, description='softmax temperature of the sample weights '
+                              'exp(-(S - min S) / temperature) (Nav2: 0.3)', unit='1', gt=0.0)
     gamma: float = spec(0.015, description='weight of the control cost gamma (u . eps) / std^2 '
                         '(Williams et al. 2018; Nav2 gamma)', unit='1', gt_eq=0.0)
     w_pos: float = spec(200.0, description='weight of the squared position error to the timed '

@@ -59,7 +59,7 @@ class NmpcParams(Params):
     horizon: int = spec(20, description='shooting intervals H', gt=0)
     interval: float = spec(0.05, description='length h of a shooting interval (horizon H h)',
                            unit='s', gt=0.0)
-    w_pos: float = spec(100.0, description='weight of the squared position error at each node',
+    w_pos: float = spec(50.0, description='weight of the squared position error at each node',
                         unit='1/m^2', gt_eq=0.0)
     w_theta: float = spec(1.0, description='weight of the heading error 2 (1 - cos(theta - '
                           'theta_d)) at each node', unit='1', gt_eq=0.0)
@@ -67,9 +67,9 @@ class NmpcParams(Params):
                       gt_eq=0.0)
     w_omega: float = spec(0.02, description='weight of (omega - omega_d)^2 at each node',
                           unit='s^2/rad^2', gt_eq=0.0)
-    w_dv: float = spec(0.1, description='weight of the speed change (v_k - v_{k-1})^2',
+    w_dv: float = spec(1.0, description='weight of the speed change (v_k - v_{k-1})^2',
                        unit='s^2/m^2', gt_eq=0.0)
-    w_domega: float = spec(0.01, description='weight of the turn-rate change '
+    w_domega: float = spec(3.0, description='weight of the turn-rate change '
                            '(omega_k - omega_{k-1})^2', unit='s^2/rad^2', gt_eq=0.0)
     w_terminal: float = spec(100.0, description='weight of the terminal position and heading '
                              'error', unit='1/m^2', gt_eq=0.0)
