@@ -65,3 +65,4 @@ report:
   rerun: true
   figure_trajectory: figure_eight
   figure_scenario: noise_slip
+  table2: true              # steady state (t >= 10 s) and transient (t < 10 s) apart (v3)

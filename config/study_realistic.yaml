@@ -65,15 +65,21 @@ scenarios:            # protocol v3 'Scenarios of study_realistic.yaml', all wit
 # Frozen default gains: written by `pkblc-study tune` (config/tuning.yaml), see docs/tuning_log.md.
 gains: tuned_gains.yaml
 
-laws:                 # the paper's eight, in its order; gains come from the gains file above
+laws:                 # the paper's eight in its order, then the additions; gains from the file above
   pkblc: {}
   lqr: {}
   sliding_mode: {}
   pid: {}
-  pure_pursuit: {}
+  pure_pursuit: {}            # the geometric laws keep to the clock (speed loop on the lag)
   adaptive_pure_pursuit: {}
   stanley: {}
   mpc_grid: {}
+  pure_pursuit_classic: {}    # the classic geometric laws, which keep no time
+  adaptive_pure_pursuit_classic: {}
+  stanley_classic: {}
+  pkblc_i: {}                 # P-KBLC with integral action
+  mppi: {trials: 1}           # sampling MPC (Nav2's MPPI) and solver NMPC: their cost per run puts
+  nmpc: {trials: 1}           # them on the first trial only (the tables say so)
 
 report:
   reference_law: pkblc      # paired comparisons: every law against P-KBLC

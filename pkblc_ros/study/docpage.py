@@ -178,6 +178,12 @@ def render(result: StudyResult, figures: dict[str, str], bench: str) -> str:
     obs = '\n'.join(f'- {o}' for o in _observations(result))
     comp_md = report.comparison_files(result)[0].split('\n', 2)[2]
     geo, mpc, slip = _geometric_note(result), _mpc_note(result), _slip_note(result)
+    steady = ''
+    if cfg.report.table2:
+        from pkblc_ros.study import table2
+        steady = ('## Steady state and transient (protocol v3)\n\nThe paper\'s metrics mix the '
+                  'initial transient with the tracking that follows; split at '
+                  f'{cfg.metrics.steady_after:g} s:\n\n' + table2.table2_markdown(result) + '\n')
     fig_md = '\n\n'.join(f'![{title}]({path})' for title, path in figures.items())
     return f'''# Monte Carlo study: the paper's Table 1, reproduced
 
@@ -226,7 +232,7 @@ problems, where a multi-threaded BLAS is about 4x slower). Trials scale to thous
 ### Paired comparisons
 
 {comp_md}
-## What the run shows
+{steady}## What the run shows
 
 {obs}
 

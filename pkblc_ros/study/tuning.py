@@ -3,10 +3,14 @@ every law.
 
 Objective: the minimum mean RMSE over a training subset (by default circle and figure_eight under
 ideal, noise AND noise_slip, with their own seed), subject to a control-energy budget: for every
-training (trajectory, scenario), the mean E_u of the law must not exceed ``budget_factor`` (1.5)
-times the reference's own ``E_ref = sum (v_d^2 + omega_d^2) dt`` over the same samples, so that no
-law wins by chattering. Score = (budget excess, mean RMSE), compared lexicographically: a feasible
-gain set beats every infeasible one.
+training trajectory and every scenario of ``budget_scenarios`` (ideal and noise), the mean E_u of
+the law must not exceed ``budget_factor`` (1.5) times the reference's own
+``E_ref = sum (v_d^2 + omega_d^2) dt`` over the same samples, so that no law wins by chattering.
+The slip runs count in the RMSE but not in the budget: holding the clock under a speed loss s
+takes about E_ref / (1 - s)^2 (1.4 E_ref on average for the protocol's slip), so a fixed budget
+there is exceeded by every law that keeps time and would reward the ones that fall behind.
+Score = (budget excess, mean RMSE), compared lexicographically: a feasible gain set beats every
+infeasible one.
 
 Search: CMA-ES (Hansen and Ostermeier, Evol. Comput. 9(2), 2001; Hansen, "The CMA evolution
 strategy: a tutorial", arXiv:1604.00772) from the ``cma`` package, in log-gain space
@@ -73,6 +77,10 @@ class SearchParams(Params):
     PREFIX = 'search'
 
     budget_factor: float = spec(1.5, description='energy budget as a multiple of E_ref', gt=0.0)
+    budget_scenarios: str = spec('ideal,noise', description='comma-separated training scenarios '
+                                 'whose energy is held to the budget (not slip: holding the '
+                                 'clock there needs E_ref / (1 - s)^2, so a fixed budget would '
+                                 'reward falling behind)')
     evaluations: int = spec(96, description='gain sets evaluated per law (the fixed budget)',
                             gt=0)
     popsize: int = spec(8, description='CMA-ES population (candidates per generation, one batch)',
@@ -242,7 +250,9 @@ class Evaluator:
                                    'rmse': float(r.metrics[sel, _RMSE].mean()),
                                    'energy': e_mean, 'budget': budget * self.e_ref[u.trajectory]})
                 rmse.append(r.metrics[:, _RMSE])
-            excess = max(0.0, max(cb['energy'] / cb['budget'] for cb in combos) - 1.0)
+            held = {n.strip() for n in self.cfg.search.budget_scenarios.split(',')}
+            excess = max([0.0] + [cb['energy'] / cb['budget'] - 1.0 for cb in combos
+                                  if cb['scenario'] in held])
             self._cache[key] = Evaluation(gains=c.as_dict(),
                                           rmse=float(np.concatenate(rmse).mean()),
                                           excess=excess, combos=combos)
@@ -405,9 +415,11 @@ def tuning_log(meta: Mapping[str, Any], cfg: TuningConfig) -> str:
         f'- Training subset: trajectories {tr["trajectories"]}, scenarios {tr["scenarios"]}, '
         f'{tr["trials"]} trials each, seed {tr["seed"]} (the study itself uses its own seed).',
         '- Objective: the minimum mean RMSE over the training runs, subject to the energy budget: '
-        f'for every training (trajectory, scenario) the mean E_u <= {sp["budget_factor"]:g} x '
-        'E_ref, E_ref = sum (v_d^2 + omega_d^2) dt of the reference over the same samples. '
-        'Score = (budget excess, mean RMSE), compared lexicographically.',
+        f'for every training trajectory under {sp.get("budget_scenarios", "")} the mean E_u <= '
+        f'{sp["budget_factor"]:g} x E_ref, E_ref = sum (v_d^2 + omega_d^2) dt of the reference '
+        'over the same samples (under slip, holding the clock takes about E_ref / (1 - s)^2, so '
+        'a fixed budget there would reward falling behind: the slip runs count in the RMSE '
+        'only). Score = (budget excess, mean RMSE), compared lexicographically.',
         '- Search: CMA-ES (the `cma` package) in log-gain space x = log(g / g_start) from each '
         'law\'s documented starting point (its Params defaults unless `start` is given), initial '
         f'step {sp["sigma0"]:g} (log units), population {sp["popsize"]} (one generation = one '

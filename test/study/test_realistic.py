@@ -104,4 +104,4 @@ def test_realistic_config_loads_with_the_protocol_scenarios():
     real = dict((s.name, s) for s in cfg.scenarios)['realistic']
     assert real.plant.delay_steps(cfg.loop.dt) == (2, 1)
     assert real.robot_params(cfg.robot).accel_omega == 4.0
-    assert cfg.report.table2 and not paper.report.table2
+    assert cfg.report.table2 and paper.report.table2   # both split steady state / transient
