@@ -23,7 +23,8 @@ def _tuning(tmp_path, small_data, **search):
                   'trials': 2, 'seed': 1},
         'search': {'evaluations': 9, 'popsize': 4, **search},
         'laws': {'pkblc': {'tune': ['k_x0', 'k_theta0'],
-                           'start': {'k_x0': 1.5, 'k_theta0': 8.0}}},
+                           'start': {'k_x0': 1.5, 'k_theta0': 8.0, 'k_x1': 1.0,
+                                     'k_y': 25.0, 'k_theta1': 2.0}}},
         'output': {'gains': 'gains.yaml', 'log': 'log.md'},
     }
     return write_config(tmp_path, data, 'tuning.yaml')

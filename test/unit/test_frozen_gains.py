@@ -23,6 +23,9 @@ def test_params_defaults_are_the_frozen_tuned_gains(law):
 
 def test_tuning_starts_from_the_documented_starting_gains_not_from_its_own_output():
     """Re-running `pkblc-study tune` must start where the protocol says (docs/protocol.md)."""
-    start = _yaml('tuning.yaml')['laws']['pkblc']['start']
-    assert start == {'k_x0': 1.5, 'k_theta0': 8.0}   # with the defaults k_x1 = 1, k_y = 25, ...
-    assert law_class('pkblc').Params().k_x1 == 1.0 and law_class('pkblc').Params().k_y == 25.0
+    laws = _yaml('tuning.yaml')['laws']
+    assert laws['pkblc']['start'] == {'k_x0': 1.5, 'k_x1': 1.0, 'k_y': 25.0, 'k_theta0': 8.0,
+                                      'k_theta1': 2.0}
+    for name, entry in laws.items():   # every tuned gain starts from a stated value, not from
+        if 'tune' in entry:            # the Params defaults the last tuning wrote
+            assert set(entry['tune']) <= set(entry['start']), name

@@ -20,9 +20,10 @@ def test_lookahead_is_clipped_affine_in_speed():
 def test_a_constant_lookahead_reduces_to_pure_pursuit_bit_for_bit():
     traj = make_trajectory('figure_eight')
     pose0 = initial_pose(traj, LoopParams(), 2) + np.array([[0.0, 0.0, 0.0], [0.1, -0.2, 0.3]])
+    clock = {'k_s': 2.0, 'k_i': 0.5}
     app = make_law('adaptive_pure_pursuit', {'lookahead_0': 0.35, 'k_v': 0.0,
-                                             'lookahead_min': 0.1, 'lookahead_max': 1.0})
-    pp = make_law('pure_pursuit', {'lookahead': 0.35})
+                                             'lookahead_min': 0.1, 'lookahead_max': 1.0, **clock})
+    pp = make_law('pure_pursuit', {'lookahead': 0.35, **clock})
     a = simulate(app, traj, pose0, steps=300, record='full')
     b = simulate(pp, traj, pose0, steps=300, record='full')
     assert np.array_equal(a.cmd_raw, b.cmd_raw)

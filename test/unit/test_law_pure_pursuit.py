@@ -161,7 +161,7 @@ def test_the_integrator_removes_the_lag_of_a_constant_speed_loss(name):
 @pytest.mark.parametrize('name', TIMED)
 def test_anti_windup_takes_back_the_increment_the_sent_command_did_not_carry(name):
     traj = make_trajectory('line')
-    law = make_law(name)
+    law = make_law(name, {'k_s': 3.0, 'k_i': 1.0})
     t = 10.0
     s = traj.sample(np.array([t - 2.0])).row(0)    # 2 s behind the clock
     pose = np.array([[s.x, s.y, s.theta]] * 2)

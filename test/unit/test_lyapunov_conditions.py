@@ -83,7 +83,8 @@ def test_pkblc_i_speed_integrator_keeps_v_i_non_increasing_and_removes_a_constan
     never grows; e_x -> 0, where P-KBLC keeps the offset e_x = d_v / k_x."""
     d_v = 0.05
     traj = make_trajectory('circle')
-    law = make_law('pkblc_i', {'k_iw': 0.0, 'k_x1': 0.0, 'k_theta1': 0.0, 'u_v_max': 1.0})
+    law = make_law('pkblc_i', {'k_iw': 0.0, 'k_iv': 1.0, 'k_x0': 4.0, 'k_x1': 0.0, 'k_y': 25.0,
+                               'k_theta0': 5.0, 'k_theta1': 0.0, 'u_v_max': 1.0})
     p = law.params
     pose0 = _pose_with_errors(traj, 0.0, -0.1, 0.15, 0.15)
     rows = _run(law, traj, pose0, 40.0, loss_v=d_v)
@@ -91,21 +92,24 @@ def test_pkblc_i_speed_integrator_keeps_v_i_non_increasing_and_removes_a_constan
     assert np.diff(v_i).max() <= 1e-6 * v_i[0]
     assert abs(rows[-1, 0]) < 1e-3
     assert rows[-1, 3] * p.k_iv == pytest.approx(d_v, rel=1e-2)    # the estimate of the loss
-    plain = _run(make_law('pkblc', {'k_x1': 0.0, 'k_theta1': 0.0}), traj, pose0, 40.0,
-                 loss_v=d_v)
+    plain = _run(make_law('pkblc', {'k_x0': 4.0, 'k_x1': 0.0, 'k_y': 25.0, 'k_theta0': 5.0,
+                                    'k_theta1': 0.0}), traj, pose0, 40.0, loss_v=d_v)
     assert plain[-1, 0] == pytest.approx(d_v / p.k_x0, rel=0.1)
 
 
 def test_pkblc_i_rejects_the_protocols_slip_better_than_pkblc_in_steady_state():
     """Observed (outside the proof: multiplicative, jittering slip; turn integrator on):
-    the steady-state error (t >= 10 s) under slip without noise, circle and figure-eight."""
+    the steady-state error (t >= 10 s) under slip without noise, circle and figure-eight, with
+    the same P-KBLC gains and integral gains k_iv = 3, k_iw = 0.2 (what the structure can do; the
+    tuned gains' result is the study's)."""
+    gains = {'k_x0': 4.24, 'k_x1': 1.0, 'k_y': 25.0, 'k_theta0': 4.76, 'k_theta1': 2.0}
     sc = make_scenario('noise_slip', {'noise': False})
     for name in ('circle', 'figure_eight'):
         traj = make_trajectory(name)
         pose0 = initial_pose(traj, LoopParams(), 4)
         ss = {}
-        for law in ('pkblc', 'pkblc_i'):
-            res = simulate(make_law(law), traj, pose0,
+        for law, extra in (('pkblc', {}), ('pkblc_i', {'k_iv': 3.0, 'k_iw': 0.2})):
+            res = simulate(make_law(law, {**gains, **extra}), traj, pose0,
                            disturbances=Disturbances(sc, trajectory=name, trials=range(4)))
             e = res.position_error()[:, res.t >= 10.0]
             ss[law] = np.sqrt((e * e).mean(axis=1))

@@ -67,20 +67,20 @@ class PkblcIParams(Params):
 
     PREFIX = 'pkblc_i'
 
-    k_x0: float = spec(4.242640687119286, description='longitudinal gain at zero error, k_x(0); '
+    k_x0: float = spec(4.954842471468848, description='longitudinal gain at zero error, k_x(0); '
                        'v += k_x e_x', unit='1/s', gt=0.0)
-    k_x1: float = spec(1.0, description='slope of the scheduled longitudinal gain, '
+    k_x1: float = spec(0.8216149803900789, description='slope of the scheduled longitudinal gain, '
                        'k_x = k_x0 + k_x1 |e_x|', unit='1/(m s)', gt_eq=0.0)
-    k_y: float = spec(25.0, description='lateral gain (constant); omega += v_d k_y e_y',
+    k_y: float = spec(27.453242192757937, description='lateral gain (constant); omega += v_d k_y e_y',
                       unit='1/m^2', gt=0.0)
-    k_theta0: float = spec(4.756828460010884, description='heading gain at zero error; '
+    k_theta0: float = spec(5.990433353213468, description='heading gain at zero error; '
                            'omega += v_d k_theta sin(e_theta)', unit='1/m', gt=0.0)
-    k_theta1: float = spec(2.0, description='slope of the scheduled heading gain, '
+    k_theta1: float = spec(1.771456014574216, description='slope of the scheduled heading gain, '
                            'k_theta = k_theta0 + k_theta1 |e_theta|', unit='1/(m rad)',
                            gt_eq=0.0)
-    k_iv: float = spec(3.0, description='integral gain of the speed channel, v += k_iv z_v, '
+    k_iv: float = spec(0.1516704472986542, description='integral gain of the speed channel, v += k_iv z_v, '
                        'z_v = integral of e_x dt', unit='1/s^2', gt_eq=0.0)
-    k_iw: float = spec(0.2, description='integral gain of the turn-rate channel, '
+    k_iw: float = spec(0.01745610433117959, description='integral gain of the turn-rate channel, '
                        'omega += k_iw z_w, z_w = integral of (k_y e_y + k_theta sin e_theta) dt',
                        unit='1/(m s)', gt_eq=0.0)
     u_v_max: float = spec(0.3, description='clamp on the speed integral contribution '

@@ -60,10 +60,10 @@ class PurePursuitParams(TimedPathFollowerParams):
 
     PREFIX = 'pure_pursuit'
 
-    k_s: float = k_s_spec(3.0)
-    k_i: float = k_i_spec(1.0)
+    k_s: float = k_s_spec(3.032975556879362)
+    k_i: float = k_i_spec(0.051179058302327746)
     i_max: float = i_max_spec(0.5)
-    lookahead: float = _lookahead(0.4242640687119285)
+    lookahead: float = _lookahead(0.2765694784131123)
 
 
 def pursuit_curvature(pose: FloatArray, goal: FloatArray, lookahead: FloatArray) -> FloatArray:

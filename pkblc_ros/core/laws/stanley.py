@@ -86,12 +86,12 @@ class StanleyParams(TimedPathFollowerParams, StanleyClassicParams):
 
     PREFIX = 'stanley'
 
-    k_s: float = k_s_spec(3.0)
-    k_i: float = k_i_spec(1.0)
+    k_s: float = k_s_spec(1.0)
+    k_i: float = k_i_spec(0.1)
     i_max: float = i_max_spec(0.5)
     k_e: float = _k_e(1.0)
-    k_soft: float = _k_soft(0.11892071150027211)
-    k_delta: float = _k_delta(0.75)
+    k_soft: float = _k_soft(0.1)
+    k_delta: float = _k_delta(3.0)
     k_ff: float = _k_ff(1.0)
 
 
