@@ -115,7 +115,7 @@ def _run(args: argparse.Namespace) -> int:
         from pkblc_ros.study import rerun_log
         rerun_log.write_recording(result, out / 'study.rrd')
     if args.docs:
-        if config.report.table2:
+        if config.report.table1_from:   # the realistic study: Table 2 beside the paper's Table 1
             from pkblc_ros.study import realistic_page
             realistic_page.write_page(result, out, Path(args.docs))
         else:

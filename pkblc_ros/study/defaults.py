@@ -85,7 +85,40 @@ def rewrite_source(source: str, prefix: str, gains: Mapping[str, Any]) -> str:
         def put(m: re.Match[str], literal: str = text) -> str:
             return m.group(1) + literal
         body = pat.sub(put, body, count=1)
-    return source[:start] + body + source[end:]
+    return source[:start] + _hang_long_calls(body) + source[end:]
+
+
+def _hang_long_calls(body: str) -> str:
+    """A field declaration whose first line grew past 99 columns is rewritten with a hanging
+    indent: ``name: float = spec(`` alone, then its arguments (each of its lines) 8 spaces in."""
+    lines = body.split('\n')
+    out: list[str] = []
+    i = 0
+    while i < len(lines):
+        line = lines[i]
+        m = re.match(r'^(    \w+: \w+ = \w+\()(.*)$', line)
+        if m is None or len(line) <= _WIDTH or not m.group(2):
+            out.append(line)
+            i += 1
+            continue
+        out.append(m.group(1))
+        out.append('        ' + m.group(2))
+        i += 1
+        while i < len(lines) and lines[i].startswith('     ') and not re.match(
+                r'^    \w+: ', lines[i]) and out[-1].count('(') - out[-1].count(')') >= 0 \
+                and not _closed(out, m.group(1)):
+            out.append('        ' + lines[i].strip())
+            i += 1
+    return '\n'.join(out)
+
+
+def _closed(out: list[str], head: str) -> bool:
+    """Whether the call opened by ``head`` (the last one in ``out``) is closed."""
+    k = len(out) - 1
+    while not out[k].startswith(head):
+        k -= 1
+    text = ''.join(out[k:])
+    return text.count('(') <= text.count(')')
 
 
 def apply_defaults(gains: Mapping[str, Mapping[str, Any]], controller: Path,

@@ -20,7 +20,7 @@ from std_msgs.msg import Float64MultiArray
 
 from ros_helpers import wait_for  # noqa: I100 (test-local module)
 
-from pkblc_ros.core.laws import LAW_NAMES
+from pkblc_ros.core.laws import LAW_NAMES, make_law
 from pkblc_ros.core.trajectories import make_trajectory
 from pkblc_ros.ros.conversions import ns_to_time, set_quaternion, trajectory_to_path
 from pkblc_ros.topics import TRACKING_FIELDS
@@ -174,7 +174,7 @@ def test_negative_gain_at_run_time_is_rejected_with_a_reason(rig: Any, probe: An
     res = _set(probe, 'pkblc.k_y', -1.0)
     assert not res.successful
     assert 'pkblc.k_y' in res.reason and 'greater than 0.0' in res.reason
-    assert _get(probe, 'pkblc.k_y') == 25.0
+    assert _get(probe, 'pkblc.k_y') == make_law('pkblc').params.k_y   # the default, kept
     t = time.monotonic()
     assert wait_for(lambda: len(robot.commands_since(t)) > 5, 2.0)   # still controlling
     assert ctl.proc.poll() is None

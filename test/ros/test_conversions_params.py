@@ -88,11 +88,12 @@ def test_params_binding_declares_validates_and_applies(probe: Any) -> None:
     desc = node.describe_parameter('pkblc.k_y')
     assert 'lateral gain' in desc.description and '1/m^2' in desc.description
     assert desc.additional_constraints == '> 0.0'
-    assert node.get_parameter('pkblc.k_y').value == 25.0
+    default = PkblcParams().k_y
+    assert node.get_parameter('pkblc.k_y').value == default
     bad = node.set_parameters([Parameter('pkblc.k_y', value=-1.0)])[0]
     assert isinstance(bad, SetParametersResult) and not bad.successful
     assert bad.reason == 'pkblc.k_y with value -1.0 must be greater than 0.0'
-    assert binding.value.k_y == 25.0 and not changes
+    assert binding.value.k_y == default and not changes
     good = node.set_parameters([Parameter('pkblc.k_y', value=30.0)])[0]
     assert good.successful
     assert binding.value.k_y == 30.0

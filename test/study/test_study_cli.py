@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from pkblc_ros.cli import study as cli
+from pkblc_ros.core.laws.pkblc import PkblcParams
 from pkblc_ros.study import runner
 from pkblc_ros.study.report import METRIC_FILES, PAPER_TABLE1
 from study_helpers import write_config
@@ -102,7 +103,7 @@ def test_run_writes_results_and_is_byte_identical(tmp_path, small_config, capsys
         assert f'{entry["rmse_mean"]:.4f} | {entry["rmse_std"]:.4f}' in printed
     assert 'the paper defines none' in (a / 'summary.md').read_text()
     used = (a / 'config_used.yaml').read_text()
-    assert 'trials: 2' in used and 'k_y: 25.0' in used
+    assert 'trials: 2' in used and f'k_y: {PkblcParams().k_y!r}' in used
     # the resolved config reproduces the run
     c = tmp_path / 'c'
     assert cli.main(['run', str(a / 'config_used.yaml'), '--out', str(c), '--quiet',

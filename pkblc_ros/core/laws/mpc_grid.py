@@ -78,10 +78,12 @@ class MpcGridParams(Params):
         0.008617358052979808,
         description='weight of the heading error 2 (1 - cos e_theta), summed over the horizon',
         unit='1', gt_eq=0.0)
-    w_v: float = spec(0.0014699690839763675, description='effort weight on (v - v_d)^2', unit='s^2/m^2',
-                      gt_eq=0.0)
-    w_omega: float = spec(0.0025585711269856697, description='effort weight on (omega - omega_d)^2',
-                          unit='s^2/rad^2', gt_eq=0.0)
+    w_v: float = spec(
+        0.0014699690839763675, description='effort weight on (v - v_d)^2', unit='s^2/m^2',
+        gt_eq=0.0)
+    w_omega: float = spec(
+        0.0025585711269856697, description='effort weight on (omega - omega_d)^2',
+        unit='s^2/rad^2', gt_eq=0.0)
 
     def _check(self) -> list[str]:
         out = []

@@ -47,8 +47,9 @@ class PidParams(Params):
     k_px: float = spec(
         2.4766668133797607, description='proportional gain on e_x (v += k_px e_x)', unit='1/s',
         gt_eq=0.0)
-    k_ix: float = spec(0.12286837882715951, description='integral gain on e_x (v += k_ix I_x)', unit='1/s^2',
-                       gt_eq=0.0)
+    k_ix: float = spec(
+        0.12286837882715951, description='integral gain on e_x (v += k_ix I_x)', unit='1/s^2',
+        gt_eq=0.0)
     k_dx: float = spec(0.0, description='derivative gain on e_x (v += k_dx D_x)', unit='1',
                        gt_eq=0.0)
     k_py: float = spec(
