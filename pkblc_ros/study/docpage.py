@@ -245,9 +245,12 @@ problems, where a multi-threaded BLAS is about 4x slower). Trials scale to thous
 - **Every law is tuned by the same procedure** (protocol v3: minimum RMSE on circle and
   figure-eight under ideal, noise and noise_slip, energy budget 1.5 x the reference's own E_u,
   CMA-ES in log-gain space from the documented starting point with a fixed budget per law;
-  `docs/tuning_log.md`; MPPI and NMPC keep documented hand-set gains, their cost per run is out of
-  the budget). The paper does not say how its baseline gains were chosen; with one procedure for
-  all, the model-based laws end up within millimetres of each other.
+  `docs/tuning_log.md`; the energy budget is held on the ideal and noise runs, since under slip
+  holding the clock takes about E_ref / (1 - s)^2; MPPI and NMPC keep documented hand-set gains,
+  their cost per run is out of the budget, and the classic geometric laws keep the v2 tuning's
+  gains, so that their rows are the v2 study's). The paper does not say how its baseline gains
+  were chosen; with one procedure for all, the model-based laws end up within millimetres of each
+  other.
 - **The initial offset is part of every run.** The first second or two of each run is spent
   outside the band, so the in-tolerance share is bounded below 100 % even in `ideal`, and the
   acceptance rule (>= {100 * cfg.metrics.accept_fraction:g} % of samples within
