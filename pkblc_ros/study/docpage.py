@@ -277,8 +277,9 @@ problems, where a multi-threaded BLAS is about 4x slower). Trials scale to thous
 {bench}'''
 
 
-def write_page(result: StudyResult, out: Path, page: Path) -> Path:
-    """Write the results page and copy the figures next to it (``figures/study_*.png``)."""
+def copy_figures(out: Path, page: Path, prefix: str) -> dict[str, str]:
+    """Copy a run's Figures 1-3 from ``out`` to ``figures/<prefix>_*.png`` beside ``page``;
+    return {title: path relative to the page} of those that exist."""
     page.parent.mkdir(parents=True, exist_ok=True)
     fig_dir = page.parent / 'figures'
     figures: dict[str, str] = {}
@@ -288,8 +289,14 @@ def write_page(result: StudyResult, out: Path, page: Path) -> Path:
         src = out / name
         if src.exists():
             fig_dir.mkdir(parents=True, exist_ok=True)
-            dst = fig_dir / f'study_{name}'
+            dst = fig_dir / f'{prefix}_{name}'
             shutil.copyfile(src, dst)
             figures[title] = os.path.relpath(dst, page.parent)
+    return figures
+
+
+def write_page(result: StudyResult, out: Path, page: Path) -> Path:
+    """Write the results page and copy the figures next to it (``figures/study_*.png``)."""
+    figures = copy_figures(out, page, 'study')
     page.write_text(render(result, figures, BENCH), encoding='utf-8')
     return page

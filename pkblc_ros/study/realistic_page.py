@@ -8,16 +8,13 @@ comparisons, facts read off the tables). The block between ``<!-- sweep:begin --
 """
 from __future__ import annotations
 
-import os
 import re
-import shutil
 from pathlib import Path
 
 import numpy as np
 
 from pkblc_ros.core.plant import PlantParams
-from pkblc_ros.study import report, table2
-from pkblc_ros.study.figures import FIGURES
+from pkblc_ros.study import docpage, report, table2
 from pkblc_ros.study.runner import StudyResult
 
 SWEEP_BEGIN, SWEEP_END = '<!-- sweep:begin -->', '<!-- sweep:end -->'
@@ -181,18 +178,7 @@ sensing delay like any measurement. The derivation is in `pkblc_ros/core/ekf.py`
 
 def write_page(result: StudyResult, out: Path, page: Path) -> Path:
     """Write the page and copy the figures next to it (``figures/realistic_*.png``)."""
-    page.parent.mkdir(parents=True, exist_ok=True)
-    fig_dir = page.parent / 'figures'
-    figures: dict[str, str] = {}
-    titles = ('Figure 1: representative trajectories', 'Figure 2: position error',
-              'Figure 3: mean RMSE')
-    for title, name in zip(titles, FIGURES):
-        src = out / name
-        if src.exists():
-            fig_dir.mkdir(parents=True, exist_ok=True)
-            dst = fig_dir / f'realistic_{name}'
-            shutil.copyfile(src, dst)
-            figures[title] = os.path.relpath(dst, page.parent)
+    figures = docpage.copy_figures(out, page, 'realistic')
     sweep = (f'{SWEEP_BEGIN}\n## Delay and lag sweeps\n\nRun `pkblc-study sweep '
              f'config/study_realistic.yaml --docs {page}` to fill this section.\n{SWEEP_END}')
     if page.exists():
