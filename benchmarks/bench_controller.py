@@ -14,7 +14,7 @@
   clock when each was sent) and the share of missed periods (an interval of more than 1.5
   periods counts round(interval / period) - 1), at 50 and 500 Hz; beside them the same figures of
   a bare rclpy node in its own process publishing a TwistStamped from a timer at the same rate,
-  in the same run (the ceiling).
+  in the same run (the ceiling); its CPU per tick over the same window is the CPU's ceiling.
 * Path: a serialized 100 000-pose nav_msgs/Path decoded, checked, timed and splined
   (:func:`pkblc_ros.ros.path_ingest.prepare_path`, what the controller's worker does), the median
   of five; the same with the LQR gain schedule.
@@ -173,11 +173,14 @@ def run_law(law: str, rate: float, warmup: float, window: float) -> dict[str, An
             if cpu0 is None and clock() >= t_measure:
                 cpu0, n0 = cpu_ns(proc.pid), len(got['ctl'])
                 main0 = cpu_ns(proc.pid, main_only=True)
+                bare0, bare_main0 = cpu_ns(ceiling.pid), cpu_ns(ceiling.pid, main_only=True)
                 got['bare'].clear()
                 first_ctl = n0
             waiter.wait(max(0.0, min(nxt, t_end) - clock()))
         cpu1, n1 = cpu_ns(proc.pid), len(got['ctl'])
         main1 = cpu_ns(proc.pid, main_only=True)
+        bare1, bare_main1 = cpu_ns(ceiling.pid), cpu_ns(ceiling.pid, main_only=True)
+        ticks = max(len(got['bare']), 1)
         ex.shutdown()
         node.destroy_node()
     finally:
@@ -193,6 +196,8 @@ def run_law(law: str, rate: float, warmup: float, window: float) -> dict[str, An
         raise RuntimeError(f'{law} at {rate} Hz: too few commands; see {log.name}')
     return {'law': law, 'rate': rate, 'cpu_ms_per_step': (cpu1 - cpu0) / (n1 - n0) / 1e6,
             'main_cpu_ms_per_step': (main1 - main0) / (n1 - n0) / 1e6,
+            'bare_cpu_ms_per_tick': (bare1 - bare0) / ticks / 1e6,
+            'bare_main_cpu_ms_per_tick': (bare_main1 - bare_main0) / ticks / 1e6,
             'controller': _intervals(got['ctl'][first_ctl:], period),
             'bare': _intervals(got['bare'], period)}
 
@@ -267,7 +272,8 @@ def main(argv: list[str] | None = None) -> int:
     for r in runs:
         c, b = r['controller'], r['bare']
         print(f'{r["law"]:<22} {r["rate"]:5.0f} Hz  CPU {r["cpu_ms_per_step"]:.3f} ms/step '
-              f'(main thread {r["main_cpu_ms_per_step"]:.3f})  '
+              f'(main thread {r["main_cpu_ms_per_step"]:.3f}; bare timer node '
+              f'{r["bare_cpu_ms_per_tick"]:.3f}, main {r["bare_main_cpu_ms_per_tick"]:.3f})  '
               f'interval std {c["std_ms"]:.3f} ms (bare {b["std_ms"]:.3f})  missed '
               f'{100 * c["missed_share"]:.2f} % (bare {100 * b["missed_share"]:.2f} %)  '
               f'rate {c["rate_hz"]:.2f} Hz')
@@ -277,6 +283,11 @@ def main(argv: list[str] | None = None) -> int:
                                     higher=False, digits=3))
             rows.append(docpage.Row(f'{r["law"]}: CPU per control step at 50 Hz (main thread)',
                                     r['main_cpu_ms_per_step'], 0.3, 'ms', 'the target',
+                                    higher=False, digits=3))
+            rows.append(docpage.Row(f'{r["law"]}: main-thread CPU per step at 50 Hz, beside '
+                                    'the bare node', r['main_cpu_ms_per_step'],
+                                    r['bare_main_cpu_ms_per_tick'],
+                                    'ms', 'a bare rclpy timer node\'s per tick, same run',
                                     higher=False, digits=3))
         rows.append(docpage.Row(f'{r["law"]}: command interval std at {r["rate"]:.0f} Hz',
                                 c['std_ms'], b['std_ms'], 'ms',
