@@ -43,6 +43,7 @@ from pathlib import Path
 
 from benchmarks import docpage
 from benchmarks.bare import BARE
+from pkblc_ros.study.config import load_config
 
 ROOT = Path(__file__).resolve().parents[1]
 GIB = 1024 ** 3
@@ -171,11 +172,21 @@ def main(argv: list[str] | None = None) -> int:
     host = docpage.machine()
     results: dict = {'workers': args.workers, 'machine': host}
     few = ['--trials', str(args.trials)] if args.trials else []
+    # the ratio needs a bare loop for every law of the mix: the cases run the config's laws that
+    # have one; the whole study (every law but nmpc, and every law) is timed on its own below
+    specs = load_config(args.config).laws
+    ceiled = ['--laws', ','.join(s.label for s in specs if s.law in BARE)]
+    uncapped = [s.label for s in specs if s.law not in BARE]
     rows: list[docpage.Row] = []
+    whole: dict[str, dict] = {}
     with tempfile.TemporaryDirectory(prefix='bench_study_') as tmp:
-        cases = [('paper', few)]
+        for key, labels in (('all but nmpc', [s.label for s in specs if s.law != 'nmpc']),
+                            ('every law', [s.label for s in specs])):
+            whole[key] = run_study(Path(args.config), Path(tmp) / key.replace(' ', '_'),
+                                   args.workers, few + ['--laws', ','.join(labels)])
+        cases = [('paper', few + ceiled)]
         if not args.skip_large:
-            cases.append(('large', ['--trials', str(args.large_trials)]))
+            cases.append(('large', ['--trials', str(args.large_trials)] + ceiled))
         cases.append(('pkblc_only', few + ['--laws', 'pkblc', '--no-figures', '--no-rerun']))
         for name, extra in cases:
             res = run_study(Path(args.config), Path(tmp) / name, args.workers, extra)
@@ -201,6 +212,11 @@ def main(argv: list[str] | None = None) -> int:
     for name in ('paper', 'large'):
         if name in results:
             rows += _law_rows(results[name], CASES[name])
+    keep = ('runs', 'study_seconds', 'command_seconds', 'peak_rss_bytes')
+    results['whole'] = {k: {f: v[f] for f in keep} for k, v in whole.items()}
+    timed = '; '.join(f'{k}: {v["runs"]} runs, study {v["study_seconds"]:.2f} s, whole command '
+                      f'{v["command_seconds"]:.2f} s, peak {v["peak_rss_bytes"] / GIB:.2f} GiB'
+                      for k, v in whole.items())
     if args.json:
         Path(args.json).parent.mkdir(parents=True, exist_ok=True)
         Path(args.json).write_text(json.dumps(results, indent=2) + '\n', encoding='utf-8')
@@ -214,7 +230,9 @@ def main(argv: list[str] | None = None) -> int:
         'batch holds the rows of all three scenarios, so the bare loop draws noise and slip for '
         'every row. Batch wall: the whole work unit (disturbances, histories, metrics). '
         'Targets: paper study < 10 s, 12 000 runs < 2 min, peak < 4 GiB, ratio <= 2 against '
-        'the same-law-mix ceiling.')
+        'the same-law-mix ceiling. The rows run the laws that have a bare loop (the paper\'s '
+        f'eight with the classic geometric laws); {", ".join(uncapped)} have none, so the whole '
+        f'paper study is timed on its own, without a ratio: {timed}.')
     return 0
 
 
