@@ -43,6 +43,7 @@ from typing import Any
 import numpy as np
 
 from benchmarks import docpage
+from benchmarks.bench_ros import spin_until_shutdown
 
 PATH_POSES = 100_000
 
@@ -72,7 +73,6 @@ def bare(rate: float) -> None:
     """The ceiling's process: a bare rclpy node publishing a stamped Twist from a timer."""
     import rclpy
     from geometry_msgs.msg import TwistStamped
-    from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
     from rclpy.node import Node
     rclpy.init()
     node = Node('bench_bare_timer')
@@ -84,14 +84,7 @@ def bare(rate: float) -> None:
         msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(ns, 1_000_000_000)
         pub.publish(msg)
     node.create_timer(1.0 / rate, tick)
-    ex = SingleThreadedExecutor()
-    ex.add_node(node)
-    try:
-        ex.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        rclpy.try_shutdown()
+    spin_until_shutdown(node)
 
 
 def _intervals(stamps: list[float], period: float) -> dict[str, float]:

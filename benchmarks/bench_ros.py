@@ -33,6 +33,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
 from benchmarks import docpage
 
@@ -58,13 +59,19 @@ def _env() -> None:
 def echo() -> None:
     """The ping-pong's second process."""
     import rclpy
-    from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
     from rclpy.node import Node
     from std_msgs.msg import Float64
     rclpy.init()
     node = Node('bench_echo')
     pub = node.create_publisher(Float64, 'bench/pong', 10)
     node.create_subscription(Float64, 'bench/ping', pub.publish, 10)
+    spin_until_shutdown(node)
+
+
+def spin_until_shutdown(node: Any) -> None:
+    """Spin one node of a benchmark helper process until SIGINT or shutdown, then shut down."""
+    import rclpy
+    from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
     ex = SingleThreadedExecutor()
     ex.add_node(node)
     try:
