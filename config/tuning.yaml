@@ -1,7 +1,8 @@
 # The protocol's tuning procedure (v3, pkblc_ros/study/tuning.py):
 # `pkblc-study tune config/tuning.yaml --apply-defaults`. Minimum mean RMSE on the training subset,
-# subject to mean E_u <= 1.5 x E_ref per training trajectory under ideal and noise; CMA-ES in
-# log-gain space from each law's documented starting gains (`start` below, with the remaining Params defaults).
+# subject to mean E_u <= 1.5 x E_ref per training trajectory and scenario (E_ref: the energy of the
+# command that executes the reference on those runs, slip included); CMA-ES in log-gain space
+# from each law's documented starting gains (`start` below, with the remaining Params defaults).
 # Its output is the Params defaults, tuned_gains.yaml and the controller.yaml law sections.
 study: study_paper.yaml      # robot, loop, trajectories, scenarios, metrics (its gains are not used)
 train:
@@ -11,9 +12,8 @@ train:
   seed: 1                    # training draws differ from the study's (seed 0)
 search:
   budget_factor: 1.5
-  budget_scenarios: ideal,noise  # slip counts in the RMSE, not in the budget (see tuning.py)
-  evaluations: 31            # gain sets per law: the start and 5 generations (the fixed budget)
-  popsize: 6                 # one generation = one batch through the study executor
+  evaluations: 97            # gain sets per law: the start and 12 generations (the fixed budget)
+  popsize: 8                 # one generation = one batch through the study executor
   sigma0: 0.5                # initial CMA-ES step in log-gain units (a factor of 1.65)
   seed: 1
 laws:                        # which gains are tuned; the rest keep their documented values

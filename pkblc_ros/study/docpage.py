@@ -243,10 +243,10 @@ problems, where a multi-threaded BLAS is about 4x slower). Trials scale to thous
   limit 25 rad/s, initial offset (-0.10 m, +0.15 m, +0.15 rad)), so absolute values cannot match;
   the ordering and the ratios are what can be compared.
 - **Every law is tuned by the same procedure** (protocol v3: minimum RMSE on circle and
-  figure-eight under ideal, noise and noise_slip, energy budget 1.5 x the reference's own E_u,
+  figure-eight under ideal, noise and noise_slip, energy budget 1.5 x the reference's own E_u on
+  each run, i.e. of the command that executes the reference there, E_ref / (1 - s)^2 under slip;
   CMA-ES in log-gain space from the documented starting point with a fixed budget per law;
-  `docs/tuning_log.md`; the energy budget is held on the ideal and noise runs, since under slip
-  holding the clock takes about E_ref / (1 - s)^2; MPPI and NMPC keep documented hand-set gains,
+  `docs/tuning_log.md`; MPPI and NMPC keep documented hand-set gains,
   their cost per run is out of the budget, and the classic geometric laws keep the v2 tuning's
   gains, so that their rows are the v2 study's). The paper does not say how its baseline gains
   were chosen; with one procedure for all, the model-based laws end up within millimetres of each

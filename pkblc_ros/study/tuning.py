@@ -3,12 +3,13 @@ every law.
 
 Objective: the minimum mean RMSE over a training subset (by default circle and figure_eight under
 ideal, noise AND noise_slip, with their own seed), subject to a control-energy budget: for every
-training trajectory and every scenario of ``budget_scenarios`` (ideal and noise), the mean E_u of
-the law must not exceed ``budget_factor`` (1.5) times the reference's own
-``E_ref = sum (v_d^2 + omega_d^2) dt`` over the same samples, so that no law wins by chattering.
-The slip runs count in the RMSE but not in the budget: holding the clock under a speed loss s
-takes about E_ref / (1 - s)^2 (1.4 E_ref on average for the protocol's slip), so a fixed budget
-there is exceeded by every law that keeps time and would reward the ones that fall behind.
+training trajectory and scenario, the mean E_u of the law must not exceed ``budget_factor`` (1.5)
+times the reference's own energy on the same runs, so that no law wins by chattering. The
+reference's own energy is that of the command that executes the reference exactly on the run's
+plant: ``E_ref = sum (v_d^2 + omega_d^2) dt`` without slip, and under slip (v_exec = (1 - s_v) v)
+``E_ref = sum ((v_d / (1 - s_v[k]))^2 + (omega_d / (1 - s_w[k]))^2) dt`` with the run's own slip
+draws (about 1.4 x the nominal value for the protocol's slip). A budget on the nominal value would
+be exceeded by every law that keeps time under slip and would reward the ones that fall behind.
 Score = (budget excess, mean RMSE), compared lexicographically: a feasible gain set beats every
 infeasible one.
 
@@ -44,6 +45,7 @@ from typing import Any
 import numpy as np
 import yaml
 
+from pkblc_ros.core.disturbances import Disturbances
 from pkblc_ros.core.laws import LAW_NAMES
 from pkblc_ros.core.metrics import METRIC_NAMES
 from pkblc_ros.core.params import Params, spec
@@ -77,10 +79,6 @@ class SearchParams(Params):
     PREFIX = 'search'
 
     budget_factor: float = spec(1.5, description='energy budget as a multiple of E_ref', gt=0.0)
-    budget_scenarios: str = spec('ideal,noise', description='comma-separated training scenarios '
-                                 'whose energy is held to the budget (not slip: holding the '
-                                 'clock there needs E_ref / (1 - s)^2, so a fixed budget would '
-                                 'reward falling behind)')
     evaluations: int = spec(96, description='gain sets evaluated per law (the fixed budget)',
                             gt=0)
     popsize: int = spec(8, description='CMA-ES population (candidates per generation, one batch)',
@@ -189,13 +187,40 @@ def _names(text: str, valid: Sequence[str], where: str) -> list[str]:
 
 
 def reference_energy(config: StudyConfig) -> dict[str, float]:
-    """E_ref = sum (v_d^2 + omega_d^2) dt over the protocol's samples, per trajectory."""
+    """Nominal E_ref = sum (v_d^2 + omega_d^2) dt over the protocol's samples, per trajectory."""
     dt = config.loop.dt
     out = {}
     for t in config.trajectories:
         table = reference_table(t.trajectory, dt, n_steps(t.trajectory, dt))
         v, w = np.asarray(table.v), np.asarray(table.omega)
         out[t.name] = float(np.sum((v * v + w * w) * dt))
+    return out
+
+
+def run_reference_energy(config: StudyConfig) -> dict[tuple[str, str], float]:
+    """The reference's own energy on the runs of each (trajectory, scenario), trial mean: the
+    energy of the command that executes the reference exactly on each run's plant, i.e. the
+    feedforward divided by the run's own slip factors ``1 - s[k]`` (the nominal E_ref without
+    slip). The slip draws are the runs' own (same streams, seed and trials as the study's)."""
+    dt = config.loop.dt
+    trials = list(range(config.study.trials))
+    out: dict[tuple[str, str], float] = {}
+    for t in config.trajectories:
+        n = n_steps(t.trajectory, dt)
+        table = reference_table(t.trajectory, dt, n)
+        ff = np.stack([np.asarray(table.v), np.asarray(table.omega)], axis=1)   # (n, 2)
+        for sc in config.scenarios:
+            if not sc.params.slip:
+                out[(t.name, sc.name)] = float(np.sum(ff * ff) * dt)
+                continue
+            dist = Disturbances(sc.params, trajectory=t.name, trials=trials,
+                                base_seed=config.study.seed)
+            ones = np.ones((len(trials), 2))
+            energy = np.zeros(len(trials))
+            for k in range(n):
+                need = ff[k] / dist.actuate(k, ones)       # (trials, 2): v_d / (1 - s_v), ...
+                energy += np.sum(need * need, axis=1) * dt
+            out[(t.name, sc.name)] = float(energy.mean())
     return out
 
 
@@ -218,7 +243,7 @@ class Evaluator:
         self.cfg = cfg
         self.law = law
         self.executor = executor
-        self.e_ref = reference_energy(cfg.study)
+        self.e_ref = run_reference_energy(cfg.study)
         self.count = 0
         self._cache: dict[tuple[tuple[str, Any], ...], Evaluation] = {}
 
@@ -248,11 +273,10 @@ class Evaluator:
                     e_mean = float(r.metrics[sel, _ENERGY].mean())
                     combos.append({'trajectory': u.trajectory, 'scenario': scen[si],
                                    'rmse': float(r.metrics[sel, _RMSE].mean()),
-                                   'energy': e_mean, 'budget': budget * self.e_ref[u.trajectory]})
+                                   'energy': e_mean,
+                                   'budget': budget * self.e_ref[(u.trajectory, scen[si])]})
                 rmse.append(r.metrics[:, _RMSE])
-            held = {n.strip() for n in self.cfg.search.budget_scenarios.split(',')}
-            excess = max([0.0] + [cb['energy'] / cb['budget'] - 1.0 for cb in combos
-                                  if cb['scenario'] in held])
+            excess = max([0.0] + [cb['energy'] / cb['budget'] - 1.0 for cb in combos])
             self._cache[key] = Evaluation(gains=c.as_dict(),
                                           rmse=float(np.concatenate(rmse).mean()),
                                           excess=excess, combos=combos)
@@ -376,7 +400,8 @@ def run_tuning(cfg: TuningConfig, *, workers: int | None = None, scheduler: str 
         'config': cfg.source, 'train': cfg.train.as_dict(), 'search': cfg.search.as_dict(),
         'reference_energy': reference_energy(cfg.study),
         'objective': 'min mean RMSE over the training runs s.t. mean E_u <= budget_factor x '
-                     'E_ref for every training (trajectory, scenario)',
+                     'E_ref for every training (trajectory, scenario), E_ref the energy of the '
+                     'command that executes the reference on those runs',
         'laws': ordered,
     }
     doc = {'gains': {law: rec['final'] for law, rec in ordered.items()}, 'tuning': _plain(meta)}
@@ -415,19 +440,20 @@ def tuning_log(meta: Mapping[str, Any], cfg: TuningConfig) -> str:
         f'- Training subset: trajectories {tr["trajectories"]}, scenarios {tr["scenarios"]}, '
         f'{tr["trials"]} trials each, seed {tr["seed"]} (the study itself uses its own seed).',
         '- Objective: the minimum mean RMSE over the training runs, subject to the energy budget: '
-        f'for every training trajectory under {sp.get("budget_scenarios", "")} the mean E_u <= '
-        f'{sp["budget_factor"]:g} x E_ref, E_ref = sum (v_d^2 + omega_d^2) dt of the reference '
-        'over the same samples (under slip, holding the clock takes about E_ref / (1 - s)^2, so '
-        'a fixed budget there would reward falling behind: the slip runs count in the RMSE '
-        'only). Score = (budget excess, mean RMSE), compared lexicographically.',
+        f'for every training trajectory and scenario the mean E_u <= {sp["budget_factor"]:g} x '
+        'E_ref, E_ref the energy of the command that executes the reference exactly on the same '
+        'runs: sum (v_d^2 + omega_d^2) dt without slip, sum ((v_d / (1 - s_v))^2 + (omega_d / '
+        '(1 - s_w))^2) dt with each run\'s own slip draws (a law that keeps the clock under slip '
+        'must spend more; a nominal budget there would reward falling behind). Score = (budget '
+        'excess, mean RMSE), compared lexicographically.',
         '- Search: CMA-ES (the `cma` package) in log-gain space x = log(g / g_start) from each '
         'law\'s documented starting point (its Params defaults unless `start` is given), initial '
         f'step {sp["sigma0"]:g} (log units), population {sp["popsize"]} (one generation = one '
         f'batch of runs through the study executor), seed {sp["seed"]}, a fixed budget of '
         f'{sp["evaluations"]} evaluations per law (the start included). The result is the best '
         'gain set evaluated. Deterministic.',
-        '- E_ref per trajectory: ' + ', '.join(f'{k} {v:.4f}' for k, v in
-                                               meta['reference_energy'].items()) + '.',
+        '- Nominal E_ref per trajectory: ' + ', '.join(
+            f'{k} {v:.4f}' for k, v in meta['reference_energy'].items()) + '.',
         '',
         '## Result', '',
         '| Law | Tuned gains | Start RMSE | Final RMSE | Final excess | Evaluations |',

@@ -9,7 +9,7 @@ import yaml
 from pkblc_ros.cli import study as cli
 from pkblc_ros.errors import ConfigError
 from pkblc_ros.study.config import load_config
-from pkblc_ros.study.tuning import load_tuning, reference_energy
+from pkblc_ros.study.tuning import load_tuning, reference_energy, run_reference_energy
 from study_helpers import write_config
 
 
@@ -89,6 +89,32 @@ def test_reference_energy_of_the_circle(tmp_path, small_data):
     n = round(circle.duration / cfg.study.loop.dt)
     expected = ((circle.radius * w) ** 2 + w ** 2) * n * cfg.study.loop.dt
     assert reference_energy(cfg.study)['circle'] == pytest.approx(expected, rel=1e-6)
+
+
+def test_the_budget_under_slip_is_the_energy_of_executing_the_reference_there(
+        tmp_path, small_data):
+    """Without slip the reference's own energy is the nominal E_ref; under a constant slip S the
+    command that executes the reference is the feedforward / (1 - S), so E_ref / (1 - S)^2; with
+    the protocol's random slip it lies between the bounds of its draws."""
+    path = _tuning(tmp_path, small_data)
+    data = yaml.safe_load(path.read_text())
+    data['train']['scenarios'] = 'ideal,noise,noise_slip'
+    write_config(tmp_path, data, 'tuning.yaml')
+    cfg = load_tuning(path)
+    nominal = reference_energy(cfg.study)
+    runs = run_reference_energy(cfg.study)
+    for traj, e in nominal.items():
+        assert runs[(traj, 'ideal')] == e and runs[(traj, 'noise')] == e
+        assert 1.0 / 0.95 ** 2 < runs[(traj, 'noise_slip')] / e < 1.0 / 0.75 ** 2
+    scen = small_data['scenarios']['noise_slip']
+    scen.update(slip_low=0.2, slip_high=0.2, slip_jitter=0.0)
+    study = write_config(tmp_path, small_data, 'constant_slip.yaml')
+    data['study'] = study.name
+    write_config(tmp_path, data, 'tuning.yaml')
+    cfg = load_tuning(path)
+    runs = run_reference_energy(cfg.study)
+    for traj, e in nominal.items():
+        assert runs[(traj, 'noise_slip')] == pytest.approx(e / 0.8 ** 2, rel=1e-12)
 
 
 def test_bad_tuning_config_exits_2(tmp_path, small_data, capsys):

@@ -70,3 +70,9 @@ def test_sweep_cli_rejects_bad_options(tmp_path, capsys, bad):
     value = 'nope' if bad == '--laws' else '0'
     assert main(['sweep', str(cfg), bad, value]) == 2
     assert capsys.readouterr().err.startswith('pkblc-study: error:')
+
+
+def test_kendall_tau_counts_concordant_minus_discordant_pairs():
+    assert sweep.kendall_tau([1, 2, 3, 4], [10, 20, 30, 40]) == 1.0
+    assert sweep.kendall_tau([1, 2, 3, 4], [4, 3, 2, 1]) == -1.0
+    assert sweep.kendall_tau([1, 2, 3], [1, 3, 2]) == pytest.approx(1 / 3)   # (2 - 1) / 3
