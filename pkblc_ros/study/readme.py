@@ -1,8 +1,10 @@
 """Copy the generated study tables into README.md's marked blocks (``python -m`` this module).
 
 ``<!-- table1:begin -->`` / ``<!-- table1:end -->`` get Table 1 of ``docs/study.md`` and
-``<!-- table2:begin -->`` / ``<!-- table2:end -->`` Table 2 of ``docs/realistic.md``; tests check
-that the README's tables equal the pages', and the pages are written by ``pkblc-study run``.
+``<!-- table2:begin -->`` / ``<!-- table2:end -->`` the steady-state RMSE per scenario of
+``docs/realistic.md`` (what tells a law for a robot apart: Table 2's all-scenario means are
+mostly the encoders' drift); tests check that the README's tables equal the pages', and the pages
+are written by ``pkblc-study run``.
 """
 from __future__ import annotations
 
@@ -10,8 +12,7 @@ import sys
 from pathlib import Path
 
 BLOCKS = (('table1', 'docs/study.md', '## Table 1: this study beside the paper'),
-          ('table2', 'docs/realistic.md',
-           '## Table 2: steady state and transient, beside Table 1'))
+          ('table2', 'docs/realistic.md', '### Steady-state RMSE by scenario (m)'))
 
 
 def table_after(text: str, heading: str) -> list[str]:
