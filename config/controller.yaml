@@ -55,49 +55,49 @@ controller:
       accel_omega: 0.0  # limit on |domega/dt| of the command (0 = off) [rad/s^2] (>= 0.0)
     pkblc:
       # longitudinal gain at zero error, k_x(0); v += k_x e_x (sec. IV eq. 1, 4.2) [1/s] (> 0.0)
-      k_x0: 4.661449386124997
+      k_x0: 5.792410289964888
       # slope of the scheduled longitudinal gain, k_x = k_x0 + k_x1 |e_x| (sec. 4.2); 0 = nominal
       # law [1/(m s)] (>= 0.0)
-      k_x1: 0.544901765208973
+      k_x1: 2.89914643718792
       # lateral gain (constant, sec. 4.2: gamma_y); omega += v_d k_y e_y [1/m^2] (> 0.0)
-      k_y: 28.425942707760875
+      k_y: 25.580199972045648
       # heading gain at zero error; omega += v_d k_theta sin(e_theta) [1/m] (> 0.0)
-      k_theta0: 9.847892278368471
+      k_theta0: 4.841334332331899
       # slope of the scheduled heading gain, k_theta = k_theta0 + k_theta1 |e_theta| (sec. 4.2); 0
       # = nominal law [1/(m rad)] (>= 0.0)
-      k_theta1: 1.5591541488670255
+      k_theta1: 1.6820188242449008
     lqr:
-      q_x: 21.739065694722626  # state weight Q[0, 0] on the longitudinal error e_x [1/m^2] (> 0.0)
-      q_y: 41.24323463807556  # state weight Q[1, 1] on the lateral error e_y [1/m^2] (> 0.0)
+      q_x: 30.171319063248706  # state weight Q[0, 0] on the longitudinal error e_x [1/m^2] (> 0.0)
+      q_y: 33.4042843338304  # state weight Q[1, 1] on the lateral error e_y [1/m^2] (> 0.0)
       # state weight Q[2, 2] on the heading error e_theta [1/rad^2] (> 0.0)
-      q_theta: 0.19375168831648076
+      q_theta: 0.686414941108622
       r_v: 1.0  # input weight R[0, 0] on u1 = v_d cos e_theta - v [s^2/m^2] (> 0.0)
       # input weight R[1, 1] on u2 = omega_d - omega [s^2/rad^2] (> 0.0)
-      r_omega: 0.48997787125473335
+      r_omega: 0.41032517613845265
       # floor on v_d in the linearisation, v_lin = max(v_d, v_floor), so (A, B) stays controllable
       # [m/s] (> 0.0)
       v_floor: 0.05
     sliding_mode:
       # lateral slope of the surface s_2 = e_theta + arctan(k_0 e_y) [1/m] (> 0.0)
-      k_0: 2.218779028818247
+      k_0: 4.142795305300394
       # proportional reaching gain on s_1 = e_x (v += q_1 s_1) [1/s] (>= 0.0)
-      q_1: 3.0869304918800453
-      p_1: 0.08242415984189837  # switching gain on s_1 (v += p_1 sat(s_1 / phi_1)) [m/s] (>= 0.0)
+      q_1: 3.160312270993042
+      p_1: 0.04559390358518164  # switching gain on s_1 (v += p_1 sat(s_1 / phi_1)) [m/s] (>= 0.0)
       phi_1: 0.05  # boundary-layer width of s_1 [m] (> 0.0)
-      q_2: 2.434547496088979  # proportional reaching gain on s_2 (omega += q_2 s_2) [1/s] (>= 0.0)
+      q_2: 1.754479584594346  # proportional reaching gain on s_2 (omega += q_2 s_2) [1/s] (>= 0.0)
       # switching gain on s_2 (omega += p_2 sat(s_2 / phi_2)) [rad/s] (>= 0.0)
-      p_2: 0.16095986309481025
+      p_2: 0.07312680239913776
       phi_2: 0.1  # boundary-layer width of s_2 [rad] (> 0.0)
     pid:
-      k_px: 2.4766668133797607  # proportional gain on e_x (v += k_px e_x) [1/s] (>= 0.0)
-      k_ix: 0.12286837882715951  # integral gain on e_x (v += k_ix I_x) [1/s^2] (>= 0.0)
+      k_px: 3.1196771850537477  # proportional gain on e_x (v += k_px e_x) [1/s] (>= 0.0)
+      k_ix: 0.2565371154673223  # integral gain on e_x (v += k_ix I_x) [1/s^2] (>= 0.0)
       k_dx: 0.0  # derivative gain on e_x (v += k_dx D_x) [1] (>= 0.0)
-      k_py: 9.544566799870015  # proportional gain on e_y (omega += k_py e_y) [rad/(m s)] (>= 0.0)
-      k_iy: 0.5474859582468407  # integral gain on e_y (omega += k_iy I_y) [rad/(m s^2)] (>= 0.0)
+      k_py: 8.92955805827776  # proportional gain on e_y (omega += k_py e_y) [rad/(m s)] (>= 0.0)
+      k_iy: 0.15852518316609074  # integral gain on e_y (omega += k_iy I_y) [rad/(m s^2)] (>= 0.0)
       # proportional gain on e_theta (omega += k_ptheta e_theta) [1/s] (>= 0.0)
-      k_ptheta: 3.4518462363482967
+      k_ptheta: 2.0284534746036074
       # derivative gain on e_theta (omega += k_dtheta D_theta) [1] (>= 0.0)
-      k_dtheta: 0.04202602547297839
+      k_dtheta: 0.07054967543584546
       i_max: 0.5  # clamp on each integrator |I| [m s] (> 0.0)
       # time constant of the derivative low-pass filter; 0 = raw difference [s] (>= 0.0)
       tau_d: 0.1
@@ -106,48 +106,49 @@ controller:
       # "global" = nearest point of the whole path (one of 'clock', 'global')
       initial_search: clock
       # along-track lag gain, v = v_c + k_s ds + k_i I, ds = s_clock - s_c [1/s] (>= 0.0)
-      k_s: 3.032975556879362
+      k_s: 5.889608393850865
       # integral gain on the along-track lag, v += k_i I, I = integral of ds dt [1/s^2] (>= 0.0)
-      k_i: 0.051179058302327746
+      k_i: 0.10581345055025151
       i_max: 0.5  # clamp on the lag integrator |I| [m s] (> 0.0)
       # lookahead distance L_d along the path from the closest point [m] (> 0.0)
-      lookahead: 0.2765694784131123
+      lookahead: 0.30311908216624334
     adaptive_pure_pursuit:
       # first-step closest point: "clock" = window search around the reference point at t,
       # "global" = nearest point of the whole path (one of 'clock', 'global')
       initial_search: clock
       # along-track lag gain, v = v_c + k_s ds + k_i I, ds = s_clock - s_c [1/s] (>= 0.0)
-      k_s: 2.3475617720329223
+      k_s: 2.7020156450456114
       # integral gain on the along-track lag, v += k_i I, I = integral of ds dt [1/s^2] (>= 0.0)
-      k_i: 0.3100363180489638
+      k_i: 0.10807347093705465
       i_max: 0.5  # clamp on the lag integrator |I| [m s] (> 0.0)
       # lookahead at zero speed L_0 (L_d = L_0 + k_v |v|, clipped) [m] (>= 0.0)
-      lookahead_0: 0.18010479618964328
-      k_v: 0.3451639991945566  # lookahead per unit speed (L_d = L_0 + k_v |v|) [s] (>= 0.0)
+      lookahead_0: 0.12030164881602493
+      k_v: 0.46912797507846354  # lookahead per unit speed (L_d = L_0 + k_v |v|) [s] (>= 0.0)
       lookahead_min: 0.15  # lower clip L_min of the lookahead [m] (> 0.0)
-      lookahead_max: 1.5377615973002459  # upper clip L_max of the lookahead [m] (> 0.0)
+      lookahead_max: 1.6095032589462168  # upper clip L_max of the lookahead [m] (> 0.0)
     stanley:
       # first-step closest point: "clock" = window search around the reference point at t,
       # "global" = nearest point of the whole path (one of 'clock', 'global')
       initial_search: clock
-      k_e: 1.0  # cross-track gain k in arctan(k e / (k_soft + v)) [1/s] (>= 0.0)
+      k_e: 1.854683417747981  # cross-track gain k in arctan(k e / (k_soft + v)) [1/s] (>= 0.0)
       # softening speed k_soft in arctan(k e / (k_soft + v)) (keeps the term bounded at low speed)
       # [m/s] (> 0.0)
-      k_soft: 0.1
-      k_delta: 3.0  # heading-rate gain, omega += k_delta delta [1/s] (> 0.0)
+      k_soft: 0.0942735579744754
+      k_delta: 2.2141979303907084  # heading-rate gain, omega += k_delta delta [1/s] (> 0.0)
       # weight of the path-curvature feedforward omega += k_ff v kappa_c (1 = Hoffmann
       # steady-state yaw, 0 = none) [1] (>= 0.0)
       k_ff: 1.0
-      k_s: 1.0  # along-track lag gain, v = v_c + k_s ds + k_i I, ds = s_clock - s_c [1/s] (>= 0.0)
+      # along-track lag gain, v = v_c + k_s ds + k_i I, ds = s_clock - s_c [1/s] (>= 0.0)
+      k_s: 2.241122844619301
       # integral gain on the along-track lag, v += k_i I, I = integral of ds dt [1/s^2] (>= 0.0)
-      k_i: 0.1
+      k_i: 0.21913011222819523
       i_max: 0.5  # clamp on the lag integrator |I| [m s] (> 0.0)
     mpc_grid:
       n_v: 11  # number of speed candidates (odd: the centre is v_d) (>= 1)
       n_omega: 21  # number of turn-rate candidates (odd: the centre is omega_d) (>= 1)
-      v_span: 0.29972393264685404  # half-width of the speed grid around v_d [m/s] (> 0.0)
+      v_span: 0.42416648653080913  # half-width of the speed grid around v_d [m/s] (> 0.0)
       # half-width of the turn-rate grid around omega_d [rad/s] (> 0.0)
-      omega_span: 2.360818258650996
+      omega_span: 2.2445188432592302
       # grid spacing exponent g(u) = sign(u)|u|^p (1 = uniform, > 1 = denser near the feedforward)
       # [1] (>= 1.0)
       grid_power: 2.0
@@ -156,9 +157,9 @@ controller:
       # [1/m^2] (> 0.0)
       w_pos: 1.0
       # weight of the heading error 2 (1 - cos e_theta), summed over the horizon [1] (>= 0.0)
-      w_theta: 0.008617358052979808
-      w_v: 0.0014699690839763675  # effort weight on (v - v_d)^2 [s^2/m^2] (>= 0.0)
-      w_omega: 0.0025585711269856697  # effort weight on (omega - omega_d)^2 [s^2/rad^2] (>= 0.0)
+      w_theta: 0.006055704919169596
+      w_v: 0.004334930858049988  # effort weight on (v - v_d)^2 [s^2/m^2] (>= 0.0)
+      w_omega: 0.0031672296557783953  # effort weight on (omega - omega_d)^2 [s^2/rad^2] (>= 0.0)
     pure_pursuit_classic:
       # first-step closest point: "clock" = window search around the reference point at t,
       # "global" = nearest point of the whole path (one of 'clock', 'global')
@@ -186,22 +187,21 @@ controller:
       # steady-state yaw, 0 = none) [1] (>= 0.0)
       k_ff: 1.0
     pkblc_i:
-      # longitudinal gain at zero error, k_x(0); v += k_x e_x [1/s] (> 0.0)
-      k_x0: 4.954842471468848
+      k_x0: 3.26522752539274  # longitudinal gain at zero error, k_x(0); v += k_x e_x [1/s] (> 0.0)
       # slope of the scheduled longitudinal gain, k_x = k_x0 + k_x1 |e_x| [1/(m s)] (>= 0.0)
-      k_x1: 0.8216149803900789
-      k_y: 27.453242192757937  # lateral gain (constant); omega += v_d k_y e_y [1/m^2] (> 0.0)
+      k_x1: 0.19078948759887085
+      k_y: 29.00693659529346  # lateral gain (constant); omega += v_d k_y e_y [1/m^2] (> 0.0)
       # heading gain at zero error; omega += v_d k_theta sin(e_theta) [1/m] (> 0.0)
-      k_theta0: 5.990433353213468
+      k_theta0: 6.407702444392145
       # slope of the scheduled heading gain, k_theta = k_theta0 + k_theta1 |e_theta| [1/(m rad)]
       # (>= 0.0)
-      k_theta1: 1.771456014574216
+      k_theta1: 1.7673199876951502
       # integral gain of the speed channel, v += k_iv z_v, z_v = integral of e_x dt [1/s^2] (>=
       # 0.0)
-      k_iv: 0.1516704472986542
+      k_iv: 0.9039597073055672
       # integral gain of the turn-rate channel, omega += k_iw z_w, z_w = integral of (k_y e_y +
       # k_theta sin e_theta) dt [1/(m s)] (>= 0.0)
-      k_iw: 0.01745610433117959
+      k_iw: 0.1382289397457113
       u_v_max: 0.3  # clamp on the speed integral contribution |k_iv z_v| [m/s] (> 0.0)
       u_w_max: 0.5  # clamp on the turn-rate integral contribution |k_iw z_w| [rad/s] (> 0.0)
     mppi:

@@ -9,8 +9,10 @@ floating-point operations in the same order, so the poses agree bit for bit; the
 algorithm (a smaller search window, another gain, a missing clip) moves the poses by millimetres.
 The initial poses include three far off the path (one turned almost backwards), so the clipped
 branch of the saturation (v, omega, wheel speeds) and the PID's integrator freeze are exercised
-for every law that reaches a limit from them: all but the pure-pursuit pair, whose commands stay
-within the default robot's limits from these starts (test_the_far_robots_saturate).
+for every law that reaches a limit from them: all but the classic pure-pursuit pair and the
+grid MPC (its tuned grid, (v_d, omega_d) +- (0.42 m/s, 2.24 rad/s), stays inside the default
+robot's limits on these trajectories), whose commands stay within the limits from these starts
+(test_the_far_robots_saturate checks both halves of that sentence).
 """
 from __future__ import annotations
 
@@ -54,19 +56,20 @@ def test_bare_loop_is_the_core_law(law, trajectory):
     assert np.abs(bare - core.final_pose).max() <= TOL
 
 
-NEVER_SATURATE = {'pure_pursuit_classic', 'adaptive_pure_pursuit_classic'}
+NEVER_SATURATE = {'pure_pursuit_classic', 'adaptive_pure_pursuit_classic', 'mpc_grid'}
 
 
-@pytest.mark.parametrize('law', sorted(set(PAPER) - NEVER_SATURATE))
+@pytest.mark.parametrize('law', PAPER)
 def test_the_far_robots_saturate(law):
     """The check above covers the clipped branch: from the far starts of _poses, the law's
-    commands reach a limit on at least one of the trajectories it is checked on."""
+    commands reach a limit on at least one of the trajectories it is checked on, except for the
+    laws of NEVER_SATURATE, which never do."""
     hit = False
     for name in ('figure_eight', 'circle', 'sine'):
         traj = make_trajectory(name)
         res = simulate(make_law(law), traj, _poses(traj)[4:], dt=0.02, steps=200, record='all')
         hit = hit or bool(res.saturated.any())
-    assert hit
+    assert hit == (law not in NEVER_SATURATE)
 
 
 @pytest.mark.parametrize('law', PAPER)

@@ -90,7 +90,8 @@ def test_lag_is_a_first_order_response_of_each_wheel():
         v, w = res.cmd[0, k]
         target = np.array([(2 * v - 0.3 * w) / 0.1, (2 * v + 0.3 * w) / 0.1])
         phi = a * phi + (1 - a) * target
-        twist = robot.wheel_radius * np.array([(phi[1] + phi[0]) / 2, (phi[1] - phi[0]) / 0.3])
+        r_r, r_l = robot.wheel_radius * (1 + 1e-12), robot.wheel_radius * (1 - 1e-12)  # true radii
+        twist = np.array([(r_r * phi[1] + r_l * phi[0]) / 2, (r_r * phi[1] - r_l * phi[0]) / 0.3])
         np.testing.assert_allclose(res.cmd_exec[0, k], twist, rtol=1e-9, atol=1e-12)
 
 

@@ -77,13 +77,13 @@ class AdaptivePurePursuitParams(TimedPathFollowerParams):
 
     PREFIX = 'adaptive_pure_pursuit'
 
-    k_s: float = k_s_spec(2.3475617720329223)
-    k_i: float = k_i_spec(0.3100363180489638)
+    k_s: float = k_s_spec(2.7020156450456114)
+    k_i: float = k_i_spec(0.10807347093705465)
     i_max: float = i_max_spec(0.5)
-    lookahead_0: float = _l0(0.18010479618964328)
-    k_v: float = _kv(0.3451639991945566)
+    lookahead_0: float = _l0(0.12030164881602493)
+    k_v: float = _kv(0.46912797507846354)
     lookahead_min: float = _lmin(0.15)
-    lookahead_max: float = _lmax(1.5377615973002459)
+    lookahead_max: float = _lmax(1.6095032589462168)
 
     def _check(self) -> list[str]:
         return _check_clips(self.PREFIX, self.lookahead_min, self.lookahead_max)

@@ -74,18 +74,18 @@ class LqrParams(Params):
     PREFIX = 'lqr'
 
     q_x: float = spec(
-        21.739065694722626, description='state weight Q[0, 0] on the longitudinal error e_x',
+        30.171319063248706, description='state weight Q[0, 0] on the longitudinal error e_x',
         unit='1/m^2', gt=0.0)
     q_y: float = spec(
-        41.24323463807556, description='state weight Q[1, 1] on the lateral error e_y',
+        33.4042843338304, description='state weight Q[1, 1] on the lateral error e_y',
         unit='1/m^2', gt=0.0)
     q_theta: float = spec(
-        0.19375168831648076, description='state weight Q[2, 2] on the heading error e_theta',
+        0.686414941108622, description='state weight Q[2, 2] on the heading error e_theta',
         unit='1/rad^2', gt=0.0)
     r_v: float = spec(1.0, description='input weight R[0, 0] on u1 = v_d cos e_theta - v',
                       unit='s^2/m^2', gt=0.0)
     r_omega: float = spec(
-        0.48997787125473335, description='input weight R[1, 1] on u2 = omega_d - omega',
+        0.41032517613845265, description='input weight R[1, 1] on u2 = omega_d - omega',
         unit='s^2/rad^2', gt=0.0)
     v_floor: float = spec(0.05, description='floor on v_d in the linearisation, '
                           'v_lin = max(v_d, v_floor), so (A, B) stays controllable', unit='m/s',

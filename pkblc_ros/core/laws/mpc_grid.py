@@ -63,10 +63,10 @@ class MpcGridParams(Params):
     n_omega: int = spec(21, description='number of turn-rate candidates (odd: the centre is '
                         'omega_d)', gt_eq=1)
     v_span: float = spec(
-        0.29972393264685404, description='half-width of the speed grid around v_d', unit='m/s',
+        0.42416648653080913, description='half-width of the speed grid around v_d', unit='m/s',
         gt=0.0)
     omega_span: float = spec(
-        2.360818258650996, description='half-width of the turn-rate grid around omega_d',
+        2.2445188432592302, description='half-width of the turn-rate grid around omega_d',
         unit='rad/s', gt=0.0)
     grid_power: float = spec(2.0, description='grid spacing exponent g(u) = sign(u)|u|^p '
                              '(1 = uniform, > 1 = denser near the feedforward)', unit='1',
@@ -75,14 +75,14 @@ class MpcGridParams(Params):
     w_pos: float = spec(1.0, description='weight of the squared position error to the timed '
                         'reference, summed over the horizon', unit='1/m^2', gt=0.0)
     w_theta: float = spec(
-        0.008617358052979808,
+        0.006055704919169596,
         description='weight of the heading error 2 (1 - cos e_theta), summed over the horizon',
         unit='1', gt_eq=0.0)
     w_v: float = spec(
-        0.0014699690839763675, description='effort weight on (v - v_d)^2', unit='s^2/m^2',
+        0.004334930858049988, description='effort weight on (v - v_d)^2', unit='s^2/m^2',
         gt_eq=0.0)
     w_omega: float = spec(
-        0.0025585711269856697, description='effort weight on (omega - omega_d)^2',
+        0.0031672296557783953, description='effort weight on (omega - omega_d)^2',
         unit='s^2/rad^2', gt_eq=0.0)
 
     def _check(self) -> list[str]:

@@ -45,21 +45,21 @@ class PidParams(Params):
     PREFIX = 'pid'
 
     k_px: float = spec(
-        2.4766668133797607, description='proportional gain on e_x (v += k_px e_x)', unit='1/s',
+        3.1196771850537477, description='proportional gain on e_x (v += k_px e_x)', unit='1/s',
         gt_eq=0.0)
     k_ix: float = spec(
-        0.12286837882715951, description='integral gain on e_x (v += k_ix I_x)', unit='1/s^2',
+        0.2565371154673223, description='integral gain on e_x (v += k_ix I_x)', unit='1/s^2',
         gt_eq=0.0)
     k_dx: float = spec(0.0, description='derivative gain on e_x (v += k_dx D_x)', unit='1',
                        gt_eq=0.0)
     k_py: float = spec(
-        9.544566799870015, description='proportional gain on e_y (omega += k_py e_y)',
+        8.92955805827776, description='proportional gain on e_y (omega += k_py e_y)',
         unit='rad/(m s)', gt_eq=0.0)
-    k_iy: float = spec(0.5474859582468407, description='integral gain on e_y (omega += k_iy I_y)',
+    k_iy: float = spec(0.15852518316609074, description='integral gain on e_y (omega += k_iy I_y)',
                        unit='rad/(m s^2)', gt_eq=0.0)
-    k_ptheta: float = spec(3.4518462363482967, description='proportional gain on e_theta '
+    k_ptheta: float = spec(2.0284534746036074, description='proportional gain on e_theta '
                            '(omega += k_ptheta e_theta)', unit='1/s', gt_eq=0.0)
-    k_dtheta: float = spec(0.04202602547297839, description='derivative gain on e_theta '
+    k_dtheta: float = spec(0.07054967543584546, description='derivative gain on e_theta '
                            '(omega += k_dtheta D_theta)', unit='1', gt_eq=0.0)
     i_max: float = spec(0.5, description='clamp on each integrator |I|', unit='m s', gt=0.0)
     tau_d: float = spec(0.1, description='time constant of the derivative low-pass filter; '

@@ -59,17 +59,17 @@ class PkblcParams(Params):
 
     PREFIX = 'pkblc'
 
-    k_x0: float = spec(4.661449386124997, description='longitudinal gain at zero error, k_x(0); '
+    k_x0: float = spec(5.792410289964888, description='longitudinal gain at zero error, k_x(0); '
                        'v += k_x e_x (sec. IV eq. 1, 4.2)', unit='1/s', gt=0.0)
-    k_x1: float = spec(0.544901765208973, description='slope of the scheduled longitudinal gain, '
+    k_x1: float = spec(2.89914643718792, description='slope of the scheduled longitudinal gain, '
                        'k_x = k_x0 + k_x1 |e_x| (sec. 4.2); 0 = nominal law', unit='1/(m s)',
                        gt_eq=0.0)
     k_y: float = spec(
-        28.425942707760875, description='lateral gain (constant, sec. 4.2: gamma_y); '
+        25.580199972045648, description='lateral gain (constant, sec. 4.2: gamma_y); '
         'omega += v_d k_y e_y', unit='1/m^2', gt=0.0)
-    k_theta0: float = spec(9.847892278368471, description='heading gain at zero error; '
+    k_theta0: float = spec(4.841334332331899, description='heading gain at zero error; '
                            'omega += v_d k_theta sin(e_theta)', unit='1/m', gt=0.0)
-    k_theta1: float = spec(1.5591541488670255, description='slope of the scheduled heading gain, '
+    k_theta1: float = spec(1.6820188242449008, description='slope of the scheduled heading gain, '
                            'k_theta = k_theta0 + k_theta1 |e_theta| (sec. 4.2); 0 = nominal law',
                            unit='1/(m rad)', gt_eq=0.0)
 

@@ -67,22 +67,23 @@ class PkblcIParams(Params):
 
     PREFIX = 'pkblc_i'
 
-    k_x0: float = spec(4.954842471468848, description='longitudinal gain at zero error, k_x(0); '
+    k_x0: float = spec(3.26522752539274, description='longitudinal gain at zero error, k_x(0); '
                        'v += k_x e_x', unit='1/s', gt=0.0)
-    k_x1: float = spec(0.8216149803900789, description='slope of the scheduled longitudinal gain, '
-                       'k_x = k_x0 + k_x1 |e_x|', unit='1/(m s)', gt_eq=0.0)
+    k_x1: float = spec(
+        0.19078948759887085, description='slope of the scheduled longitudinal gain, '
+        'k_x = k_x0 + k_x1 |e_x|', unit='1/(m s)', gt_eq=0.0)
     k_y: float = spec(
-        27.453242192757937, description='lateral gain (constant); omega += v_d k_y e_y',
+        29.00693659529346, description='lateral gain (constant); omega += v_d k_y e_y',
         unit='1/m^2', gt=0.0)
-    k_theta0: float = spec(5.990433353213468, description='heading gain at zero error; '
+    k_theta0: float = spec(6.407702444392145, description='heading gain at zero error; '
                            'omega += v_d k_theta sin(e_theta)', unit='1/m', gt=0.0)
-    k_theta1: float = spec(1.771456014574216, description='slope of the scheduled heading gain, '
+    k_theta1: float = spec(1.7673199876951502, description='slope of the scheduled heading gain, '
                            'k_theta = k_theta0 + k_theta1 |e_theta|', unit='1/(m rad)',
                            gt_eq=0.0)
     k_iv: float = spec(
-        0.1516704472986542, description='integral gain of the speed channel, v += k_iv z_v, '
+        0.9039597073055672, description='integral gain of the speed channel, v += k_iv z_v, '
         'z_v = integral of e_x dt', unit='1/s^2', gt_eq=0.0)
-    k_iw: float = spec(0.01745610433117959, description='integral gain of the turn-rate channel, '
+    k_iw: float = spec(0.1382289397457113, description='integral gain of the turn-rate channel, '
                        'omega += k_iw z_w, z_w = integral of (k_y e_y + k_theta sin e_theta) dt',
                        unit='1/(m s)', gt_eq=0.0)
     u_v_max: float = spec(0.3, description='clamp on the speed integral contribution '

@@ -60,10 +60,10 @@ class PurePursuitParams(TimedPathFollowerParams):
 
     PREFIX = 'pure_pursuit'
 
-    k_s: float = k_s_spec(3.032975556879362)
-    k_i: float = k_i_spec(0.051179058302327746)
+    k_s: float = k_s_spec(5.889608393850865)
+    k_i: float = k_i_spec(0.10581345055025151)
     i_max: float = i_max_spec(0.5)
-    lookahead: float = _lookahead(0.2765694784131123)
+    lookahead: float = _lookahead(0.30311908216624334)
 
 
 def pursuit_curvature(pose: FloatArray, goal: FloatArray, lookahead: FloatArray) -> FloatArray:

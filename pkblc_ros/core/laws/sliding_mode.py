@@ -51,19 +51,19 @@ class SlidingModeParams(Params):
     PREFIX = 'sliding_mode'
 
     k_0: float = spec(
-        2.218779028818247, description='lateral slope of the surface s_2 = e_theta + '
+        4.142795305300394, description='lateral slope of the surface s_2 = e_theta + '
         'arctan(k_0 e_y)', unit='1/m', gt=0.0)
-    q_1: float = spec(3.0869304918800453, description='proportional reaching gain on s_1 = e_x '
+    q_1: float = spec(3.160312270993042, description='proportional reaching gain on s_1 = e_x '
                       '(v += q_1 s_1)', unit='1/s', gt_eq=0.0)
     p_1: float = spec(
-        0.08242415984189837, description='switching gain on s_1 (v += p_1 sat(s_1 / phi_1))',
+        0.04559390358518164, description='switching gain on s_1 (v += p_1 sat(s_1 / phi_1))',
         unit='m/s', gt_eq=0.0)
     phi_1: float = spec(0.05, description='boundary-layer width of s_1', unit='m', gt=0.0)
     q_2: float = spec(
-        2.434547496088979, description='proportional reaching gain on s_2 (omega += q_2 s_2)',
+        1.754479584594346, description='proportional reaching gain on s_2 (omega += q_2 s_2)',
         unit='1/s', gt_eq=0.0)
     p_2: float = spec(
-        0.16095986309481025, description='switching gain on s_2 (omega += p_2 sat(s_2 / phi_2))',
+        0.07312680239913776, description='switching gain on s_2 (omega += p_2 sat(s_2 / phi_2))',
         unit='rad/s', gt_eq=0.0)
     phi_2: float = spec(0.1, description='boundary-layer width of s_2', unit='rad', gt=0.0)
 

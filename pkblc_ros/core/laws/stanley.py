@@ -86,12 +86,12 @@ class StanleyParams(TimedPathFollowerParams, StanleyClassicParams):
 
     PREFIX = 'stanley'
 
-    k_s: float = k_s_spec(1.0)
-    k_i: float = k_i_spec(0.1)
+    k_s: float = k_s_spec(2.241122844619301)
+    k_i: float = k_i_spec(0.21913011222819523)
     i_max: float = i_max_spec(0.5)
-    k_e: float = _k_e(1.0)
-    k_soft: float = _k_soft(0.1)
-    k_delta: float = _k_delta(3.0)
+    k_e: float = _k_e(1.854683417747981)
+    k_soft: float = _k_soft(0.0942735579744754)
+    k_delta: float = _k_delta(2.2141979303907084)
     k_ff: float = _k_ff(1.0)
 
 
