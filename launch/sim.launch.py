@@ -23,8 +23,8 @@ ARGUMENTS = {
     'law': ('pkblc', 'tracking law'),
     'trajectory': ('figure_eight', 'reference trajectory'),
     'scenario': ('noise_slip', 'disturbance scenario: ideal, noise, noise_slip, or a realistic '
-                 'one of study_realistic.yaml (lockstep): latency, actuation, encoder_slip, '
-                 'realistic, realistic_ekf'),
+                 'one of study_realistic.yaml: latency, actuation, encoder_slip, realistic, '
+                 'realistic_ekf (its estimator in lockstep mode)'),
     'estimator': ('false', 'true: the estimator node (EKF over odom, imu, fix) feeds the '
                   'controller its odometry/filtered (with scenario:=realistic_ekf)'),
     'mode': ('lockstep', 'lockstep (sim time, as fast as possible) or realtime'),

@@ -21,14 +21,17 @@ arrives within a period takes effect from its arrival (the period is integrated 
 command older than ``cmd_timeout`` stops the robot. Odometry of step k is stamped
 ``start + k dt`` (start = the wall/ROS time of step 0).
 
-Realistic plant (lock-step): the node steps the core's plant (:class:`~pkblc_ros.core.plant.
+Realistic plant: the node steps the core's plant (:class:`~pkblc_ros.core.plant.
 PlantStepper`, protocol v3) with the ``plant.*`` parameters, or the plant and rate limits of a
 realistic ``scenario`` of ``config/study_realistic.yaml``. Step k: the robot senses (odometry,
 the EKF's estimate with ``plant.estimator: ekf``); from step d_s on it publishes on ``odom`` the
-measurement of step k - d_s stamped t_{k-d_s} and waits for the command answering that stamp
-(before, the command is (0, 0)); saturation and the robot's rate limits (``robot.accel_*``, as
-diff_drive_controller's limiter: a command the controller has limited already passes unchanged);
-actuation delay, wheel lag, true geometry, slip, arc. With the odometry of step j come ``imu``
+measurement of step k - d_s stamped t_{k-d_s} and (lock-step) waits for the command answering
+that stamp (before, the command is (0, 0)); in real time the command of step k is the last one
+received by the end of its period (held while younger than ``cmd_timeout``, else (0, 0)), so a
+command that misses its period counts one step later, as on a robot. Then saturation and the
+robot's rate limits (``robot.accel_*``, as diff_drive_controller's limiter: a command the
+controller has limited already passes unchanged); actuation delay, wheel lag, true geometry,
+slip, arc. With the odometry of step j come ``imu``
 (sensor_msgs/Imu, the gyro's rate over step j - 1 in angular_velocity.z, stamped t_{j-1}) and,
 when one was taken then, ``fix`` (geometry_msgs/PoseWithCovarianceStamped, the absolute fix of
 step j - d_s, every ``plant.fix_period``, stamped t_{j-d_s}: the fix's own delay on top of the
@@ -191,9 +194,9 @@ class KinematicSim(PkblcNode):
                                          trials=[cfg.trial], base_seed=cfg.seed)
         cov = pose_covariance_6x6(self.disturbances.pose_covariance())
         plant = self.plant
-        if self.realtime and (plant.active or self.robot.rate_limited):
-            raise ConfigError('the realistic plant (plant.* keys, robot.accel_*) runs in '
-                              'lockstep mode only')
+        # real time: the plant's steps when a plant key or a rate limit is on (else the v2 robot,
+        # whose commands take effect on arrival within a period)
+        self.plant_rt = self.realtime and (plant.active or self.robot.rate_limited)
         self.sensors = SensorStreams(plant, trajectory=cfg.trajectory, trials=[cfg.trial],
                                      base_seed=cfg.seed)
         # the robot: with plant.estimator ekf the EKF is the estimator node's, the robot's odom
@@ -260,6 +263,9 @@ class KinematicSim(PkblcNode):
         self.loop_s = 0.0
         self.wait_s = 0.0   # lock-step: time spent waiting for commands (the rest is this node's)
         self._last_exec = np.zeros((1, 2))
+        self._announcing = False                 # real time: step 0 announced ahead
+        self._fixes: dict[int, np.ndarray] = {}   # fixes taken, until published
+        self._gyro: dict[int, float] = {}         # gyro samples of each step, until published
         self._timer: Timer | None = None
         self._path_origin: int | None = None
         if cfg.sync_to_reference:
@@ -292,6 +298,11 @@ class KinematicSim(PkblcNode):
 
     def _publish_step(self, k: int, stamp_ns: int) -> None:
         """Measure step k (exactly once per k), record, publish clock, odometry, ground truth."""
+        if self.plant_rt:
+            self._sense(k)
+            self.hist_stamp[k] = stamp_ns
+            self._send(k, stamp_ns)
+            return
         meas = self.disturbances.measure(k, self.pose)
         self.hist_pose[k] = self.pose[0]
         self.hist_meas[k] = meas[0]
@@ -300,6 +311,18 @@ class KinematicSim(PkblcNode):
 
     def _send(self, k: int, stamp_ns: int) -> None:
         """Publish the odometry (and ground truth, clock) of step k (recorded), at ``stamp_ns``."""
+        if self.plant_rt:   # the plant's odometry is that of step k - d_s; step k is at stamp_ns
+            origin = stamp_ns - seconds_to_ns(k * self.dt)
+            j = k - self.d_s
+            if self._announcing:
+                self._send_step(k, k, origin)   # step 0 announced ahead: the robot at rest
+                return
+            self._send_step(k, j if j >= 0 else None, origin)
+            if j >= 0:
+                self.hist_odom_stamp[k] = origin + seconds_to_ns(j * self.dt)
+                self._fixes.pop(j - self.d_s, None)
+                self._gyro.pop(j - 1, None)
+            return
         if self.clock_pub is not None and self.clock_pub.get_subscription_count():
             ns_to_time(stamp_ns, self.clock_msg.clock)
             self.clock_pub.publish(self.clock_msg)
@@ -398,35 +421,54 @@ class KinematicSim(PkblcNode):
             else:
                 self._fixes[k] = self.sensors.fix(k // self.fix_every, plant.pose)[0]
 
-    def _publish_sensors(self, j: int) -> None:
+    def _sense(self, k: int) -> None:
+        """The plant's measurement of step k (exactly once per k), recorded with the true pose."""
+        self.hist_pose[k] = self.stepper.pose[0]
+        self.hist_meas[k] = self.stepper.sense(k)[0]
+        self._take_fix(k)
+
+    def _advance(self, k: int, raw: np.ndarray) -> None:
+        """Step k of the plant with the raw command ``raw`` (1, 2): saturation and rate limits,
+        actuation delay, lag, geometry, slip, motion; the gyro sample of the step."""
+        plant = self.stepper
+        limited, _ = plant.limit(raw)
+        self.hist_cmd[k] = limited[0]
+        exe = plant.actuate(k, limited)
+        self._last_exec = exe
+        self._gyro[k] = float(plant.gyro[0][1][0] if plant.gyro
+                              else self.sensors.gyro(k, exe[:, 1])[0])
+        self.k = k + 1
+
+    def _publish_sensors(self, j: int, origin_ns: int = 0) -> None:
         """With the odometry of step j: the gyro sample of step j - 1 on ``imu`` and the fix
-        taken at step i = j - d_s (when one was) on ``fix``, each stamped when taken."""
+        taken at step i = j - d_s (when one was) on ``fix``, each stamped when taken (steps are
+        counted from ``origin_ns``)."""
         i = j - self.d_s
         fix = self._fixes.get(i)
         if fix is not None:
             msg = self.fix_msg
-            ns_to_time(seconds_to_ns(i * self.dt), msg.header.stamp)
+            ns_to_time(origin_ns + seconds_to_ns(i * self.dt), msg.header.stamp)
             p = msg.pose.pose
             p.position.x, p.position.y = float(fix[0]), float(fix[1])
             p.orientation.z, p.orientation.w = math.sin(0.5 * fix[2]), math.cos(0.5 * fix[2])
             self.fix_pub.publish(msg)
         rate = self._gyro.get(j - 1)
         if rate is not None:
-            ns_to_time(seconds_to_ns((j - 1) * self.dt), self.imu_msg.header.stamp)
+            ns_to_time(origin_ns + seconds_to_ns((j - 1) * self.dt), self.imu_msg.header.stamp)
             self.imu_msg.angular_velocity.z = float(rate)
             self.imu_pub.publish(self.imu_msg)
 
-    def _send_step(self, k: int, j: int | None) -> None:
+    def _send_step(self, k: int, j: int | None, origin_ns: int = 0) -> None:
         """Publish the clock (t_k), the odometry of step j (None: none yet) and the ground truth
-        of step k (sent again, all of it, when the command is late)."""
-        stamp_ns = seconds_to_ns(k * self.dt)
+        of step k (sent again, all of it, when the command is late); t_k = origin + k dt."""
+        stamp_ns = origin_ns + seconds_to_ns(k * self.dt)
         if self.clock_pub is not None and self.clock_pub.get_subscription_count():
             ns_to_time(stamp_ns, self.clock_msg.clock)
             self.clock_pub.publish(self.clock_msg)
         if j is not None:
-            self._publish_sensors(j)
+            self._publish_sensors(j, origin_ns)
             self._publish_odom(self.odom_pub, self.odom_msg, self._odom_raw, self.hist_meas[j],
-                               seconds_to_ns(j * self.dt))
+                               origin_ns + seconds_to_ns(j * self.dt))
         if self.truth_pub.get_subscription_count():
             self._publish_odom(self.truth_pub, self.truth_msg, self._truth_raw,
                                self.hist_pose[k], stamp_ns)
@@ -437,19 +479,14 @@ class KinematicSim(PkblcNode):
         stamped = self._cmd_stamped
         plant = self.stepper
         d_s = self.d_s
-        self._fixes: dict[int, np.ndarray] = {}
-        self._gyro: dict[int, float] = {}
         zero = np.zeros((1, 2))
         cmd = np.zeros((1, 2))
         waiter = SubscriptionWaiter(self, [self._cmd_sub], executor)
         clock = time.monotonic
         while self.k < self.steps and not stop.is_set():
             k = self.k
-            stamp_ns = seconds_to_ns(k * dt)
-            self.hist_pose[k] = plant.pose[0]
-            self.hist_meas[k] = plant.sense(k)[0]
-            self.hist_stamp[k] = stamp_ns
-            self._take_fix(k)
+            self._sense(k)
+            self.hist_stamp[k] = seconds_to_ns(k * dt)
             raw = zero
             if k >= d_s:
                 j = k - d_s
@@ -481,13 +518,7 @@ class KinematicSim(PkblcNode):
                 self._gyro.pop(j - 1, None)
             else:
                 self._send_step(k, None)
-            limited, _ = plant.limit(raw)
-            self.hist_cmd[k] = limited[0]
-            exe = plant.actuate(k, limited)
-            self._last_exec = exe
-            self._gyro[k] = float(plant.gyro[0][1][0] if plant.gyro
-                                  else self.sensors.gyro(k, exe[:, 1])[0])
-            self.k = k + 1
+            self._advance(k, raw)
         self.pose = plant.pose
 
     # ---- real time ------------------------------------------------------------------------
@@ -522,6 +553,15 @@ class KinematicSim(PkblcNode):
         """
         self.get_logger().info(WAITING_FOR_REFERENCE)
         stamp = self.get_clock().now().nanoseconds + seconds_to_ns(START_LEAD)
+        self._announcing = True
+        try:
+            return self._announce(executor, stop, stamp)
+        finally:
+            self._announcing = False
+
+    def _announce(self, executor: SingleThreadedExecutor, stop: threading.Event,
+                  stamp: int) -> int | None:
+        """The handshake of :meth:`_prime` (while ``_announcing``): the origin, or None."""
         self._publish_step(0, stamp)
         while not stop.is_set():
             executor.spin_once()
@@ -557,6 +597,9 @@ class KinematicSim(PkblcNode):
         """Integrate the period that just ended, then measure and publish the next step."""
         if self.k >= self.steps:
             return
+        if self.plant_rt:
+            self._on_tick_plant()
+            return
         now = time.monotonic()
         k = self.k
         period = 1.0 / self.cfg.rate_hz
@@ -591,6 +634,29 @@ class KinematicSim(PkblcNode):
         if self.k < self.steps:
             self._publish_step(self.k, self.start_ns + seconds_to_ns(self.k * self.dt))
 
+    def _on_tick_plant(self) -> None:
+        """The plant's step k over the period that just ended, with the last command received by
+        now (held while younger than cmd_timeout), then the measurement of step k + 1."""
+        now = time.monotonic()
+        k = self.k
+        if now - self._t_prev > 1.5 / self.cfg.rate_hz:
+            self.late += 1
+        arrivals = self._arrivals
+        self._arrivals = []
+        if not arrivals and k > 0 and self._cmd is not None:
+            self.missed += 1
+        if arrivals:
+            self._held = arrivals[-1]
+        raw = np.zeros((1, 2))
+        held = self._held
+        if held is not None and now - held[0] <= self.cfg.cmd_timeout:
+            raw[0, 0], raw[0, 1] = held[1], held[2]
+        self._advance(k, raw)
+        self.pose = self.stepper.pose
+        self._t_prev = now
+        if self.k < self.steps:
+            self._publish_step(self.k, self.start_ns + seconds_to_ns(self.k * self.dt))
+
     # ---- end ------------------------------------------------------------------------------
     def _finish(self) -> None:
         self.get_logger().info(
@@ -607,7 +673,7 @@ class KinematicSim(PkblcNode):
             'late': self.late, 'loop_s': self.loop_s, 'wait_s': self.wait_s,
             't': (np.arange(self.steps) * self.dt).tolist(),
             'stamp_ns': self.hist_stamp.tolist(),
-            'odom_stamp_ns': (self.hist_odom_stamp if not self.realtime
+            'odom_stamp_ns': (self.hist_odom_stamp if not self.realtime or self.plant_rt
                               else self.hist_stamp).tolist(),
             'plant': self.plant.as_dict(),
             'pose': self.hist_pose.tolist(), 'pose_meas': self.hist_meas.tolist(),

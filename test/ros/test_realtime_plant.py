@@ -1,0 +1,40 @@
+"""The realistic plant in real time: the odometry of step k - d_s at step k, the rate limits held,
+a command that misses its period counted one step later; it tracks like the core."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from ros_helpers import run_bringup  # noqa: I100 (test-local module)
+
+STEPS = 400   # 8 s at 50 Hz
+ARGS = ['--law', 'pkblc', '--trajectory', 'circle', '--scenario', 'realistic', '--seed', '0',
+        '--rate', '50', '--steps', str(STEPS), '--quiet']
+
+
+def test_the_realistic_plant_runs_in_real_time(tmp_path: Path) -> None:
+    rt = run_bringup([*ARGS, '--mode', 'realtime'], tmp_path / 'realtime.json')
+    assert rt['steps'] == STEPS and 7.5 < rt['loop_s'] < 9.0       # it ran in real time
+    rep = json.loads(Path(rt['sim_report']).read_text())
+    assert rep['plant']['odometry'] == 'encoders'
+    stamps = np.array(rep['stamp_ns'], dtype=np.int64)
+    odom = np.array(rep['odom_stamp_ns'], dtype=np.int64)
+    d_s = round(rep['plant']['sensing_delay'] / rep['dt'])
+    assert d_s == 2
+    assert (odom[:d_s] == -1).all()                 # nothing measured has arrived yet
+    assert (odom[d_s:] == stamps[:-d_s]).all()       # then the odometry of step k - d_s
+    assert (np.diff(stamps) == 20_000_000).all()
+    # the commands the wheels got obey the robot's rate limits (1 m/s^2, 4 rad/s^2)
+    cmd = np.array(rep['cmd'])
+    assert np.abs(np.diff(cmd[:, 0])).max() <= 1.0 * 0.02 + 1e-12
+    assert np.abs(np.diff(cmd[:, 1])).max() <= 4.0 * 0.02 + 1e-12
+    assert np.abs(cmd[STEPS // 2:, 0]).min() > 0.2                      # and it drives
+    # the encoders' dead reckoning, not the true pose plus noise: equal at the start, apart later
+    pose, meas = np.array(rep['pose']), np.array(rep['pose_meas'])
+    assert np.abs(meas[0] - pose[0]).max() == 0.0
+    assert np.abs(meas[-1, :2] - pose[-1, :2]).max() > 0.01
+    # commands answered within their period: the run is the core's, up to the late ones
+    assert rt['sim_missed'] <= 0.02 * STEPS and rt['sim_late'] <= 0.02 * STEPS
+    assert abs(rt['ros']['rmse'] - rt['core']['rmse']) <= 0.05 * rt['core']['rmse']
