@@ -6,7 +6,11 @@
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 PY="${PYTHON:-python3}"
-PYVER="$("$PY" -c 'import sys; print("%d.%d" % sys.version_info[:2])')"
+PYVER="$("$PY" -c 'import sys; print("%d.%d" % sys.version_info[:2])' 2>/dev/null)" || PYVER=''
+if [ -z "$PYVER" ]; then
+  echo "bootstrap: cannot run '$PY' (PYTHON must name a Python 3.11 or 3.12 interpreter)" >&2
+  exit 1
+fi
 VENV="${PKBLC_VENV:-$ROOT/.venv-$PYVER}"
 want="$(cat "$ROOT/requirements.txt" "$ROOT/setup.py" "$ROOT/setup.cfg" | sha256sum | cut -d' ' -f1)"
 if [ ! -x "$VENV/bin/python" ]; then
