@@ -24,7 +24,7 @@ ARGUMENTS = {
     'trajectory': ('figure_eight', 'reference trajectory'),
     'scenario': ('noise_slip', 'disturbance scenario: ideal, noise, noise_slip, or a realistic '
                  'one of study_realistic.yaml: latency, actuation, encoder_slip, realistic, '
-                 'realistic_ekf (its estimator in lockstep mode)'),
+                 'realistic_ekf'),
     'estimator': ('false', 'true: the estimator node (EKF over odom, imu, fix) feeds the '
                   'controller its odometry/filtered (with scenario:=realistic_ekf)'),
     'mode': ('lockstep', 'lockstep (sim time, as fast as possible) or realtime'),

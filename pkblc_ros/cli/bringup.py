@@ -220,8 +220,6 @@ def make_plan(args: argparse.Namespace, work: str, extras: Sequence[Extra]) -> P
            **_prefixed('scenario', cfg.scenario), **_prefixed('plant', cfg.plant), **shape}
     estimator = None
     if cfg.plant.estimator == 'ekf':      # the EKF over ROS; the controller reads its estimate
-        if not lockstep:
-            raise ConfigError('plant.estimator ekf runs in lockstep mode only')
         estimator = {'dt': dt, **_prefixed('plant', cfg.plant)}
     return Plan(cfg=cfg, mode=args.mode, dt=dt, steps=steps, report=report, reference=reference,
                 controller=controller, sim=sim, estimator=estimator)

@@ -5,14 +5,17 @@ and ``fix`` (geometry_msgs/PoseWithCovarianceStamped, the absolute fix); publish
 as nav_msgs/Odometry on ``odometry/filtered`` (robot_localization's name), stamped like the
 odometry it answers, with the pose covariance of the filter.
 
-Steps are the odometry's: step j is the message stamped t_j = j dt. For step j the filter needs
+Steps are the odometry's: step j is the message stamped t_j = t_0 + j dt, t_0 the stamp of the
+first odometry (0 in lock-step; the run's start in real time). For step j the filter needs
 the gyro sample of step j - 1 (stamped t_{j-1}: the rate over that step) and, when a fix was
 taken at step i = j - d_s (d_s = round(plant.sensing_delay / dt), every plant.fix_period), that
 fix: the odometry of step j waits until both have come (the three topics are not ordered). Then,
 as the core does at step j: the motion of step j - 1 (the encoders' distance from the two
 odometry poses, the gyro's rate), and the fix of step i by re-running from the buffered state of
 step i. The first odometry starts the filter at its pose. An odometry stamp seen already is
-answered again with the same estimate (lock-step re-sends), without stepping the filter.
+answered again with the same estimate (lock-step re-sends), without stepping the filter. While
+the filter has seen only its first step, an odometry stamped more than one step later starts it
+again there (a real-time simulator announcing its step 0 again, later).
 """
 from __future__ import annotations
 
@@ -91,6 +94,8 @@ class Estimator(PkblcNode):
         self.create_subscription(Imu, topics.IMU, self._on_imu, reliable)
         self.create_subscription(PoseWithCovarianceStamped, topics.FIX, self._on_fix, reliable)
         self.ekf: BatchEkf | None = None
+        self.origin: int | None = None         # t_0 (ns): the first odometry's stamp
+        self.early: list[tuple[str, int, Any]] = []   # imu / fix before the first odometry
         self.next = 0                          # the step the filter answers next
         self.prev_pose: tuple[float, float, float] | None = None
         self.odoms: dict[int, tuple[float, float, float]] = {}
@@ -104,7 +109,20 @@ class Estimator(PkblcNode):
                                f'{self.fix_every} steps')
 
     def _step_of(self, stamp_ns: int) -> int:
-        return int(round(stamp_ns / self.step_ns))
+        assert self.origin is not None
+        return int(round((stamp_ns - self.origin) / self.step_ns))
+
+    def _start(self, stamp_ns: int) -> None:
+        """Steps count from ``stamp_ns`` (the first odometry's); a new start forgets the old."""
+        self.origin = stamp_ns
+        self.ekf, self.next, self.prev_pose, self.last = None, 0, None, None
+        self.odoms.clear()
+        self.gyro.clear()
+        self.fixes.clear()
+        early, self.early = self.early, []
+        for kind, stamp, value in early:
+            if stamp >= stamp_ns:
+                (self.gyro if kind == 'imu' else self.fixes)[self._step_of(stamp)] = value
 
     def _on_odom(self, msg: Odometry) -> None:
         pose = odometry_pose(msg)
@@ -112,7 +130,14 @@ class Estimator(PkblcNode):
             self.get_logger().warning('odometry rejected (non-finite or degenerate pose)',
                                       throttle_duration_sec=2.0)
             return
-        j = self._step_of(time_to_ns(msg.header.stamp))
+        stamp = time_to_ns(msg.header.stamp)
+        if self.origin is None:
+            self._start(stamp)
+        j = self._step_of(stamp)
+        if self.next == 1 and j > 1 and 1 not in self.odoms:
+            self.get_logger().info('odometry starts again later: the filter restarts there')
+            self._start(stamp)
+            j = 0
         if j < self.next:
             if self.last is not None and j == self.next - 1:
                 self.pub.publish(self.last)
@@ -120,15 +145,20 @@ class Estimator(PkblcNode):
         self.odoms[j] = pose
         self._drain()
 
-    def _on_imu(self, msg: Imu) -> None:
-        self.gyro[self._step_of(time_to_ns(msg.header.stamp))] = float(msg.angular_velocity.z)
+    def _keep(self, kind: str, stamp_ns: int, value: Any) -> None:
+        if self.origin is None:
+            self.early.append((kind, stamp_ns, value))
+            return
+        (self.gyro if kind == 'imu' else self.fixes)[self._step_of(stamp_ns)] = value
         self._drain()
+
+    def _on_imu(self, msg: Imu) -> None:
+        self._keep('imu', time_to_ns(msg.header.stamp), float(msg.angular_velocity.z))
 
     def _on_fix(self, msg: PoseWithCovarianceStamped) -> None:
         p = msg.pose.pose
         z = np.array([[p.position.x, p.position.y, _yaw(p.orientation.z, p.orientation.w)]])
-        self.fixes[self._step_of(time_to_ns(msg.header.stamp))] = z
-        self._drain()
+        self._keep('fix', time_to_ns(msg.header.stamp), z)
 
     def _drain(self) -> None:
         while self.next in self.odoms:
@@ -158,7 +188,8 @@ class Estimator(PkblcNode):
         assert self.ekf is not None
         x, p = self.ekf.state(j)
         msg = self.msg
-        ns_to_time(j * self.step_ns, msg.header.stamp)
+        assert self.origin is not None
+        ns_to_time(self.origin + j * self.step_ns, msg.header.stamp)
         pp = msg.pose.pose
         pp.position.x, pp.position.y = float(x[0, 0]), float(x[0, 1])
         h = 0.5 * float(x[0, 2])

@@ -175,9 +175,9 @@ def _nodes() -> tuple[NodeInterface, ...]:
             ParamGroup('robot', RobotParams, 'the robot model', read_only=True),
             ParamGroup('scenario', ScenarioParams, 'the disturbances; the defaults are those of '
                        'the named `scenario` (shown: ideal)', read_only=True),
-            ParamGroup('plant', PlantParams, 'the realistic plant (docs/protocol.md v3; in '
-                       'real time too, its EKF over ROS in lock-step only); the defaults are '
-                       'those of a realistic `scenario` (shown: every key off)', read_only=True),
+            ParamGroup('plant', PlantParams, 'the realistic plant (docs/protocol.md v3), in '
+                       'lock-step and real time; the defaults are those of a realistic '
+                       '`scenario` (shown: every key off)', read_only=True),
             ParamGroup('<trajectory>', None, 'the shape of the selected trajectory (read-only)'),
         )),
         NodeInterface('estimator', (

@@ -1,21 +1,25 @@
 """The realistic plant in real time: the odometry of step k - d_s at step k, the rate limits held,
-a command that misses its period counted one step later; it tracks like the core."""
+a command that misses its period counted one step later; it tracks like the core, with the
+encoders' odometry and with the EKF over ROS (the estimator node) in the loop."""
 from __future__ import annotations
 
 import json
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from ros_helpers import run_bringup  # noqa: I100 (test-local module)
 
 STEPS = 400   # 8 s at 50 Hz
-ARGS = ['--law', 'pkblc', '--trajectory', 'circle', '--scenario', 'realistic', '--seed', '0',
-        '--rate', '50', '--steps', str(STEPS), '--quiet']
+ARGS = ['--law', 'pkblc', '--trajectory', 'circle', '--seed', '0', '--rate', '50',
+        '--steps', str(STEPS), '--quiet']
 
 
-def test_the_realistic_plant_runs_in_real_time(tmp_path: Path) -> None:
-    rt = run_bringup([*ARGS, '--mode', 'realtime'], tmp_path / 'realtime.json')
+@pytest.mark.parametrize('scenario', ['realistic', 'realistic_ekf'])
+def test_the_realistic_plant_runs_in_real_time(tmp_path: Path, scenario: str) -> None:
+    rt = run_bringup([*ARGS, '--scenario', scenario, '--mode', 'realtime'],
+                     tmp_path / 'realtime.json')
     assert rt['steps'] == STEPS and 7.5 < rt['loop_s'] < 9.0       # it ran in real time
     rep = json.loads(Path(rt['sim_report']).read_text())
     assert rep['plant']['odometry'] == 'encoders'
