@@ -1,0 +1,74 @@
+"""The estimator node counts its steps from the first odometry's stamp (0 in lock-step, the run's
+start in real time), and a start announced again later restarts it there."""
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator
+from typing import Any
+
+from nav_msgs.msg import Odometry
+import pytest
+import rclpy
+from rclpy.signals import SignalHandlerOptions
+from sensor_msgs.msg import Imu
+
+from pkblc_ros.ros.conversions import ns_to_time, time_to_ns
+from pkblc_ros.ros.estimator_node import Estimator
+
+STEP = 20_000_000      # dt = 0.02 s
+
+
+@pytest.fixture
+def estimator(monkeypatch: pytest.MonkeyPatch) -> Iterator[tuple[Estimator, list[Odometry]]]:
+    context = rclpy.Context()
+    rclpy.init(context=context, signal_handler_options=SignalHandlerOptions.NO)
+    node = Estimator(context=context)            # realistic_ekf: d_s = 2, a fix every 50 steps
+    sent: list[Odometry] = []
+    monkeypatch.setattr(node.pub, 'publish', lambda msg: sent.append(_copy(msg)))
+    yield node, sent
+    node.destroy_node()
+    rclpy.try_shutdown(context=context)
+
+
+def _copy(msg: Odometry) -> Odometry:
+    out = Odometry()
+    out.header.stamp.sec, out.header.stamp.nanosec = msg.header.stamp.sec, msg.header.stamp.nanosec
+    out.pose.pose.position.x = msg.pose.pose.position.x
+    return out
+
+
+def _odom(stamp: int, x: float) -> Odometry:
+    msg = Odometry()
+    ns_to_time(stamp, msg.header.stamp)
+    msg.pose.pose.position.x = float(x)
+    msg.pose.pose.orientation.w = 1.0
+    return msg
+
+
+def _imu(stamp: int) -> Imu:
+    msg = Imu()
+    ns_to_time(stamp, msg.header.stamp)
+    return msg
+
+
+@pytest.mark.parametrize('origin', [0, 1_765_000_000_123_456_789])
+def test_steps_count_from_the_first_odometry(estimator: Any, origin: int) -> None:
+    node, sent = estimator
+    node._on_imu(_imu(origin))              # step 0's gyro sample can come before any odometry
+    node._on_odom(_odom(origin, 0.0))
+    node._on_odom(_odom(origin + STEP, 0.01))
+    assert node.origin == origin and node.next == 2
+    assert [time_to_ns(m.header.stamp) for m in sent] == [origin, origin + STEP]
+    assert math.isclose(sent[1].pose.pose.position.x, 0.01, abs_tol=1e-3)
+
+
+def test_a_start_announced_again_restarts_the_filter(estimator: Any) -> None:
+    node, sent = estimator
+    first = 1_765_000_000_000_000_000
+    node._on_odom(_odom(first, 0.0))        # step 0 announced; nobody answered in time
+    again = first + 61 * STEP
+    node._on_odom(_odom(again, 0.0))        # announced again, later: that is step 0
+    node._on_imu(_imu(again))
+    node._on_odom(_odom(again + STEP, 0.01))
+    assert node.origin == again and node.next == 2
+    assert [time_to_ns(m.header.stamp) for m in sent] == [first, again, again + STEP]
