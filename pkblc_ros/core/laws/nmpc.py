@@ -17,7 +17,7 @@ Formulation (multiple shooting; Bock and Plitt, IFAC 1984), horizon ``T = H h`` 
 with ``F(q, u) = q + h (v cos(theta + omega h / 2), v sin(theta + omega h / 2), omega)``. Every
 command constraint is linear in u, so the command the law returns satisfies them to the QP
 solver's accuracy, and a final projection onto the same box, wheel and rate sets removes what is
-left of that accuracy (at most 1e-6 in our runs): the robot's saturation and rate limit never act.
+left of that accuracy: the robot's saturation and rate limit never act.
 
 Solver: real-time iteration (Diehl, Bock, Schloeder, Findeisen, Nagy, Allgoewer, "Real-time
 optimization and nonlinear model predictive control of processes governed by differential-
@@ -26,14 +26,27 @@ Optim. 43(5), 2005; Gros, Zanon, Quirynen, Bemporad, Diehl, "From linear to nonl
 bridging the gap via the real-time iteration", Int. J. Control 93(1), 2020): ``sqp_iterations``
 (default 1) SQP steps per control step with CasADi's ``sqpmethod`` (Andersson, Gillis, Horn,
 Rawlings, Diehl, "CasADi: a software framework for nonlinear optimization and optimal control",
-Math. Prog. Comp. 11, 2019) and its sparse active-set QP solver ``qrqp``, warm started from the
-previous solution shifted by one control period (primal variables and multipliers). The first
-call, which has no previous solution, starts from the reference and takes ``first_iterations``
-SQP steps.
+Math. Prog. Comp. 11, 2019), warm started from the previous solution shifted by one control
+period (primal variables and multipliers). The first call, which has no previous solution, starts
+from the reference and takes ``first_iterations`` SQP steps.
+
+The cost is a sum of squared residuals (``2 (1 - cos(a - b)) = (cos a - cos b)^2 + (sin a -
+sin b)^2``) and the QP's Hessian is its Gauss-Newton approximation ``2 J^T J`` (Gros et al.
+2020): free of the multipliers and, for positive weights, positive definite, so each SQP
+step's QP is strictly convex, has one solution, and that solution is a continuous function of
+the pose, the reference and the warm start. The QP is solved by DAQP (Arnstroem, Bemporad,
+Axehill, "A dual active-set solver for embedded quadratic programming using recursive LDL^T
+updates", IEEE Trans. Autom. Control 67(8), 2022), which starts every solve afresh: the command
+is a function of the call's inputs and the law's state only, never of the solver's earlier calls
+(a qpOASES hot start would carry the previous call's working set, of another robot in a batch).
+The step is thereby continuous in its inputs: the node's odometry and spline reference, a few
+1e-16 off the core's, give the core's commands to rounding. (An active-set QP solver that stops
+short of the solution on degenerate active sets, as CasADi's ``qrqp`` does on these QPs, returns
+a point that jumps with the last bit of its data, and the closed loop carries the jump on.)
 
 Batch: N robots are N independent solves (a loop), each with its own warm start in the state, so
-a batch row equals the same robot run alone. Model based; no exact feedforward at zero error only
-up to the solver tolerance (has_feedforward False).
+a batch row equals the same robot run alone, bit for bit. Model based; no exact feedforward at
+zero error only up to the solver tolerance (has_feedforward False).
 """
 from __future__ import annotations
 
@@ -93,27 +106,31 @@ def _solver(horizon: int, interval: float, weights: tuple[float, ...], robot: Ro
     ref_q = ca.SX.sym('ref_q', 3, horizon + 1)
     ref_u = ca.SX.sym('ref_u', 2, horizon)
     prev = ca.SX.sym('prev', 2)
-    cost: Any = 0
+
+    def pose_res(k: int, w_p: float, w_h: float) -> list[Any]:
+        # 2 (1 - cos(a - b)) = (cos a - cos b)^2 + (sin a - sin b)^2: a sum of squares
+        sp, sh = float(np.sqrt(w_p)), float(np.sqrt(w_h))
+        return [sp * (q[0, k] - ref_q[0, k]), sp * (q[1, k] - ref_q[1, k]),
+                sh * (ca.cos(q[2, k]) - ca.cos(ref_q[2, k])),
+                sh * (ca.sin(q[2, k]) - ca.sin(ref_q[2, k]))]
+
+    res: list[Any] = []
     g: list[Any] = []
     u_last = prev
     for k in range(horizon):
-        dx = q[0, k] - ref_q[0, k]
-        dy = q[1, k] - ref_q[1, k]
-        cost += w_pos * (dx * dx + dy * dy) + w_theta * 2 * (1 - ca.cos(q[2, k] - ref_q[2, k]))
-        ev = u[0, k] - ref_u[0, k]
-        ew = u[1, k] - ref_u[1, k]
-        cost += w_v * ev * ev + w_omega * ew * ew
-        dv = u[0, k] - u_last[0]
-        dw = u[1, k] - u_last[1]
-        cost += w_dv * dv * dv + w_domega * dw * dw
+        res += pose_res(k, w_pos, w_theta)
+        res += [float(np.sqrt(w_v)) * (u[0, k] - ref_u[0, k]),
+                float(np.sqrt(w_omega)) * (u[1, k] - ref_u[1, k]),
+                float(np.sqrt(w_dv)) * (u[0, k] - u_last[0]),
+                float(np.sqrt(w_domega)) * (u[1, k] - u_last[1])]
         mid = q[2, k] + 0.5 * h * u[1, k]
         nxt = ca.vertcat(q[0, k] + h * u[0, k] * ca.cos(mid), q[1, k] + h * u[0, k] * ca.sin(mid),
                          q[2, k] + h * u[1, k])
         g.append(q[:, k + 1] - nxt)
         u_last = u[:, k]
-    dx = q[0, horizon] - ref_q[0, horizon]
-    dy = q[1, horizon] - ref_q[1, horizon]
-    cost += w_terminal * (dx * dx + dy * dy + 2 * (1 - ca.cos(q[2, horizon] - ref_q[2, horizon])))
+    res += pose_res(horizon, w_terminal, w_terminal)
+    r = ca.vertcat(*res)
+    cost = ca.dot(r, r)
     half = 0.5 * robot.wheel_separation
     for k in range(horizon):      # wheel rim speeds v +- (L / 2) omega
         g.append(u[0, k] + half * u[1, k])
@@ -127,17 +144,24 @@ def _solver(horizon: int, interval: float, weights: tuple[float, ...], robot: Ro
     w = ca.vertcat(ca.reshape(q, -1, 1), ca.reshape(u, -1, 1))
     p = ca.vertcat(ca.reshape(ref_q, -1, 1), ca.reshape(ref_u, -1, 1), prev)
     nlp: dict[str, Any] = {'x': w, 'p': p, 'f': cost, 'g': ca.vertcat(*g)}
+    # Gauss-Newton Hessian 2 J' J of the residuals: free of the multipliers, positive definite
+    # for positive weights, so every QP is strictly convex and has one solution
+    jac = ca.jacobian(r, w)
+    lam_f = ca.SX.sym('lam_f')
+    lam_g = ca.SX.sym('lam_g', sum(int(e.numel()) for e in g))
+    hess = ca.Function('nmpc_gn_hessian', [w, p, lam_f, lam_g],
+                       [2 * lam_f * ca.mtimes(jac.T, jac)])
     opts: dict[str, Any] = {
-        'qpsol': 'qrqp', 'max_iter': iterations, 'print_header': False,
+        'qpsol': 'daqp', 'hess_lag': hess, 'max_iter': iterations, 'print_header': False,
         'print_iteration': False, 'print_status': False, 'print_time': False,
         'error_on_fail': False, 'tol_pr': 1e-9, 'tol_du': 1e-9, 'min_step_size': 1e-12,
-        'qpsol_options': {'print_iter': False, 'print_header': False, 'print_info': False,
-                          'error_on_fail': False}}
+        'qpsol_options': {'error_on_fail': False}}
     return ca.nlpsol('nmpc', 'sqpmethod', nlp, opts), rate
 
 
 class Nmpc(Law[NmpcParams]):
-    """Multiple-shooting NMPC, solved by real-time iteration (CasADi SQP + qrqp)."""
+    """Multiple-shooting NMPC, solved by Gauss-Newton real-time iteration (CasADi SQP +
+    DAQP)."""
 
     name = 'nmpc'
     Params = NmpcParams
@@ -234,8 +258,12 @@ class Nmpc(Law[NmpcParams]):
                 sol = self._get(p.first_iterations)(x0=w0, p=par, lbx=lbx, ubx=ubx, lbg=lbg,
                                                     ubg=ubg)
             else:
+                # the guess on the branch of the measured heading (odometry wraps it, the
+                # shifted solution does not): the same problem whichever way theta is written
+                w0 = np.array(state['w'][i], copy=True)
+                w0[2:self._nq:3] += 2 * np.pi * np.round((pose[i, 2] - w0[2]) / (2 * np.pi))
                 sol = self._get(p.sqp_iterations)(
-                    x0=state['w'][i], p=par, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg,
+                    x0=w0, p=par, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg,
                     lam_x0=state['lam_x'][i], lam_g0=state['lam_g'][i])
             w = np.asarray(sol['x']).ravel()
             cmd = self._project(w[self._nq:self._nq + 2], last, dt)
