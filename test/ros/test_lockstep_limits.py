@@ -11,7 +11,7 @@ import pytest
 
 from ros_helpers import run_bringup  # noqa: I100 (test-local module)
 
-from pkblc_ros.core.laws import LAW_NAMES, make_law
+from pkblc_ros.core.laws import LAW_NAMES, make_law, Reference
 from pkblc_ros.core.metrics import sim_metrics
 from pkblc_ros.core.robot import RobotParams
 from pkblc_ros.core.sim import initial_pose, LoopParams, simulate
@@ -39,17 +39,19 @@ reference node's timed path: a spline through the trajectory's samples) and the 
 about 1e-7 in v_d and omega_d, into a millimetre RMSE difference: held to the core run on that
 same timed path, to the same 1e-6."""
 
-NOT_YET = ('nmpc',)
-"""NMPC over ROS differs from the core by 2e-5 m RMSE on the analytic reference and by
-millimetres on the node's timed path (not understood yet; docs/laws.md says so): left out."""
+REPLAYED = ('nmpc',)
+"""Laws whose node is also replayed: a fresh core law fed the node's own inputs (the odometry it
+received, its reference time, the commands it sent) reproduces the node's raw commands."""
 
 
-@pytest.mark.parametrize('law', [n for n in LAW_NAMES if n not in NOT_YET])
+@pytest.mark.parametrize('law', LAW_NAMES)
 def test_lockstep_with_rate_limits_reproduces_the_core(law: str, tmp_path: Path) -> None:
     out = run_bringup(['--law', law, '--trajectory', 'figure_eight', '--scenario', 'noise_slip',
                        '--mode', 'lockstep', '--seed', '3', '--steps', str(STEPS), *LIMITS,
                        '--quiet'], tmp_path / f'{law}.json')
     assert out['steps'] == STEPS
+    if law in REPLAYED:
+        _replay(law, Path(out['sim_report']))
     if law in SOLVERS:
         cfg = resolve_run(law, 'figure_eight', 'noise_slip', seed=3, trial=0,
                           sets={'robot.accel_v': 0.5, 'robot.accel_omega': 1.0})
@@ -69,3 +71,25 @@ def test_lockstep_with_rate_limits_reproduces_the_core(law: str, tmp_path: Path)
     for name in ('max_error', 'final_error', 'cross_track_rmse', 'heading_rmse'):
         assert abs(ros[name] - core[name]) < 1e-6, name
     assert abs(ros['energy'] - core['energy']) < 1e-6 * max(core['energy'], 1.0)
+
+
+def _replay(law: str, sim_report: Path) -> None:
+    cfg = resolve_run(law, 'figure_eight', 'noise_slip', seed=3, trial=0,
+                      sets={'robot.accel_v': 0.5, 'robot.accel_omega': 1.0})
+    path = TimedPath.from_trajectory(cfg.trajectory, cfg.loop.dt)
+    sim = json.loads(sim_report.read_text())
+    ctl = json.loads((sim_report.parent / 'controller_report.json').read_text())
+    rows = np.asarray(ctl['rows'])
+    col = {name: i for i, name in enumerate(ctl['fields'])}
+    meas = np.asarray(sim['pose_meas'])
+    assert rows.shape[0] == meas.shape[0] == STEPS
+    fresh = cfg.make_law()
+    state = fresh.init_state(1)
+    worst = 0.0
+    for k in range(STEPS):
+        tau = float(rows[k, col['t_ref']])
+        raw, state = fresh.step(tau, meas[k:k + 1], Reference.of(path, tau), state, cfg.loop.dt)
+        node_raw = rows[k, [col['v_raw'], col['omega_raw']]]
+        worst = max(worst, float(np.abs(raw[0] - node_raw).max()))
+        state = fresh.commanded(state, rows[k:k + 1, [col['v'], col['omega']]])
+    assert worst < 1e-9
