@@ -48,7 +48,7 @@ import dataclasses
 import math
 import time
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, TYPE_CHECKING
 
 import numpy as np
 
@@ -59,6 +59,9 @@ from pkblc_ros.core.params import Params, spec
 from pkblc_ros.core.robot import integrate_arc, rate_limit, RobotParams, saturate
 from pkblc_ros.core.trajectories import Trajectory
 from pkblc_ros.errors import ConfigError, ShapeError
+
+if TYPE_CHECKING:   # sim imports this module: its result type only for the annotations
+    from pkblc_ros.core.sim import SimResult
 
 GYRO_STREAM, FIX_STREAM = 2, 3
 """Stream numbers of the gyro and the fix (after the noise's 0 and the slip's 1)."""
@@ -401,14 +404,14 @@ class PlantStepper:
 def simulate_plant(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
                    blocks: Sequence[PlantBlock], disturbances: DisturbanceSource | None,
                    robot: RobotParams, dt: float, k_total: int, record: str,
-                   trace_rows: Sequence[int] | None) -> object:
+                   trace_rows: Sequence[int] | None) -> SimResult:
     """The closed loop with the v3 plant chain (see the module docstring); called by
     :func:`pkblc_ros.core.sim.simulate` when a plant key is on. ``blocks`` cover the batch in
     order; rows of different blocks may have different delays, lags, geometry, odometry and
     estimator (the law is called once per distinct (sensing delay, predictor lead) per step, on
     those rows: the law contract makes a sub-batch equal the rows of the batch). ``robot`` is the
     saturation; each block's robot gives its rate limits. Returns a ``SimResult``."""
-    from pkblc_ros.core.sim import _errors_and_v, reference_table, SimResult
+    from pkblc_ros.core.sim import _errors_and_v, reference_table, SimResult, Traces
     pose = as_batch(pose0, 3, 'pose0').copy()
     n = pose.shape[0]
     if disturbances is not None and disturbances.n != n:
@@ -441,18 +444,11 @@ def simulate_plant(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
     lead_max = max(0, int(lead_row.max()))
     table = reference_table(trajectory, dt, k_total + lead_max)
     rows = table.rows()
+    tr = Traces.make(n, k_total, record, trace_rows)
+    rows_t, sel, nf = tr.rows, tr.sel, tr.nf
+    hist_pose, hist_cmd, hist_sat, hist_raw = tr.pose, tr.cmd, tr.saturated, tr.raw
     full = record == 'full'
-    keep = record != 'none'
-    rows_t = tuple(int(i) for i in trace_rows) if (full and trace_rows is not None) else None
-    if rows_t is not None and not all(0 <= i < n for i in rows_t):
-        raise ShapeError(f'trace_rows {rows_t} are not rows of a batch of {n}')
-    sel = None if rows_t is None else np.asarray(rows_t, dtype=np.intp)
-    nf = n if rows_t is None else len(rows_t)
-    hist_pose = np.empty((n, k_total, 3)) if keep else None
-    hist_cmd = np.empty((n, k_total, 2)) if keep else None
-    hist_sat = np.empty((n, k_total), dtype=bool) if keep else None
     hist_meas = np.full((n, k_total, 3), np.nan) if full else None
-    hist_raw = np.empty((nf, k_total, 2)) if full else None
     hist_exec = np.empty((nf, k_total, 2)) if full else None
     # reference row each call group's law saw at step k (-1: not called), and each row's group
     used = np.full((len(calls), k_total), -1, dtype=np.intp)

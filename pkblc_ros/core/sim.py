@@ -18,9 +18,10 @@ from __future__ import annotations
 import dataclasses
 import time
 from collections.abc import Sequence
-from typing import Any, Literal
+from typing import Any, Literal, NamedTuple
 
 import numpy as np
+import numpy.typing as npt
 
 from pkblc_ros.core.arrays import BoolArray, FloatArray, as_batch
 from pkblc_ros.core.disturbances import DisturbanceSource
@@ -148,6 +149,36 @@ def _errors_and_v(law: Law[Any], table: RefSample, meas: FloatArray, errors: Flo
         v_out[:] = np.asarray(v_lyap).reshape(m, k)
 
 
+class Traces(NamedTuple):
+    """The histories every closed loop keeps at a record level (None: not kept): pose, command
+    and saturation of every row (``record != 'none'``), the raw command of the trace rows
+    (``record='full'``); ``rows``/``sel`` the trace rows (None: every row), ``nf`` their count."""
+
+    rows: tuple[int, ...] | None
+    sel: npt.NDArray[np.intp] | None
+    nf: int
+    pose: FloatArray | None
+    cmd: FloatArray | None
+    saturated: BoolArray | None
+    raw: FloatArray | None
+
+    @classmethod
+    def make(cls, n: int, k_total: int, record: str,
+             trace_rows: Sequence[int] | None) -> Traces:
+        full = record == 'full'
+        keep = record != 'none'
+        rows = tuple(int(i) for i in trace_rows) if (full and trace_rows is not None) else None
+        if rows is not None and not all(0 <= i < n for i in rows):
+            raise ShapeError(f'trace_rows {rows} are not rows of a batch of {n}')
+        sel = None if rows is None else np.asarray(rows, dtype=np.intp)
+        nf = n if rows is None else len(rows)
+        return cls(rows=rows, sel=sel, nf=nf,
+                   pose=np.empty((n, k_total, 3)) if keep else None,
+                   cmd=np.empty((n, k_total, 2)) if keep else None,
+                   saturated=np.empty((n, k_total), dtype=bool) if keep else None,
+                   raw=np.empty((nf, k_total, 2)) if full else None)
+
+
 def simulate(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
              disturbances: DisturbanceSource | None = None, robot: RobotParams | None = None,
              dt: float = 0.02, steps: int | None = None, record: Record = 'metrics',
@@ -171,7 +202,7 @@ def simulate(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
             blocks = list(plant)
         if any(b.plant.active or b.robot != robot for b in blocks):
             k_plant = n_steps(trajectory, dt) if steps is None else int(steps)
-            return simulate_plant(  # type: ignore[return-value]
+            return simulate_plant(
                 law, trajectory, pose0, blocks=blocks, disturbances=disturbances, robot=robot,
                 dt=dt, k_total=k_plant, record=record, trace_rows=trace_rows)
     pose = as_batch(pose0, 3, 'pose0').copy()
@@ -181,18 +212,11 @@ def simulate(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
     k_total = n_steps(trajectory, dt) if steps is None else int(steps)
     table = reference_table(trajectory, dt, k_total)
     rows = table.rows()
+    tr = Traces.make(n, k_total, record, trace_rows)
+    rows_t, sel, nf = tr.rows, tr.sel, tr.nf
+    hist_pose, hist_cmd, hist_sat, hist_raw = tr.pose, tr.cmd, tr.saturated, tr.raw
     full = record == 'full'
-    keep = record != 'none'
-    rows_t = tuple(int(i) for i in trace_rows) if (full and trace_rows is not None) else None
-    if rows_t is not None and not all(0 <= i < n for i in rows_t):
-        raise ShapeError(f'trace_rows {rows_t} are not rows of a batch of {n}')
-    sel = None if rows_t is None else np.asarray(rows_t, dtype=np.intp)
-    nf = n if rows_t is None else len(rows_t)
-    hist_pose = np.empty((n, k_total, 3)) if keep else None
-    hist_cmd = np.empty((n, k_total, 2)) if keep else None
-    hist_sat = np.empty((n, k_total), dtype=bool) if keep else None
     hist_meas = np.empty((nf, k_total, 3)) if full else None
-    hist_raw = np.empty((nf, k_total, 2)) if full else None
     hist_err = np.empty((nf, k_total, 3)) if full else None
     hist_v = np.full((nf, k_total), np.nan) if full else None
     state = law.init_state(n)
