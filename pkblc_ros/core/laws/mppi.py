@@ -17,7 +17,8 @@ control period), nominal sequence ``u_j = (v_j, omega_j)``, j = 0..H-1:
    the same way) and ``eps^k`` recomputed as ``U^k - u`` (the bounded noise).
 2. Rollout from the measured pose, each step along its mid-step heading (the protocol's arc
    without its sinc(omega dt / 2) chord factor, 1 - 1e-4 at the largest turn rate): poses
-   ``q^k_{j+1}``. The samples are evaluated in float32 (as Nav2 does), the sums in float64.
+   ``q^k_{j+1}``. The samples, their costs per step and their weighted mean are evaluated in
+   float32 (as Nav2 does), each sample's cost summed over the horizon in float64.
 3. Cost of sample k, with the reference ``(x_d, y_d)`` at ``t + (j+1) dt`` (poses),
    ``theta_d`` at mid-step ``t + (j + 1/2) dt`` (the heading the step moves along) and
    ``(v_d, omega_d)`` at ``t + j dt`` (commands)::
@@ -38,7 +39,9 @@ Random numbers: deterministic and the same for every robot of a batch. The noise
 drawn from ``numpy.random.default_rng([seed, n])``, n the call counter kept in the state, so a run
 is reproducible, a batch row equals the same robot run alone bit for bit, and every trial and law
 comparison sees the same sampling (the runs stay paired). The arithmetic is elementwise per robot
-(no matrix products, whose blocking could depend on the batch size).
+and its sums run over one robot's samples (no matrix products, whose blocking could depend on the
+batch size). The samples are laid out ``(v or omega, robot, horizon step, sample)``, so the
+rollout's running sums are vector adds over contiguous rows, one robot at a time.
 
 The law has no exact feedforward (a sampled optimum is not (v_d, omega_d) at zero error) and is
 model based (it predicts the timed reference).
@@ -46,6 +49,7 @@ model based (it predicts the timed reference).
 from __future__ import annotations
 
 import dataclasses
+import threading
 from typing import Any
 
 import numpy as np
@@ -55,7 +59,6 @@ from pkblc_ros.core.arrays import FloatArray
 from pkblc_ros.core.laws.base import Law, Reference, State, stack_cmd
 from pkblc_ros.core.params import Params, spec
 from pkblc_ros.core.robot import RobotParams
-from pkblc_ros.core.trajectories import RefSample
 
 
 @dataclasses.dataclass(frozen=True)
@@ -88,26 +91,61 @@ class MppiParams(Params):
                      '(seed, call counter))', gt_eq=0)
 
 
-def bound_commands(v: npt.NDArray[Any], omega: npt.NDArray[Any],
-                   robot: RobotParams) -> tuple[npt.NDArray[Any], npt.NDArray[Any]]:
+CHUNK_ROWS = 1
+"""Robots whose samples are evaluated together: one robot's float32 work arrays ``(2, 1, H, K)``
+(about 0.25 MB each at the default sizes) stay in a core's L2 cache."""
+
+TINY_WEIGHT = 1e-30
+"""Sample weights below this are taken as 0: in float32 they would be subnormal numbers, which
+multiply about a hundred times slower, and their share of the mean is below float32 resolution."""
+
+_SCRATCH = threading.local()
+
+
+def _scratch(name: str, shape: tuple[int, ...]) -> npt.NDArray[np.float32]:
+    """A float32 work array of this shape, kept per thread and reused by every call (its contents
+    never outlive the call that fills it): fresh large arrays cost a page fault per 4 KB."""
+    bufs: dict[tuple[str, tuple[int, ...]], npt.NDArray[np.float32]] | None = getattr(
+        _SCRATCH, 'bufs', None)
+    if bufs is None:
+        bufs = _SCRATCH.bufs = {}
+    arr = bufs.get((name, shape))
+    if arr is None:
+        arr = bufs[(name, shape)] = np.empty(shape, dtype=np.float32)
+    return arr
+
+
+def bound_commands(v: npt.NDArray[Any], omega: npt.NDArray[Any], robot: RobotParams,
+                   work: npt.NDArray[Any] | None = None
+                   ) -> tuple[npt.NDArray[Any], npt.NDArray[Any]]:
     """Clip (v, omega) arrays of any shape as the robot does (box, then each wheel speed), in
-    their own dtype; the inputs are overwritten."""
-    np.minimum(np.maximum(v, -robot.v_max, out=v), robot.v_max, out=v)
-    np.minimum(np.maximum(omega, -robot.omega_max, out=omega), robot.omega_max, out=omega)
+    their own dtype; the inputs are overwritten. ``work``, of shape ``(2,) + v.shape`` and v's
+    dtype, holds the wheel speeds if given."""
+    np.clip(v, -robot.v_max, robot.v_max, out=v)
+    np.clip(omega, -robot.omega_max, robot.omega_max, out=omega)
     lim = robot.wheel_speed_max * robot.wheel_radius       # wheel rim speed limit
     half = 0.5 * robot.wheel_separation
     if robot.v_max + half * robot.omega_max <= lim:
         return v, omega                                     # the box keeps the wheels inside
-    turn = half * omega
-    right = v + turn
-    left = v - turn
-    np.minimum(np.maximum(right, -lim, out=right), lim, out=right)
-    np.minimum(np.maximum(left, -lim, out=left), lim, out=left)
+    wheels = np.empty((2,) + v.shape, dtype=v.dtype) if work is None else work
+    right, left = wheels[0], wheels[1]
+    np.multiply(omega, half, out=left)
+    np.add(v, left, out=right)
+    np.subtract(v, left, out=left)
+    np.clip(wheels, -lim, lim, out=wheels)
     np.add(right, left, out=v)
     v *= 0.5
     np.subtract(right, left, out=omega)
     omega *= 1.0 / robot.wheel_separation
     return v, omega
+
+
+def _running_sum(a: npt.NDArray[Any], axis: int) -> None:
+    """In place along ``axis``: one vector add per horizon step over contiguous slabs (the same
+    sums, in the same order, as ``cumsum``, which is slow along a short axis)."""
+    lead = (slice(None),) * axis
+    for j in range(1, a.shape[axis]):
+        np.add(a[lead + (j - 1,)], a[lead + (j,)], out=a[lead + (j,)])
 
 
 class Mppi(Law[MppiParams]):
@@ -124,12 +162,13 @@ class Mppi(Law[MppiParams]):
                 'last': np.zeros((n, 2)), 'count': np.zeros(n, dtype=np.int64)}
 
     def noise(self, count: int) -> npt.NDArray[np.float32]:
-        """The sampling noise ``(2, K, H)`` (v, omega; std applied) of call number ``count``."""
+        """The sampling noise ``(2, H, K)`` (v, omega; std applied) of call number ``count``."""
         p = self.params
-        eps = np.random.default_rng([p.seed, count]).standard_normal(
-            (2, p.samples, p.horizon), dtype=np.float32)
-        eps[0] *= np.float32(p.std_v)
-        eps[1] *= np.float32(p.std_omega)
+        draw = _scratch('draw', (2, p.samples, p.horizon))
+        np.random.default_rng([p.seed, count]).standard_normal(dtype=np.float32, out=draw)
+        eps = np.empty((2, p.horizon, p.samples), dtype=np.float32)
+        np.multiply(draw[0].T, np.float32(p.std_v), out=eps[0])
+        np.multiply(draw[1].T, np.float32(p.std_omega), out=eps[1])
         return eps
 
     def step(self, t: float, pose: FloatArray, ref: Reference, state: State,
@@ -138,8 +177,8 @@ class Mppi(Law[MppiParams]):
         n, h = pose.shape[0], p.horizon
         times = t + dt * np.arange(2 * h + 1, dtype=np.float64) * 0.5
         fut = ref.at(times)                       # every half step: poses, mid-step headings
-        v_ff = np.asarray(fut.v)[0::2]
-        w_ff = np.asarray(fut.omega)[0::2]
+        v_ff = np.asarray(fut.v, dtype=np.float64)[0::2]
+        w_ff = np.asarray(fut.omega, dtype=np.float64)[0::2]
         seq = state['sequence']
         fresh = state['fresh']
         if fresh.any():
@@ -147,34 +186,21 @@ class Mppi(Law[MppiParams]):
             ff[:, 0] = v_ff[:h]
             ff[:, 1] = w_ff[:h]
             seq = np.where(fresh[:, None, None], ff[None], seq)
+        th_mid = np.asarray(fut.theta, dtype=np.float64)[1::2]
+        terms = _Terms(xy_d=np.stack([np.asarray(fut.x, dtype=np.float64)[2::2],
+                                      np.asarray(fut.y, dtype=np.float64)[2::2]]),
+                       heading=(-p.w_theta / self._unit) * np.stack(
+                           [np.cos(th_mid), np.sin(th_mid)]).astype(np.float32)[:, None, :, None],
+                       ff=np.stack([v_ff[:h], w_ff[:h]]))
         counts = state['count']
-        groups = np.unique(counts)
-        if len(groups) == 1:
-            eps = self.noise(int(groups[0]))[:, None]
-        else:
-            eps = np.empty((2, n, p.samples, h), dtype=np.float32)
-            for c in groups:
-                eps[:, counts == c] = self.noise(int(c))[:, None]
-        u = seq.astype(np.float32)
-        u_v = u[:, None, :, 0]
-        u_w = u[:, None, :, 1]
-        v, w = bound_commands(u_v + eps[0], u_w + eps[1], self.robot)
-        cost = self._cost(pose, v, w, fut, v_ff[:h], w_ff[:h], state['last'], dt)
-        if p.gamma > 0.0:
-            eps_v = v - u_v
-            eps_v *= u_v
-            eps_w = w - u_w
-            eps_w *= u_w
-            cost += (p.gamma / (p.std_v * p.std_v)) * eps_v.sum(axis=2, dtype=np.float64)
-            cost += (p.gamma / (p.std_omega * p.std_omega)) * eps_w.sum(axis=2, dtype=np.float64)
-        cost -= cost.min(axis=1, keepdims=True)
-        cost *= -1.0 / p.temperature
-        weights = np.exp(cost)
-        weights /= weights.sum(axis=1, keepdims=True)
-        wk = weights.astype(np.float32)[:, :, None]
+        last = state['last']
         new = np.empty((n, h, 2))
-        new[:, :, 0] = (wk * v).sum(axis=1, dtype=np.float64)
-        new[:, :, 1] = (wk * w).sum(axis=1, dtype=np.float64)
+        for c in np.unique(counts):               # one noise draw per call number
+            rows = np.flatnonzero(counts == c)
+            eps = self.noise(int(c))
+            for lo in range(0, len(rows), CHUNK_ROWS):
+                r = rows[lo:lo + CHUNK_ROWS]
+                new[r] = self._update(pose[r], seq[r], last[r], eps, terms, dt)
         cmd = stack_cmd(new[:, 0, 0].copy(), new[:, 0, 1].copy())
         shifted = np.empty_like(new)
         shifted[:, :-1] = new[:, 1:]
@@ -183,56 +209,91 @@ class Mppi(Law[MppiParams]):
         return cmd, {'sequence': shifted, 'fresh': np.zeros(n, dtype=bool), 'last': cmd.copy(),
                      'count': counts + 1}
 
-    def _cost(self, pose: FloatArray, v: npt.NDArray[Any], w: npt.NDArray[Any],
-              fut: RefSample, v_ff: FloatArray, w_ff: FloatArray, last: FloatArray,
+    @property
+    def _unit(self) -> float:
+        """The weight the float32 stage costs are measured in (one multiplication less)."""
+        p = self.params
+        return p.w_effort if p.w_effort > 0.0 else 1.0
+
+    def _update(self, pose: FloatArray, seq: FloatArray, last: FloatArray,
+                eps: npt.NDArray[np.float32], terms: _Terms, dt: float) -> FloatArray:
+        """The new nominal sequences ``(m, H, 2)`` of m robots sharing the noise ``eps``."""
+        p = self.params
+        m = pose.shape[0]
+        shape = (2, m, p.horizon, p.samples)
+        u = np.moveaxis(seq, 2, 0).astype(np.float32)   # nominal (2, m, H): v, omega
+        vw = np.add(u[..., None], eps[:, None], out=_scratch('vw', shape))   # the samples
+        bound_commands(vw[0], vw[1], self.robot, _scratch('a', shape))
+        cost = self._cost(pose, u, vw, terms, last, dt)
+        cost -= cost.min(axis=1, keepdims=True)
+        cost *= -self._unit / p.temperature
+        weights = np.exp(cost)
+        weights /= weights.sum(axis=1, keepdims=True)
+        weights[weights < TINY_WEIGHT] = 0.0           # no float32 subnormals (slow to multiply)
+        mean = np.einsum('cmhk,mk->cmh', vw, weights.astype(np.float32))
+        new = np.empty((m, p.horizon, 2))
+        new[:, :, 0] = mean[0]
+        new[:, :, 1] = mean[1]
+        return new
+
+    def _cost(self, pose: FloatArray, u: npt.NDArray[np.float32],
+              vw: npt.NDArray[np.float32], terms: _Terms, last: FloatArray,
               dt: float) -> FloatArray:
-        """S^k of every sample (N, K) without the control cost; v, w are (N, K, H) float32."""
+        """S^k of every sample ``(m, K)``, up to a constant per robot (which the weights do not
+        see) and in units of :attr:`_unit`; u is the nominal ``(2, m, H)``, vw the bounded
+        samples ``(2, m, H, K)``, both float32."""
         p = self.params
         f32 = np.float32
-        x_d = np.asarray(fut.x, dtype=f32)[2::2]
-        y_d = np.asarray(fut.y, dtype=f32)[2::2]
-        th_mid = np.asarray(fut.theta)[1::2]
-        turn = w * f32(dt)
-        theta = np.cumsum(turn, axis=2)
-        theta += pose[:, 2, None, None].astype(f32)
-        turn *= f32(0.5)
-        theta -= turn                                   # mid-step heading
-        c = np.cos(theta)
-        s = np.sin(theta)
-        step = v * f32(dt)
-        x = np.cumsum(step * c, axis=2)
-        x += (pose[:, 0, None, None] - x_d).astype(f32)
-        y = np.cumsum(step * s, axis=2)
-        y += (pose[:, 1, None, None] - y_d).astype(f32)
-        x *= x
-        y *= y
-        x += y
-        stage = x
-        stage *= f32(p.w_pos)
-        if p.w_theta > 0.0:
-            c *= np.cos(th_mid).astype(f32)
-            s *= np.sin(th_mid).astype(f32)
-            c += s                                       # cos(theta_mid - theta_d(mid))
-            c *= f32(-p.w_theta)
-            c += f32(p.w_theta)
-            stage += c
+        unit = self._unit
+        shape = vw.shape
+        v, w = vw[0], vw[1]
+        a = _scratch('a', shape)
+        b = _scratch('b', shape)
+        head = np.multiply(w, f32(dt), out=a[0])
+        head[:, 0] += pose[:, 2, None].astype(f32)
+        _running_sum(head, 1)
+        head -= np.multiply(w, f32(0.5 * dt), out=a[1])     # mid-step heading
+        np.sin(head, out=b[1])
+        np.cos(head, out=b[0])                          # b: (cos, sin) of the heading
+        xy = np.multiply(b, v, out=a)
+        _running_sum(xy, 2)                             # position = start + dt * xy
+        xy += ((pose[:, :2].T[:, :, None] - terms.xy_d[:, None]) / dt).astype(f32)[..., None]
+        xy *= xy
+        stage = np.add(xy[0], xy[1], out=_scratch('stage', shape[1:]))
+        stage *= f32(p.w_pos * dt * dt / unit)
+        if p.w_theta > 0.0:                             # w_theta (1 - cos) without the 1
+            b *= terms.heading                          # -w_theta cos(theta_mid - theta_d(mid))
+            stage += b[0]
+            stage += b[1]
+        g = p.gamma * np.array([1.0 / (p.std_v * p.std_v), 1.0 / (p.std_omega * p.std_omega)])
+        u64 = u.astype(np.float64)
         if p.w_effort > 0.0:
-            ev = v - v_ff.astype(f32)
-            ev *= ev
-            ew = w - w_ff.astype(f32)
-            ew *= ew
-            ev += ew
-            ev *= f32(p.w_effort)
-            stage += ev
+            # w_e (U - u_ff)^2 + g u (U - u) = w_e (U - c)^2 + const, c = u_ff - g u / (2 w_e)
+            centre = terms.ff[:, None] - (0.5 / p.w_effort) * g[:, None, None] * u64
+            err = np.subtract(vw, centre.astype(f32)[..., None], out=a)
+            err *= err
+            stage += err[0]
+            stage += err[1]
+        elif p.gamma > 0.0:                             # g u . U without the constant
+            lin = np.multiply(vw, (g[:, None, None] * u64).astype(f32)[..., None], out=a)
+            stage += lin[0]
+            stage += lin[1]
         if p.w_smooth > 0.0:
-            dv = np.diff(v, axis=2, prepend=np.broadcast_to(
-                last[:, None, None, 0].astype(f32), v.shape[:2] + (1,)))
-            dw = np.diff(w, axis=2, prepend=np.broadcast_to(
-                last[:, None, None, 1].astype(f32), w.shape[:2] + (1,)))
-            dv *= dv
-            dw *= dw
-            dv += dw
-            dv *= f32(p.w_smooth / dt)
-            stage += dv
-        cost: FloatArray = stage.sum(axis=2, dtype=np.float64)
+            rate = a
+            np.subtract(vw[:, :, 1:], vw[:, :, :-1], out=rate[:, :, 1:])
+            np.subtract(vw[:, :, 0], last.T.astype(f32)[..., None], out=rate[:, :, 0])
+            rate *= rate
+            np.add(rate[0], rate[1], out=rate[0])
+            rate[0] *= f32(p.w_smooth / dt / unit)
+            stage += rate[0]
+        cost: FloatArray = stage.sum(axis=1, dtype=np.float64)
         return cost
+
+
+@dataclasses.dataclass(frozen=True)
+class _Terms:
+    """The reference over the horizon, shared by every robot of a call."""
+
+    xy_d: FloatArray                    # (2, H) positions at t + (j + 1) dt
+    heading: npt.NDArray[np.float32]    # (2, 1, H, 1) -w_theta / unit (cos, sin) of theta_d(mid)
+    ff: FloatArray                      # (2, H) commands at t + j dt
