@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from scipy import stats
 
 from pkblc_ros.core.laws import make_law, Reference
 from pkblc_ros.core.laws.mppi import bound_commands
@@ -29,6 +30,20 @@ def test_the_noise_is_a_function_of_seed_and_call_only():
     assert np.array_equal(law.noise(3), make_law('mppi', SMALL).noise(3))
     assert not np.array_equal(law.noise(3), law.noise(4))
     assert not np.array_equal(law.noise(3), make_law('mppi', {**SMALL, 'seed': 1}).noise(3))
+
+
+def test_the_noise_is_gaussian_with_the_configured_spread():
+    law = make_law('mppi')
+    p = law.params
+    eps = np.concatenate([law.noise(c).reshape(2, -1) for c in range(4)], axis=1)
+    assert eps.dtype == np.float32 and np.isfinite(eps).all()
+    z = eps.astype(np.float64) / np.array([[p.std_v], [p.std_omega]])
+    for row in z:                                  # 120 000 draws each
+        assert abs(row.mean()) < 0.02 and abs(row.std() - 1.0) < 0.01
+        assert stats.kstest(row, 'norm').pvalue > 1e-3
+    assert abs(np.corrcoef(z)[0, 1]) < 0.02        # v and omega independent
+    steps = law.noise(0).astype(np.float64)[0]     # (H, K): successive horizon steps independent
+    assert abs(np.corrcoef(steps[:-1].ravel(), steps[1:].ravel())[0, 1]) < 0.02
 
 
 def test_runs_repeat_bit_for_bit_and_the_seed_changes_them():

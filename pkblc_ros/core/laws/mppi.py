@@ -36,9 +36,10 @@ control period), nominal sequence ``u_j = (v_j, omega_j)``, j = 0..H-1:
    the feedforward ``(v_d, omega_d)`` there; the very first sequence is the feedforward.
 
 Random numbers: deterministic and the same for every robot of a batch. The noise of a call is
-drawn from ``numpy.random.default_rng([seed, n])``, n the call counter kept in the state, so a run
-is reproducible, a batch row equals the same robot run alone bit for bit, and every trial and law
-comparison sees the same sampling (the runs stay paired). The arithmetic is elementwise per robot
+drawn from ``numpy.random.default_rng([seed, n])`` (Box-Muller pairs of its raw bits, see
+:meth:`Mppi.noise`), n the call counter kept in the state, so a run is reproducible, a batch row
+equals the same robot run alone bit for bit, and every trial and law comparison sees the same
+sampling (the runs stay paired). The arithmetic is elementwise per robot
 and its sums run over one robot's samples (no matrix products, whose blocking could depend on the
 batch size). The samples are laid out ``(v or omega, robot, horizon step, sample)``, so the
 rollout's running sums are vector adds over contiguous rows, one robot at a time.
@@ -105,8 +106,7 @@ _SCRATCH = threading.local()
 def _scratch(name: str, shape: tuple[int, ...]) -> npt.NDArray[np.float32]:
     """A float32 work array of this shape, kept per thread and reused by every call (its contents
     never outlive the call that fills it): fresh large arrays cost a page fault per 4 KB."""
-    bufs: dict[tuple[str, tuple[int, ...]], npt.NDArray[np.float32]] | None = getattr(
-        _SCRATCH, 'bufs', None)
+    bufs: dict[tuple[str, tuple[int, ...]], Any] | None = getattr(_SCRATCH, 'bufs', None)
     if bufs is None:
         bufs = _SCRATCH.bufs = {}
     arr = bufs.get((name, shape))
@@ -140,12 +140,20 @@ def bound_commands(v: npt.NDArray[Any], omega: npt.NDArray[Any], robot: RobotPar
     return v, omega
 
 
-def _running_sum(a: npt.NDArray[Any], axis: int) -> None:
-    """In place along ``axis``: one vector add per horizon step over contiguous slabs (the same
-    sums, in the same order, as ``cumsum``, which is slow along a short axis)."""
-    lead = (slice(None),) * axis
-    for j in range(1, a.shape[axis]):
-        np.add(a[lead + (j - 1,)], a[lead + (j,)], out=a[lead + (j,)])
+def _running_sum(name: str, a: npt.NDArray[np.float32], axis: int) -> None:
+    """In place along ``axis`` of a work array (a view of :func:`_scratch` ``name``): one vector
+    add per horizon step over contiguous slabs (the same sums, in the same order, as ``cumsum``,
+    which is slow along a short axis); the slab views are made once per work array."""
+    bufs = _SCRATCH.bufs
+    key = (f'slabs {name} {axis}', a.shape)
+    where = (a.__array_interface__['data'][0], a.strides)
+    made = bufs.get(key)
+    if made is None or made[0] != where:
+        lead = (slice(None),) * axis
+        made = bufs[key] = (where, [(a[lead + (j - 1,)], a[lead + (j,)])
+                                    for j in range(1, a.shape[axis])])
+    for prev, cur in made[1]:
+        np.add(prev, cur, out=cur)
 
 
 class Mppi(Law[MppiParams]):
@@ -162,13 +170,34 @@ class Mppi(Law[MppiParams]):
                 'last': np.zeros((n, 2)), 'count': np.zeros(n, dtype=np.int64)}
 
     def noise(self, count: int) -> npt.NDArray[np.float32]:
-        """The sampling noise ``(2, H, K)`` (v, omega; std applied) of call number ``count``."""
+        """The sampling noise ``(2, H, K)`` (v, omega; std applied) of call number ``count``.
+
+        Box-Muller pairs in float32: ``sqrt(-2 ln u1) (cos, sin)(2 pi u2)`` with 24-bit uniforms
+        ``u1`` in (0, 1], ``u2`` in [0, 1) from the PCG64 stream seeded ``[seed, count]`` (one
+        64-bit word per pair; the tails end at sqrt(48 ln 2) = 5.77 std)."""
         p = self.params
-        draw = _scratch('draw', (2, p.samples, p.horizon))
-        np.random.default_rng([p.seed, count]).standard_normal(dtype=np.float32, out=draw)
-        eps = np.empty((2, p.horizon, p.samples), dtype=np.float32)
-        np.multiply(draw[0].T, np.float32(p.std_v), out=eps[0])
-        np.multiply(draw[1].T, np.float32(p.std_omega), out=eps[1])
+        f32 = np.float32
+        h, k = p.horizon, p.samples
+        n = h * k
+        bits = np.random.default_rng([p.seed, count]).bit_generator.random_raw(n).view(np.uint32)
+        bits >>= np.uint32(8)                           # 24 bits: exact in float32 (and int32)
+        ints = bits.view(np.int32)
+        radius = _scratch('radius', (h, k))
+        np.copyto(radius, ints[:n].reshape(h, k), casting='unsafe')
+        radius += f32(1.0)
+        radius *= f32(2.0 ** -24)                       # u1
+        np.log(radius, out=radius)
+        radius *= f32(-2.0)
+        np.sqrt(radius, out=radius)
+        eps = np.empty((2, h, k), dtype=np.float32)
+        angle = eps[1]
+        np.copyto(angle, ints[n:].reshape(h, k), casting='unsafe')
+        angle *= f32(2.0 * np.pi * 2.0 ** -24)          # 2 pi u2
+        np.cos(angle, out=eps[0])
+        np.sin(angle, out=angle)
+        eps *= radius
+        eps[0] *= f32(p.std_v)
+        eps[1] *= f32(p.std_omega)
         return eps
 
     def step(self, t: float, pose: FloatArray, ref: Reference, state: State,
@@ -251,12 +280,12 @@ class Mppi(Law[MppiParams]):
         b = _scratch('b', shape)
         head = np.multiply(w, f32(dt), out=a[0])
         head[:, 0] += pose[:, 2, None].astype(f32)
-        _running_sum(head, 1)
+        _running_sum('a0', head, 1)
         head -= np.multiply(w, f32(0.5 * dt), out=a[1])     # mid-step heading
         np.sin(head, out=b[1])
         np.cos(head, out=b[0])                          # b: (cos, sin) of the heading
         xy = np.multiply(b, v, out=a)
-        _running_sum(xy, 2)                             # position = start + dt * xy
+        _running_sum('a', xy, 2)                           # position = start + dt * xy
         xy += ((pose[:, :2].T[:, :, None] - terms.xy_d[:, None]) / dt).astype(f32)[..., None]
         xy *= xy
         stage = np.add(xy[0], xy[1], out=_scratch('stage', shape[1:]))
