@@ -6,8 +6,12 @@ law's bare numpy ceiling (:data:`benchmarks.bare.BARE`: the same law written out
 numpy loop with the unicycle), with the ratio ceiling / simulator. Figures, never assertions:
 run it on a quiet machine.
 
-    python -m benchmarks.bench_core [--steps 2000] [--laws pkblc,lqr] [--quick]
+    python -m benchmarks.bench_core [--steps 2000] [--laws pkblc,lqr | --laws all] [--quick]
                                     [--docs docs/benchmarks.md]
+
+The default law set is every law but the sampling and solver ones (``mppi``, ``nmpc``): they pay
+per robot, so their throughput runs at N = 100 take minutes; ``benchmarks.bench_laws`` times
+their steps at N = 1, and ``--laws mppi,nmpc`` (or ``all``) runs them here too.
 """
 from __future__ import annotations
 
@@ -22,6 +26,10 @@ from pkblc_ros.core.disturbances import Disturbances, make_scenario
 from pkblc_ros.core.laws import LAW_NAMES, make_law, Reference
 from pkblc_ros.core.sim import initial_pose, LoopParams, simulate
 from pkblc_ros.core.trajectories import make_trajectory
+
+PER_ROBOT = ('mppi', 'nmpc')
+"""Laws whose step costs per robot (sampling, a solver): left out of the default set."""
+DEFAULT_LAWS = tuple(name for name in LAW_NAMES if name not in PER_ROBOT)
 
 
 def sim_rate(law_name: str, n: int, steps: int, scenario: str) -> float:
@@ -56,11 +64,16 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--steps', type=int, default=2000,
                     help='steps per throughput run (2000 = a 40 s protocol run)')
-    ap.add_argument('--laws', default=','.join(LAW_NAMES))
+    ap.add_argument('--laws', default=','.join(DEFAULT_LAWS),
+                    help='comma-separated law names, or all (default: every law but '
+                         + ', '.join(PER_ROBOT) + ')')
     ap.add_argument('--quick', action='store_true', help='N = 10 000 only for pkblc')
     ap.add_argument('--docs', metavar='PAGE', help='write the section "core" of this page')
     args = ap.parse_args(argv)
-    laws = [s for s in args.laws.split(',') if s]
+    laws = list(LAW_NAMES) if args.laws == 'all' else [s for s in args.laws.split(',') if s]
+    unknown = [name for name in laws if name not in LAW_NAMES]
+    if unknown:
+        ap.error(f'unknown law {", ".join(unknown)} (known: {", ".join(LAW_NAMES)})')
     steps = args.steps
     host = docpage.machine()
     print(f'{host}; {steps} steps per run')

@@ -23,7 +23,14 @@ ceiling). Two ceilings:
 Per-law compute time comes from ``timing.csv``. Figures, never assertions (targets: paper study
 < 10 s, 12 000 runs < 2 min, peak < 4 GiB, same-law-mix ratio <= 2).
 
+``--realistic`` also times the realistic-plant study (``config/study_realistic.yaml``, or the
+config given) with the paper's eight laws (8 laws x 5 trajectories x 5 scenarios x 8 trials, the
+figure its target of 30 s is stated for) and with every law; ``--sweep`` times ``pkblc-study
+sweep`` on that config (target 2 min); ``--skip-paper`` leaves the paper-study cases out (then
+only those timings are printed, and no page section is written).
+
     python -m benchmarks.bench_study [--workers 2] [--skip-large] [--docs docs/benchmarks.md]
+                                     [--realistic [CONFIG]] [--sweep] [--skip-paper]
 """
 from __future__ import annotations
 
@@ -43,6 +50,7 @@ from pathlib import Path
 
 from benchmarks import docpage
 from benchmarks.bare import BARE
+from pkblc_ros.core.laws import LAW_NAMES
 from pkblc_ros.study.config import load_config
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -153,6 +161,46 @@ def _law_rows(res: dict, case: str) -> list[docpage.Row]:
     return rows
 
 
+def run_sweep(config: Path, out: Path, workers: int) -> dict:
+    """Wall time of ``pkblc-study sweep`` (the whole command and the runs alone)."""
+    cmd = [sys.executable, '-m', 'pkblc_ros.cli.study', 'sweep', str(config), '--out', str(out),
+           '--workers', str(workers)]
+    t0 = time.perf_counter()
+    proc = subprocess.run(cmd, capture_output=True, text=True,
+                          env={**os.environ, 'MPLBACKEND': 'Agg'}, check=False)
+    wall = time.perf_counter() - t0
+    if proc.returncode != 0:
+        raise SystemExit(f'sweep failed ({proc.returncode}): {proc.stderr.strip()}')
+    m = re.search(r'(\d+) runs in ([0-9.]+) s', proc.stdout)
+    if m is None:
+        raise SystemExit(f'the sweep printed no run count: {proc.stdout[-500:]}')
+    return {'runs': int(m.group(1)), 'study_seconds': float(m.group(2)), 'command_seconds': wall}
+
+
+def time_realistic(config: Path, tmp: Path, workers: int, sweep: bool) -> dict[str, dict]:
+    """The realistic study with the paper's eight laws and with every law (and the sweep)."""
+    labels = [s.label for s in load_config(config).laws]
+    eight = [label for label in labels if label in LAW_NAMES[:8]]
+    out: dict[str, dict] = {}
+    for key, laws in ((f'realistic, the paper\'s {len(eight)} laws', eight),
+                      ('realistic, every law', labels)):
+        res = run_study(config, tmp / key.split(', ')[1].replace(' ', '_').replace("'", ''),
+                        workers, ['--laws', ','.join(laws)])
+        out[key] = {k: res[k] for k in ('runs', 'study_seconds', 'command_seconds',
+                                        'peak_rss_bytes')}
+    if sweep:
+        out['sweep'] = run_sweep(config, tmp / 'sweep', workers)
+    return out
+
+
+def _timed(whole: dict[str, dict]) -> str:
+    return '; '.join(f'{k}: {v["runs"]} runs, study {v["study_seconds"]:.2f} s, whole command '
+                     f'{v["command_seconds"]:.2f} s'
+                     + (f', peak {v["peak_rss_bytes"] / GIB:.2f} GiB'
+                        if 'peak_rss_bytes' in v else '')
+                     for k, v in whole.items())
+
+
 CASES = {'paper': 'paper study', 'large': '100 trials per combination',
          'pkblc_only': 'paper study, P-KBLC alone'}
 
@@ -167,7 +215,16 @@ def main(argv: list[str] | None = None) -> int:
                         "config's; fewer for a short check)")
     parser.add_argument('--json', help='write the figures as JSON here')
     parser.add_argument('--docs', metavar='PAGE', help='write the section "study" of this page')
+    parser.add_argument('--realistic', nargs='?', metavar='CONFIG',
+                        const=str(ROOT / 'config' / 'study_realistic.yaml'),
+                        help="also time the realistic study: the paper's eight laws and every law")
+    parser.add_argument('--sweep', action='store_true',
+                        help='also time pkblc-study sweep on the realistic config')
+    parser.add_argument('--skip-paper', action='store_true',
+                        help='leave the paper-study cases out (no page section is written)')
     args = parser.parse_args(argv)
+    if args.sweep and not args.realistic:
+        args.realistic = str(ROOT / 'config' / 'study_realistic.yaml')
     os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
     host = docpage.machine()
     results: dict = {'workers': args.workers, 'machine': host}
@@ -180,6 +237,17 @@ def main(argv: list[str] | None = None) -> int:
     rows: list[docpage.Row] = []
     whole: dict[str, dict] = {}
     with tempfile.TemporaryDirectory(prefix='bench_study_') as tmp:
+        realistic = (time_realistic(Path(args.realistic), Path(tmp), args.workers, args.sweep)
+                     if args.realistic else {})
+        if realistic:
+            results['realistic'] = realistic
+            print(_timed(realistic))
+        if args.skip_paper:
+            if args.json:
+                Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+                Path(args.json).write_text(json.dumps(results, indent=2) + '\n',
+                                           encoding='utf-8')
+            return 0
         for key, labels in (('all but nmpc', [s.label for s in specs if s.law != 'nmpc']),
                             ('every law', [s.label for s in specs])):
             whole[key] = run_study(Path(args.config), Path(tmp) / key.replace(' ', '_'),
@@ -214,9 +282,7 @@ def main(argv: list[str] | None = None) -> int:
             rows += _law_rows(results[name], CASES[name])
     keep = ('runs', 'study_seconds', 'command_seconds', 'peak_rss_bytes')
     results['whole'] = {k: {f: v[f] for f in keep} for k, v in whole.items()}
-    timed = '; '.join(f'{k}: {v["runs"]} runs, study {v["study_seconds"]:.2f} s, whole command '
-                      f'{v["command_seconds"]:.2f} s, peak {v["peak_rss_bytes"] / GIB:.2f} GiB'
-                      for k, v in whole.items())
+    timed = _timed({**whole, **realistic})
     if args.json:
         Path(args.json).parent.mkdir(parents=True, exist_ok=True)
         Path(args.json).write_text(json.dumps(results, indent=2) + '\n', encoding='utf-8')
