@@ -109,3 +109,20 @@ def test_noise_and_slip_break_the_nominal_decrease_as_expected():
 def test_bad_gains_name_the_field_value_and_rule(field, value, rule):
     with pytest.raises(ConfigError, match=rf'pkblc\.{field} with value .* must be {rule}'):
         PkblcParams(**{field: value})
+
+
+def test_pkblc_i_without_integral_gains_is_pkblc_bit_for_bit():
+    """Both laws run the one P-KBLC feedback; the integrators add nothing at k_iv = k_iw = 0
+    (and something as soon as one is on)."""
+    gains = {'k_x0': 1.1, 'k_x1': 0.7, 'k_y': 20.0, 'k_theta0': 5.0, 'k_theta1': 1.5}
+    traj = make_trajectory('figure_eight')
+    offsets = [LoopParams(initial_dx=-0.3, initial_dy=0.4, initial_dtheta=1.0), SMALL_OFFSET]
+    pose0 = np.concatenate([initial_pose(traj, o) for o in offsets])
+    laws = (('pkblc', gains), ('pkblc_i', {**gains, 'k_iv': 0.0, 'k_iw': 0.0}),
+            ('pkblc_i', {**gains, 'k_iv': 0.9, 'k_iw': 0.0}))
+    runs = [simulate(make_law(name, p), traj, pose0, steps=300,
+                     disturbances=Disturbances(make_scenario('noise_slip'),
+                                               trajectory='figure_eight', trials=[0, 1]))
+            for name, p in laws]
+    assert np.array_equal(runs[0].cmd, runs[1].cmd)
+    assert not np.allclose(runs[0].cmd, runs[2].cmd)

@@ -44,6 +44,7 @@ The nominal (unscheduled) law is ``k_x1 = k_theta1 = 0``.
 from __future__ import annotations
 
 import dataclasses
+from typing import Protocol
 
 import numpy as np
 
@@ -79,11 +80,72 @@ def lyapunov(e_x: FloatArray, e_y: FloatArray, e_theta: FloatArray, k_y: float) 
     return 0.5 * (e_x * e_x + e_y * e_y) + (1.0 - np.cos(e_theta)) / k_y
 
 
+class PkblcGains(Protocol):
+    """The five gains of P-KBLC's error feedback (:class:`PkblcParams`, and the P-KBLC part of
+    the laws built on it)."""
+
+    @property
+    def k_x0(self) -> float: ...
+    @property
+    def k_x1(self) -> float: ...
+    @property
+    def k_y(self) -> float: ...
+    @property
+    def k_theta0(self) -> float: ...
+    @property
+    def k_theta1(self) -> float: ...
+
+
+def scheduled_gains(e_x: FloatArray, e_theta: FloatArray,
+                    gains: PkblcGains) -> tuple[FloatArray, FloatArray]:
+    """The scheduled gains of section 4.2.
+
+    Parameters
+    ----------
+    e_x, e_theta : FloatArray
+        Body-frame along-track (m) and heading (rad) errors, ``(N,)``.
+    gains : PkblcGains
+        ``k_x0, k_x1, k_theta0, k_theta1`` are read.
+
+    Returns
+    -------
+    k_x, k_theta : FloatArray
+        ``k_x0 + k_x1 |e_x|`` and ``k_theta0 + k_theta1 |e_theta|``, ``(N,)``.
+    """
+    return (gains.k_x0 + gains.k_x1 * np.abs(e_x),
+            gains.k_theta0 + gains.k_theta1 * np.abs(e_theta))
+
+
+def feedback(e_x: FloatArray, e_y: FloatArray, e_theta: FloatArray, v_d: FloatArray,
+             omega_d: FloatArray, gains: PkblcGains
+             ) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """P-KBLC's command at the body-frame errors (section IV, eqs. 1-2, scheduled gains).
+
+    Parameters
+    ----------
+    e_x, e_y, e_theta : FloatArray
+        Body-frame errors (m, m, rad), ``(N,)``.
+    v_d, omega_d : FloatArray
+        Reference speed (m/s) and turn rate (rad/s), scalars or ``(N,)``.
+    gains : PkblcGains
+        The law's gains.
+
+    Returns
+    -------
+    v, omega : FloatArray
+        ``v_d cos(e_theta) + k_x(e_x) e_x`` and ``omega_d + v_d sigma``, ``(N,)``.
+    sigma : FloatArray
+        The turn law's error signal ``k_y e_y + k_theta(e_theta) sin(e_theta)`` (1/m), ``(N,)``.
+    """
+    k_x, k_th = scheduled_gains(e_x, e_theta, gains)
+    sigma = gains.k_y * e_y + k_th * np.sin(e_theta)
+    return v_d * np.cos(e_theta) + k_x * e_x, omega_d + v_d * sigma, sigma
+
+
 def lyapunov_rate(e_x: FloatArray, e_theta: FloatArray, v_d: FloatArray,
-                  params: PkblcParams) -> FloatArray:
+                  params: PkblcGains) -> FloatArray:
     """Nominal V_dot = -k_x(e_x) e_x^2 - v_d (k_theta(e_theta) / k_y) sin^2(e_theta) (sec. 4.2)."""
-    k_x = params.k_x0 + params.k_x1 * np.abs(e_x)
-    k_th = params.k_theta0 + params.k_theta1 * np.abs(e_theta)
+    k_x, k_th = scheduled_gains(e_x, e_theta, params)
     s = np.sin(e_theta)
     return -k_x * e_x * e_x - v_d * (k_th / params.k_y) * s * s
 
@@ -99,10 +161,7 @@ class Pkblc(Law[PkblcParams]):
         p = self.params
         r = ref.sample
         e_x, e_y, e_th = body_errors(pose, r)
-        k_x = p.k_x0 + p.k_x1 * np.abs(e_x)
-        k_th = p.k_theta0 + p.k_theta1 * np.abs(e_th)
-        v = r.v * np.cos(e_th) + k_x * e_x
-        omega = r.omega + r.v * (p.k_y * e_y + k_th * np.sin(e_th))
+        v, omega, _ = feedback(e_x, e_y, e_th, r.v, r.omega, p)
         return stack_cmd(v, omega), state
 
     def lyapunov(self, errors: tuple[FloatArray, FloatArray, FloatArray]) -> FloatArray:

@@ -56,7 +56,7 @@ import numpy as np
 
 from pkblc_ros.core.arrays import clip, FloatArray
 from pkblc_ros.core.laws.base import Law, Reference, State, stack_cmd
-from pkblc_ros.core.laws.pkblc import lyapunov
+from pkblc_ros.core.laws.pkblc import feedback, lyapunov
 from pkblc_ros.core.params import Params, spec
 from pkblc_ros.core.tracking import body_errors
 
@@ -121,13 +121,11 @@ class PkblcI(Law[PkblcIParams]):
         r = ref.sample
         e_x, e_y, e_th = body_errors(pose, r)
         z = state['z']
-        k_x = p.k_x0 + p.k_x1 * np.abs(e_x)
-        k_th = p.k_theta0 + p.k_theta1 * np.abs(e_th)
-        s_th = np.sin(e_th)
-        v = r.v * np.cos(e_th) + k_x * e_x + p.k_iv * z[:, 0]
-        omega = r.omega + r.v * (p.k_y * e_y + k_th * s_th) + p.k_iw * z[:, 1]
+        v_p, omega_p, sigma = feedback(e_x, e_y, e_th, r.v, r.omega, p)
+        v = v_p + p.k_iv * z[:, 0]
+        omega = omega_p + p.k_iw * z[:, 1]
         z_v = z[:, 0] + e_x * dt
-        z_w = z[:, 1] + (p.k_y * e_y + k_th * s_th) * dt
+        z_w = z[:, 1] + sigma * dt
         if p.k_iv > 0.0:
             lim = p.u_v_max / p.k_iv
             z_v = clip(z_v, -lim, lim)
