@@ -10,6 +10,12 @@ the caller's ``ROS_DOMAIN_ID`` (or a free one claimed for the run). It stops eve
 cleanly when the trajectory ends, computes the run's metrics with :mod:`pkblc_ros.core.metrics`
 from the simulator's report (true poses, commands) and the controller's ``~/tracking`` (saturation
 flags, collected here) and prints them beside the core simulation of the same seed.
+
+In lock-step the controller's reference is the core trajectory itself (its ``trajectory``
+parameter: pose, v_d and omega_d exact at every step), so the run equals the core simulation;
+``--reference path`` has it track the reference node's ``reference/path`` instead, a spline through
+the trajectory's samples (about 1e-7 off in v_d and omega_d, which quantised encoders can carry
+into micrometres). The reference node publishes the path in either case.
 Exit status: 0 when every process ended cleanly, 1 otherwise, 2 on a usage or config error.
 """
 from __future__ import annotations
@@ -103,6 +109,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument('--scenario', default='noise_slip',
                    help=f'one of: {", ".join(scenario_names())}')
     p.add_argument('--mode', default='lockstep', help='lockstep or realtime')
+    p.add_argument('--reference', default=None,
+                   help="the controller's reference: trajectory (the core trajectory itself, "
+                        'evaluated exactly at each step; lock-step only, its default) or path '
+                        "(the reference node's reference/path, a spline through the "
+                        "trajectory's samples; real time's default)")
     p.add_argument('--rate', type=float, default=None,
                    help='control rate in Hz (dt = 1 / rate; default 1 / loop.dt = 50)')
     p.add_argument('--seed', type=int, default=0, help='base seed of the disturbance streams')
@@ -204,9 +215,17 @@ def make_plan(args: argparse.Namespace, work: str, extras: Sequence[Extra]) -> P
     steps = args.steps
     reference = {'trajectory': cfg.trajectory_name, 'start': 'zero' if lockstep else 'first_odom',
                  'spacing': dt, **shape}
+    source = args.reference or ('trajectory' if lockstep else 'path')
+    if source not in ('trajectory', 'path'):
+        raise ConfigError(f'--reference {source!r} must be trajectory or path')
+    if source == 'trajectory' and not lockstep:
+        raise ConfigError('--reference trajectory runs in lockstep mode only (real time takes '
+                          'reference/path, started on the first odometry)')
+    builtin = ({'trajectory': cfg.trajectory_name, 'trajectory_start': 'zero', **shape}
+               if source == 'trajectory' else {})
     controller = {'law': cfg.law, 'mode': args.mode, 'rate_hz': 1.0 / dt, 'dt': dt,
                   'enable_stamped_cmd_vel': True,
-                  'report_path': str(Path(work) / 'controller_report.json'),
+                  'report_path': str(Path(work) / 'controller_report.json'), **builtin,
                   **_prefixed(cfg.law, cfg.law_params), **_prefixed('robot', cfg.robot)}
     # the controller (+ the reference in real time: it starts on the announced step 0)
     odom_subs = 1 + (0 if lockstep else 1) + sum(e.odom_subscribers for e in extras)

@@ -11,6 +11,11 @@
   thread (:mod:`pkblc_ros.ros.path_ingest`): timed by its stamps, or by a velocity profile when
   they do not increase (``path_timing``); it is evaluated at the odometry stamp. A new path takes
   over as soon as it is ready; a rejected one stops the robot until a good one comes.
+* Or, with ``trajectory`` set (e.g. ``trajectory:=figure_eight``, shape ``<trajectory>.*``), the
+  reference is that core trajectory itself, evaluated analytically at the odometry stamp (pose,
+  v_d and omega_d exact, the values the core simulator uses; held at its end like a path), from
+  ``trajectory_start``: time zero (sim time) or the first odometry's stamp. ``reference/path`` is
+  then not subscribed, and the reference never goes stale (``reference_timeout``).
 * Output: ``cmd_vel`` (Twist, or TwistStamped with ``enable_stamped_cmd_vel``), optionally
   ``wheel_speeds`` ([left, right] rad/s), and ``~/tracking`` (layout
   :data:`pkblc_ros.core.tracking.TRACKING_FIELDS`) for every command while it has a subscriber;
@@ -68,7 +73,8 @@ from pkblc_ros.core.laws.base import Law, Reference
 from pkblc_ros.core.params import Params, spec
 from pkblc_ros.core.robot import rate_limit, RobotParams, saturate, twist_to_wheels, within_limits
 from pkblc_ros.core.tracking import TRACKING_FIELDS, TRACKING_INPUTS, tracking_rows
-from pkblc_ros.core.trajectories import PathSampler, TimedPath
+from pkblc_ros.core.trajectories import (make_trajectory, PathSampler, Trajectory,
+                                         TRAJECTORIES, TrajectorySampler)
 from pkblc_ros.errors import ConfigError, PkblcError
 from pkblc_ros.ros import qos
 from pkblc_ros.ros.qos import DURABILITIES, path_qos
@@ -128,7 +134,8 @@ class ControllerNodeParams(Params):
     odom_timeout: float = spec(0.25, description='zero command when the latest odometry is '
                                'older than this (by arrival)', unit='s', gt=0.0)
     reference_timeout: float = spec(0.0, description='zero command when the reference path is '
-                                    'older than this (by arrival); 0 = a path never goes stale',
+                                    'older than this (by arrival); 0 = a path never goes stale '
+                                    '(a built-in trajectory never does)',
                                     unit='s', gt_eq=0.0)
     enable_stamped_cmd_vel: bool = spec(False, description='publish geometry_msgs/TwistStamped '
                                         '(ros2_control Jazzy diff_drive_controller) instead of '
@@ -166,6 +173,14 @@ class ControllerNodeParams(Params):
                                        'outside the span of a new path', unit='s', gt=0.0)
     goal_tolerance: float = spec(0.05, description='after the path\'s end, the robot is at the '
                                  'goal within this distance of its last pose', unit='m', gt=0.0)
+    trajectory: str = spec('', description='a core trajectory as the reference instead of '
+                           'reference/path (its shape: the parameters named after it), evaluated '
+                           'exactly at each odometry stamp; empty = reference/path',
+                           one_of=('', *TRAJECTORIES), read_only=True)
+    trajectory_start: str = spec('zero', description='time 0 of trajectory: zero (time 0, the '
+                                 'sim time of a lock-step run) or first_odom (the stamp of the '
+                                 'first odometry)', one_of=('zero', 'first_odom'),
+                                 read_only=True)
     path_receiver: bool = spec(True, description='take reference/path in a helper process and '
                                'read it from a pipe (the take of a large plan would stall the '
                                'control loop); false: in this process', read_only=True)
@@ -204,6 +219,13 @@ class Controller(LifecycleNodeMixin, PkblcNode):
         self._diag_params = ParamsBinding(self, DiagnosticsParams, prefix='diagnostics',
                                           on_change=self._on_diagnostics)
         self.robot: RobotParams = self._robot_params.value
+        self.builtin: Trajectory | None = None
+        """The core trajectory given by ``trajectory`` (None: the reference is reference/path)."""
+        if cfg.trajectory:
+            traj_cls = TRAJECTORIES[cfg.trajectory]
+            shape = ParamsBinding(self, traj_cls, prefix=cfg.trajectory,
+                                  read_only=tuple(f.name for f in traj_cls.fields())).value
+            self.builtin = make_trajectory(cfg.trajectory, shape.as_dict())
         self.law: Law = make_law(cfg.law, self._gains.value, self.robot)  # the current one
         self._told = type(self.law).commanded is not Law.commanded
         self.state = self.law.init_state(1)
@@ -212,8 +234,8 @@ class Controller(LifecycleNodeMixin, PkblcNode):
         self.law_dt = cfg.dt if self.lockstep else self.period
 
         # the reference in force (replaced atomically between two steps)
-        self.path: TimedPath | None = None
-        self.sampler: PathSampler | None = None
+        self.path: Trajectory | None = None
+        self.sampler: PathSampler | TrajectorySampler | None = None
         self.path_state = PathState.NONE
         self.path_origin_ns = 0
         self.path_received = 0.0
@@ -387,19 +409,22 @@ class Controller(LifecycleNodeMixin, PkblcNode):
         self._tracking_raw = try_template(
             self.tracking_msg, [f'data[{i}]' for i in range(len(TRACKING_FIELDS))], logger=log)
 
-        # the path worker runs Python between its numpy calls: the control thread takes the
-        # interpreter lock back within a millisecond, not the default 5 ms
-        sys.setswitchinterval(SWITCH_INTERVAL)
-        self._worker = PathWorker(self._prepare, on_error=self.get_logger().error)
-        # raw: the path is decoded from its CDR bytes on the worker (path_ingest), taken by the
-        # receiver process when there is one (path_receiver)
         self._receiver_gone = False
-        if cfg.path_receiver:
-            self._receiver = self._start_receiver()
-        if self._receiver is None:
-            self._path_sub = self._subscribe_path()
         self._odom_sub = None
-        if not self.lockstep:
+        if self.builtin is not None:
+            self._install_trajectory(self.builtin)
+        else:
+            # the path worker runs Python between its numpy calls: the control thread takes the
+            # interpreter lock back within a millisecond, not the default 5 ms
+            sys.setswitchinterval(SWITCH_INTERVAL)
+            self._worker = PathWorker(self._prepare, on_error=self.get_logger().error)
+            # raw: the path is decoded from its CDR bytes on the worker (path_ingest), taken by
+            # the receiver process when there is one (path_receiver)
+            if cfg.path_receiver:
+                self._receiver = self._start_receiver()
+            if self._receiver is None:
+                self._path_sub = self._subscribe_path()
+        if not self.lockstep or self.builtin is not None:
             self._subscribe_odom()
         dp = self._diag_params.value
         self.supervision = Supervision(self, dp, plan_period=cfg.local_plan_period)
@@ -464,6 +489,23 @@ class Controller(LifecycleNodeMixin, PkblcNode):
         self.cfg = new
 
     # ---- reference ------------------------------------------------------------------------
+    def _install_trajectory(self, traj: Trajectory) -> None:
+        """The built-in reference (``trajectory``): the core trajectory, sampled exactly."""
+        self.law.prepare(traj, self.law_dt)
+        self.path, self.sampler = traj, TrajectorySampler(traj)
+        self.path_state = PathState.READY
+        self.path_received = time.monotonic()
+        self.path_timing = 'trajectory'
+        self.path_rejection = ''
+        end = traj.sample(np.array([traj.t_end])).row(0)
+        self._goal = (end.x, end.y)
+        self._anchor = self.cfg.trajectory_start == 'first_odom'   # set from the next odometry
+        self.path_origin_ns = 0
+        self._offset_checked = False
+        self.get_logger().info(
+            f'reference: trajectory {self.cfg.trajectory} over {traj.span:.3f} s from '
+            + ('the first odometry' if self._anchor else 'time 0'))
+
     def _subscribe_path(self) -> Subscription:
         """The path subscription in this process (raw: decoded on the worker)."""
         return self.create_subscription(Path, topics.REFERENCE_PATH, self._path_bytes,
@@ -745,7 +787,8 @@ class Controller(LifecycleNodeMixin, PkblcNode):
         return Situation(
             now=now, odom_received=self.odom_received, odom_timeout=self.cfg.odom_timeout,
             path=self.path_state, path_received=self.path_received,
-            reference_timeout=self.cfg.reference_timeout, tau=tau,
+            reference_timeout=self.cfg.reference_timeout if self.builtin is None else 0.0,
+            tau=tau,
             t_start=path.t_start if path is not None else 0.0,
             t_end=path.t_end if path is not None else 0.0, at_goal=at_goal,
             end_timeout=self.cfg.end_timeout)

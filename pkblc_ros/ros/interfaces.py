@@ -136,6 +136,8 @@ def _nodes() -> tuple[NodeInterface, ...]:
             ParamGroup('<law>', None, 'the gains of the selected law, declared from its params '
                        'dataclass (see docs/laws.md), e.g. `pkblc.k_y`; all writable at run '
                        'time'),
+            ParamGroup('<trajectory>', None, 'with `trajectory` set: the shape of that '
+                       'trajectory, e.g. `figure_eight.amplitude` (read-only)'),
         )),
         NodeInterface('reference', (
             Endpoint('pub', 'reference/path', path, LATCHED,

@@ -1,6 +1,7 @@
 """Lock-step over ROS with rate limits equals the core simulation with the same limits, for every
 law (the controller limits each command, the core simulator applies the same limit after
-saturation)."""
+saturation). The bring-up's controller takes the trajectory itself as its reference, so every
+law, MPPI's sampled softmax too, sees the core's reference exactly."""
 from __future__ import annotations
 
 import json
@@ -12,10 +13,9 @@ import pytest
 from ros_helpers import run_bringup  # noqa: I100 (test-local module)
 
 from pkblc_ros.core.laws import LAW_NAMES, make_law, Reference
-from pkblc_ros.core.metrics import sim_metrics
 from pkblc_ros.core.robot import RobotParams
 from pkblc_ros.core.sim import initial_pose, LoopParams, simulate
-from pkblc_ros.core.trajectories import make_trajectory, TimedPath
+from pkblc_ros.core.trajectories import make_trajectory
 from pkblc_ros.runconfig import resolve_run
 
 STEPS = 250
@@ -33,15 +33,10 @@ def test_the_limits_act_in_this_run() -> None:
     assert (dv[:, 0] <= 0.5 * 0.02 + 1e-12).all() and (dv[:, 1] <= 1.0 * 0.02 + 1e-12).all()
 
 
-SOLVERS = ('mppi',)
-"""Laws whose sampled softmax (MPPI) carries the difference between the node's reference (the
-reference node's timed path: a spline through the trajectory's samples) and the analytic one,
-about 1e-7 in v_d and omega_d, into a millimetre RMSE difference: held to the core run on that
-same timed path, to the same 1e-6."""
-
 REPLAYED = ('nmpc',)
 """Laws whose node is also replayed: a fresh core law fed the node's own inputs (the odometry it
-received, its reference time, the commands it sent) reproduces the node's raw commands."""
+received, its reference time on the trajectory, the commands it sent) reproduces the node's raw
+commands."""
 
 
 @pytest.mark.parametrize('law', LAW_NAMES)
@@ -52,20 +47,6 @@ def test_lockstep_with_rate_limits_reproduces_the_core(law: str, tmp_path: Path)
     assert out['steps'] == STEPS
     if law in REPLAYED:
         _replay(law, Path(out['sim_report']))
-    if law in SOLVERS:
-        cfg = resolve_run(law, 'figure_eight', 'noise_slip', seed=3, trial=0,
-                          sets={'robot.accel_v': 0.5, 'robot.accel_omega': 1.0})
-        path = TimedPath.from_trajectory(cfg.trajectory, cfg.loop.dt)
-        res = simulate(cfg.make_law(), path, cfg.initial_pose(1),
-                       disturbances=cfg.disturbances(), robot=cfg.robot, dt=cfg.loop.dt,
-                       steps=STEPS, record='metrics')
-        report = json.loads(Path(out['sim_report']).read_text())
-        ros_pose = np.asarray(report['pose'])
-        gap = np.hypot(*(res.pose[0, :, :2] - ros_pose[:, :2]).T)
-        assert np.sqrt(np.mean(gap ** 2)) < 1e-6
-        core_rmse = float(sim_metrics(res, cfg.trajectory, cfg.metrics)['rmse'][0])
-        assert abs(out['ros']['rmse'] - core_rmse) < 1e-6
-        return
     ros, core = out['ros'], out['core']
     assert abs(ros['rmse'] - core['rmse']) < 1e-6
     for name in ('max_error', 'final_error', 'cross_track_rmse', 'heading_rmse'):
@@ -76,7 +57,6 @@ def test_lockstep_with_rate_limits_reproduces_the_core(law: str, tmp_path: Path)
 def _replay(law: str, sim_report: Path) -> None:
     cfg = resolve_run(law, 'figure_eight', 'noise_slip', seed=3, trial=0,
                       sets={'robot.accel_v': 0.5, 'robot.accel_omega': 1.0})
-    path = TimedPath.from_trajectory(cfg.trajectory, cfg.loop.dt)
     sim = json.loads(sim_report.read_text())
     ctl = json.loads((sim_report.parent / 'controller_report.json').read_text())
     rows = np.asarray(ctl['rows'])
@@ -88,7 +68,8 @@ def _replay(law: str, sim_report: Path) -> None:
     worst = 0.0
     for k in range(STEPS):
         tau = float(rows[k, col['t_ref']])
-        raw, state = fresh.step(tau, meas[k:k + 1], Reference.of(path, tau), state, cfg.loop.dt)
+        ref = Reference.of(cfg.trajectory, tau)
+        raw, state = fresh.step(tau, meas[k:k + 1], ref, state, cfg.loop.dt)
         node_raw = rows[k, [col['v_raw'], col['omega_raw']]]
         worst = max(worst, float(np.abs(raw[0] - node_raw).max()))
         state = fresh.commanded(state, rows[k:k + 1, [col['v'], col['omega']]])

@@ -12,7 +12,8 @@ from rclpy.serialization import serialize_message
 from pkblc_ros.core.laws import make_law
 from pkblc_ros.core.laws.base import Reference
 from pkblc_ros.core.robot import rate_limit, RobotParams, saturate, within_limits
-from pkblc_ros.core.trajectories import make_trajectory, TimedPath
+from pkblc_ros.core.sim import reference_table
+from pkblc_ros.core.trajectories import make_trajectory, TimedPath, TrajectorySampler
 from pkblc_ros.ros.conversions import trajectory_to_path, waypoints_to_path
 from pkblc_ros.ros.path_ingest import PathRules, prepare_path, PreparedPath, RejectedPath
 
@@ -58,6 +59,24 @@ def test_path_sampler_is_the_spline_inside_and_the_held_end_outside() -> None:
         for field in ('x', 'y', 'theta', 'v', 'omega'):
             assert getattr(s, field) == pytest.approx(getattr(ref, field), abs=1e-12), field
     assert sampler.sample(12.0).v == 0.0 and sampler.sample(12.0).t == 12.0
+
+
+def test_trajectory_sampler_is_the_simulators_reference_inside_and_the_held_end_outside() -> None:
+    traj = make_trajectory('figure_eight', {'duration': 10.0})
+    sampler = TrajectorySampler(traj)
+    table = reference_table(traj, 0.02, 500).rows()   # what the core simulator's law sees
+    for k in (0, 1, 137, 499):
+        assert sampler.sample(k * 0.02) == table[k]   # every field, bit for bit
+    # outside the span, as a timed path: the end point (the path's end waypoint) held with the
+    # trajectory's heading there, zero speed and turn rate
+    path = TimedPath.from_trajectory(traj, 0.02)
+    for tau, end in ((-1.0, 0.0), (10.5, 10.0)):
+        s, ref = sampler.sample(tau), path.sampler.sample(tau)
+        assert s.t == tau and s.v == s.omega == s.dx == s.dy == s.ddx == s.ddy == 0.0
+        assert ref.v == ref.omega == 0.0
+        assert (s.x, s.y) == pytest.approx((ref.x, ref.y), abs=1e-12)
+        assert s.theta == traj.sample(np.array([end])).row(0).theta
+    assert sampler.sample(10.0) == traj.sample(np.array([10.0])).row(0)
 
 
 RULES = PathRules()

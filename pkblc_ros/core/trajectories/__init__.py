@@ -11,7 +11,8 @@
   closest-point queries of the geometric laws.
 """
 from pkblc_ros.core.trajectories.base import (OMEGA_EPS, RefSample, sample_from_derivatives,
-                                              sample_from_derivatives_scalar, Trajectory)
+                                              sample_from_derivatives_scalar, Trajectory,
+                                              TrajectorySampler)
 from pkblc_ros.core.trajectories.curves import (Circle, Ellipse, FigureEight, Line,
                                                 make_trajectory, Sine, trajectory_key,
                                                 TRAJECTORIES)
@@ -21,4 +22,4 @@ from pkblc_ros.core.trajectories.timed_path import PathSampler, TimedPath
 __all__ = ['Circle', 'Closest', 'Ellipse', 'FigureEight', 'Line', 'make_trajectory', 'OMEGA_EPS',
            'PathGeometry', 'PathSampler', 'RefSample', 'sample_from_derivatives',
            'sample_from_derivatives_scalar', 'Sine', 'TimedPath', 'Trajectory', 'trajectory_key',
-           'TRAJECTORIES']
+           'TrajectorySampler', 'TRAJECTORIES']

@@ -116,3 +116,34 @@ class Trajectory:
     def geometry(self) -> PathGeometry:
         """Dense arc-length parameterisation of [t_start, t_end] (cached)."""
         return PathGeometry.from_trajectory(self)
+
+
+class TrajectorySampler:
+    """Scalar evaluation of any :class:`Trajectory` at one time (a controller's hot path).
+
+    Inside ``[t_start, t_end]`` this is the trajectory's own :meth:`Trajectory.sample` at that
+    time, as plain floats: the reference the core simulator's table holds at that time. Outside,
+    what a timed path gives: the end point held, zero speed and turn rate, the boundary heading
+    (the reference has not started / has ended).
+    """
+
+    def __init__(self, trajectory: Trajectory) -> None:
+        self.trajectory = trajectory
+        self._t0, self._t1 = trajectory.t_start, trajectory.t_end
+        self._held: dict[bool, RefSample] = {}
+
+    def _boundary(self, after: bool) -> RefSample:
+        held = self._held.get(after)
+        if held is None:
+            t = self._t1 if after else self._t0
+            end = self.trajectory.sample(np.array([t])).row(0)
+            held = sample_from_derivatives_scalar(t, end.x, end.y, 0.0, 0.0, 0.0, 0.0)
+            held = dataclasses.replace(held, theta=end.theta)
+            self._held[after] = held
+        return held
+
+    def sample(self, t: float) -> RefSample:
+        """The reference at time ``t`` with plain-float fields."""
+        if not self._t0 <= t <= self._t1:
+            return dataclasses.replace(self._boundary(t > self._t1), t=t)
+        return self.trajectory.sample(np.array([t])).row(0)
