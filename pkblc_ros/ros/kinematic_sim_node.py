@@ -160,7 +160,7 @@ class KinematicSim(PkblcNode):
 
     def __init__(self, **kwargs: Any) -> None:
         super().__init__('kinematic_sim', **kwargs)
-        self.cfg = ParamsBinding(self, SimNodeParams, prefix='').value
+        self.cfg = ParamsBinding(self, SimNodeParams, prefix='', on_change=self._on_params).value
         cfg = self.cfg
         realistic = realistic_scenarios().get(cfg.scenario)
         robot_defaults = RobotParams().as_dict()
@@ -276,6 +276,12 @@ class KinematicSim(PkblcNode):
         self.get_logger().info(
             f'ready: {cfg.mode}, trajectory {cfg.trajectory}, scenario {cfg.scenario}, seed '
             f'{cfg.seed}, trial {cfg.trial}, {self.steps} steps of {self.dt} s')
+
+    def _on_params(self, old: SimNodeParams, new: SimNodeParams) -> None:
+        """A run-time change (cmd_timeout, resend_timeout) applies from the next step."""
+        self.cfg = new
+        self.get_logger().info(f'cmd_timeout {new.cmd_timeout} s, resend_timeout '
+                               f'{new.resend_timeout} s')
 
     # ---- messages -------------------------------------------------------------------------
     def _odometry(self, cov: Sequence[float]) -> Odometry:
@@ -475,7 +481,6 @@ class KinematicSim(PkblcNode):
 
     def _run_lockstep(self, executor: SingleThreadedExecutor, stop: threading.Event) -> None:
         dt = self.dt
-        resend = self.cfg.resend_timeout
         stamped = self._cmd_stamped
         plant = self.stepper
         d_s = self.d_s
@@ -504,7 +509,7 @@ class KinematicSim(PkblcNode):
                         if c is not None and (not stamped or c[2] == odom_ns):
                             break
                     waiter.wait(TICK)
-                    if not self._cmd_event and clock() - sent > resend:
+                    if not self._cmd_event and clock() - sent > self.cfg.resend_timeout:
                         self.resent += 1
                         self._send_step(k, j)
                         sent = clock()

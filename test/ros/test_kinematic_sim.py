@@ -1,4 +1,5 @@
-"""kinematic_sim in real time: wheel-speed input, covariance from the noise model, cmd_timeout."""
+"""kinematic_sim: wheel-speed input, covariance from the noise model, cmd_timeout; cmd_timeout and
+resend_timeout changed at run time take effect."""
 from __future__ import annotations
 
 import math
@@ -6,7 +7,10 @@ import threading
 import time
 from typing import Any
 
+from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
+from rcl_interfaces.srv import SetParameters
+from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Float64MultiArray
 
@@ -64,3 +68,57 @@ def test_wheel_speeds_drive_the_robot_and_cmd_timeout_stops_it(
     assert math.isclose(cov[0], 4e-4) and math.isclose(cov[7], 4e-4)
     assert math.isclose(cov[35], 4e-4)
     assert any(abs(m.pose.pose.position.y) > 1e-3 for m in measured[-20:])   # noisy
+
+
+def _set(probe: Any, name: str, value: float) -> Any:
+    cli = probe.node.create_client(SetParameters, '/kinematic_sim/set_parameters')
+    assert cli.wait_for_service(timeout_sec=20.0)
+    fut = cli.call_async(SetParameters.Request(
+        parameters=[Parameter(name, value=value).to_parameter_msg()]))
+    assert wait_for(fut.done, 10.0)
+    probe.node.destroy_client(cli)
+    return fut.result().results[0]
+
+
+def test_resend_timeout_changed_at_run_time_takes_effect(probe: Any, start_node: Any) -> None:
+    """Lock-step, no controller: step 0's odometry is sent again every resend_timeout."""
+    sent: list[float] = []
+    probe.node.create_subscription(Odometry, 'odom', lambda m: sent.append(time.monotonic()),
+                                   QoSProfile(depth=100))
+    sim = start_node(SIM, {'mode': 'lockstep', 'resend_timeout': 30.0, 'steps': 10,
+                           'wait_for_subscribers': 1})
+    assert wait_for(lambda: sent, 30.0), sim.text()
+    time.sleep(0.6)
+    assert len(sent) == 1   # 30 s: not sent again yet
+    res = _set(probe, 'resend_timeout', 0.1)
+    assert res.successful, res.reason
+    t_set = time.monotonic()
+    assert wait_for(lambda: len(sent) >= 6, 5.0), sim.text()
+    assert sent[1] - t_set < 0.5 and sent[5] - sent[1] < 1.0   # every 0.1 s from now on
+    assert 'resend_timeout 0.1 s' in sim.text()
+
+
+def test_cmd_timeout_changed_at_run_time_takes_effect(probe: Any, start_node: Any) -> None:
+    """Real time: one command, then silence; the robot stops after cmd_timeout, the new one."""
+    truth: list[tuple[float, float]] = []   # (received, x)
+    probe.node.create_subscription(
+        Odometry, 'ground_truth/odom',
+        lambda m: truth.append((time.monotonic(), m.pose.pose.position.x)), 50)
+    cmd = probe.node.create_publisher(Twist, 'cmd_vel', 10)
+    sim = start_node(SIM, {'mode': 'realtime', 'rate_hz': 50.0, 'initial_pose': '0,0,0',
+                           'cmd_timeout': 0.2, 'wait_for_subscribers': 0, 'steps': 100000})
+    assert wait_for(lambda: len(truth) > 5 and cmd.get_subscription_count() > 0, 20.0), \
+        sim.text()
+    res = _set(probe, 'cmd_timeout', 1.5)
+    assert res.successful, res.reason
+    msg = Twist()
+    msg.linear.x = 0.2
+    cmd.publish(msg)
+    t_cmd = time.monotonic()
+    time.sleep(1.2)
+    moving = [x for t, x in truth if t_cmd + 0.6 < t < t_cmd + 1.1]
+    # the old 0.2 s would have stopped it by t_cmd + 0.3
+    assert moving and moving[-1] - moving[0] > 0.2 * 0.3, moving
+    time.sleep(1.0)
+    still = [x for t, x in truth if t > t_cmd + 1.9]
+    assert still and max(still) - min(still) < 1e-12   # stopped after the new 1.5 s
