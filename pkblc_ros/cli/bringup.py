@@ -65,8 +65,10 @@ class Extra:
     """An extra process started before the simulator (e.g. the bag recorder).
 
     ``ready_file``: the bring-up waits until this file exists (the process writes it once it is
-    ready); ``odom_subscribers``: how many odometry subscriptions it adds (the simulator waits for
-    them before step 0, so nothing of step 0 is missed).
+    ready); ``odom_subscribers``, ``truth_subscribers``: how many odometry and ground-truth
+    subscriptions it adds; ``matched_file``: a file it writes once its subscriptions have matched
+    the simulator's publishers (its side of the match). The simulator waits for all of them before
+    step 0, so nothing of step 0 is missed.
     """
 
     name: str
@@ -75,6 +77,8 @@ class Extra:
     ready_file: str = ''
     odom_subscribers: int = 0
     ready_timeout: float = 30.0
+    truth_subscribers: int = 0
+    matched_file: str = ''
 
 
 def recorder_extra(output: str, metadata: dict[str, Any], *, ready_dir: str,
@@ -84,10 +88,18 @@ def recorder_extra(output: str, metadata: dict[str, Any], *, ready_dir: str,
     The bring-up's controller publishes TwistStamped, hence ``stamped``.
     """
     ready = str(Path(ready_dir) / 'recorder.ready')
+    matched = str(Path(ready_dir) / 'recorder.matched')
     merged = {'output': output, 'metadata_json': json.dumps(metadata, sort_keys=True),
               'ready_file': ready, 'stamped': True, **(params or {})}
+    recorded = merged.get('topics') or [topics.ODOM, topics.GROUND_TRUTH]   # the default has both
+    # the simulator's topics: it starts after the recorder, which must have matched it first
+    match = [t for t in (topics.ODOM, topics.GROUND_TRUTH) if t in recorded]
+    if match:
+        merged.update(matched_file=matched, match_topics=match)
     return Extra(name='recorder', module=MODULES['recorder'], params=merged, ready_file=ready,
-                 odom_subscribers=1)
+                 odom_subscribers=int(topics.ODOM in recorded),
+                 truth_subscribers=int(topics.GROUND_TRUTH in recorded),
+                 matched_file=matched if match else '')
 
 
 class _Parser(argparse.ArgumentParser):
@@ -232,6 +244,8 @@ def make_plan(args: argparse.Namespace, work: str, extras: Sequence[Extra]) -> P
     sim = {'mode': args.mode, 'trajectory': cfg.trajectory_name, 'scenario': cfg.scenario_name,
            'seed': cfg.seed, 'trial': cfg.trial, 'dt': dt, 'rate_hz': 1.0 / dt, 'steps': steps,
            'use_clock': lockstep, 'wait_for_subscribers': odom_subs,
+           'wait_for_truth_subscribers': sum(e.truth_subscribers for e in extras),
+           'wait_for_file': os.pathsep.join(e.matched_file for e in extras if e.matched_file),
            'cmd_input': 'twist_stamped', 'exit_on_end': True, 'report_path': report,
            'sync_to_reference': not lockstep,
            'initial_dx': cfg.loop.initial_dx, 'initial_dy': cfg.loop.initial_dy,

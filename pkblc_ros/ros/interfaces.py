@@ -207,6 +207,9 @@ def _nodes() -> tuple[NodeInterface, ...]:
                        'topics to record'),
             ExtraParam('topic_types', 'string[]', "['']",
                        'extra topics with their type: `name:package/msg/Type`'),
+            ExtraParam('match_topics', 'string[]', "['']",
+                       'topics whose subscriptions must each match a publisher before '
+                       'matched_file is written'),
         )),
         NodeInterface('replay', (
             Endpoint('pub', '(each replayed topic)', '(its recorded type)', 'as recorded '

@@ -46,6 +46,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import os
 import threading
 import time
 from collections.abc import Sequence
@@ -115,6 +116,11 @@ class SimNodeParams(Params):
                            read_only=True)
     wait_for_subscribers: int = spec(1, description='odometry subscribers to wait for before '
                                      'step 0', gt_eq=0, read_only=True)
+    wait_for_truth_subscribers: int = spec(0, description='ground_truth/odom subscribers to wait '
+                                           'for before step 0', gt_eq=0, read_only=True)
+    wait_for_file: str = spec('', description='before step 0, also wait until these files exist '
+                              "(separated by ':'; a recorder's matched_file: its subscriptions "
+                              'have matched this node\'s publishers)', read_only=True)
     cmd_input: str = spec('twist', description='command input: Twist or TwistStamped on cmd_vel, '
                           'or Float64MultiArray [left, right] rad/s on wheel_speeds',
                           one_of=CMD_INPUTS, read_only=True)
@@ -388,19 +394,34 @@ class KinematicSim(PkblcNode):
         return sat
 
     # ---- lock-step ------------------------------------------------------------------------
+    def _waiting_for(self) -> str:
+        """What step 0 still waits for ('' = nothing): subscribers (this node's side of the
+        match) and files (a recorder's side)."""
+        cfg = self.cfg
+        missing = []
+        have = self.odom_pub.get_subscription_count()
+        if have < cfg.wait_for_subscribers:
+            missing.append(f'{cfg.wait_for_subscribers} odometry subscriber(s), have {have}')
+        have = self.truth_pub.get_subscription_count()
+        if have < cfg.wait_for_truth_subscribers:
+            missing.append(f'{cfg.wait_for_truth_subscribers} ground truth subscriber(s), '
+                           f'have {have}')
+        files = [f for f in cfg.wait_for_file.split(os.pathsep) if f and not os.path.exists(f)]
+        if files:
+            missing.append(f'file(s) {", ".join(files)}')
+        return '; '.join(missing)
+
     def _wait_subscribers(self, executor: SingleThreadedExecutor,
                           stop: threading.Event) -> None:
-        want = self.cfg.wait_for_subscribers
-        if want <= 0:
-            return
         logged = time.monotonic()
-        while not stop.is_set() and self.odom_pub.get_subscription_count() < want:
-            executor.spin_once()
+        while not stop.is_set():
+            missing = self._waiting_for()
+            if not missing:
+                return
+            executor.spin_once(timeout_sec=0.01)
             if time.monotonic() - logged > 5.0:
                 logged = time.monotonic()
-                self.get_logger().info(
-                    f'waiting for {want} odometry subscriber(s), have '
-                    f'{self.odom_pub.get_subscription_count()}')
+                self.get_logger().info(f'before step 0, waiting for {missing}')
 
     def run(self, executor: SingleThreadedExecutor, stop: threading.Event) -> None:
         self._wait_subscribers(executor, stop)

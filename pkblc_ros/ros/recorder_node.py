@@ -6,6 +6,13 @@ before any publisher does (the bring-up waits for the ready file / log line befo
 starts) and a lock-step run loses nothing; other topics (``topics`` entries without a known type,
 or ``topic_types`` entries ``name:pkg/msg/Type``) are subscribed once the graph shows their type.
 
+A publisher that waits for its subscribers before its first message (the simulator) sees the
+recorder's subscription as soon as it has matched it on its side; the recorder's side matches when
+it has discovered the publisher, which can be later: what comes in between is lost. With
+``matched_file`` the recorder writes that file once its subscriptions of ``match_topics`` have
+matched a publisher each (its side of the match); a launcher holds the publisher's first message
+until the file exists (``pkblc-bringup`` passes it to the simulator's ``wait_for_file``).
+
 QoS per topic, matched to our publishers: reliable, volatile, keep-last ``queue_depth`` (deep, so a
 fast lock-step run never overwrites a sample); ``reference/path`` transient-local so the latched
 path published before the recorder started still arrives. When a best-effort publisher appears on
@@ -53,6 +60,8 @@ DEFAULT_TOPICS: dict[str, str] = {
 LATCHED_TOPICS = (topics.REFERENCE_PATH,)
 DRAIN_MAX = 256
 """Most samples taken from one subscription per executor callback."""
+MATCH_POLL_S = 0.01
+"""How often the subscriptions of ``match_topics`` are checked until each has matched (s)."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -76,6 +85,9 @@ class RecorderParams(Params):
                                  unit='s', gt_eq=0.0, read_only=True)
     ready_file: str = spec('', description='file written once every known subscription exists '
                            '(for launchers that wait for the recorder)', read_only=True)
+    matched_file: str = spec('', description='file written once every subscription of '
+                             'match_topics has matched a publisher (its side of the match; for '
+                             'launchers that hold the first message until then)', read_only=True)
     discovery_period_s: float = spec(0.25, description='graph polling period for topics of '
                                      'unknown type and best-effort publishers', unit='s', gt=0.0,
                                      read_only=True)
@@ -126,6 +138,7 @@ class Recorder(PkblcNode):
                                                         WriterParams.fields())).value
         names = self.declare_parameter('topics', list(DEFAULT_TOPICS)).value
         extra = self.declare_parameter('topic_types', ['']).value
+        match = [t for t in self.declare_parameter('match_topics', ['']).value if t]
         if not names:
             raise ConfigError('topics must name at least one topic')
         known = dict(DEFAULT_TOPICS)
@@ -149,6 +162,13 @@ class Recorder(PkblcNode):
             if not isinstance(description, dict):
                 raise ConfigError('metadata_json must be a JSON object')
         description.setdefault('package_version', __version__)
+        self._match = [self.resolve_topic_name(t) for t in match]
+        recorded = {self.resolve_topic_name(n) for n in names}
+        missing = [t for t in self._match if t not in recorded]
+        if missing:
+            raise ConfigError(f'match_topics {", ".join(missing)} are not recorded (topics)')
+        if bool(self._match) != bool(self.cfg.matched_file):
+            raise ConfigError('matched_file and match_topics go together')
         output = self.cfg.output or datetime.datetime.now().strftime(
             'rosbag2_%Y_%m_%d-%H_%M_%S')
         self.stats = RecordingStats()
@@ -170,6 +190,8 @@ class Recorder(PkblcNode):
             else:
                 self._pending.append(resolved)
         self._dirty = False
+        self._match_timer = (self.create_timer(MATCH_POLL_S, self._check_matched)
+                             if self._match else None)
         if self.cfg.flush_period_s > 0.0:
             self.create_timer(self.cfg.flush_period_s, self._flush)
         self.create_timer(self.cfg.discovery_period_s, self._discover)
@@ -180,6 +202,17 @@ class Recorder(PkblcNode):
             Path(self.cfg.ready_file).write_text(str(self.bag.path) + '\n', encoding='utf-8')
 
     # -- subscriptions ------------------------------------------------------------------------
+    def _check_matched(self) -> None:
+        """``matched_file`` once each subscription of ``match_topics`` has a matched publisher."""
+        subs = [self._subs.get(t) for t in self._match]
+        if not all(sub is not None and sub.get_publisher_count() > 0 for sub in subs):
+            return
+        if self._match_timer is not None:
+            self.destroy_timer(self._match_timer)
+            self._match_timer = None
+        Path(self.cfg.matched_file).write_text(' '.join(self._match) + '\n', encoding='utf-8')
+        self.get_logger().info(f'matched publishers of {", ".join(self._match)}')
+
     def _qos(self, topic: str, best_effort: bool) -> QoSProfile:
         latched = any(topic == self.resolve_topic_name(t) for t in LATCHED_TOPICS)
         return QoSProfile(

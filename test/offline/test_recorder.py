@@ -15,9 +15,11 @@ import pytest
 from mcap.reader import make_reader
 from nav_msgs.msg import Odometry, Path as PathMsg
 from geometry_msgs.msg import PoseStamped
+from rclpy.duration import Duration
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from ros_helpers import NodeProcess as Proc, Probe as Spun, wait_for  # noqa: I100
+from pkblc_ros.cli.bringup import ros_args
 from pkblc_ros.errors import BagError
 from pkblc_ros.offline.reader import check_mcap, open_bag
 from pkblc_ros.offline.stats import read_progress
@@ -69,14 +71,53 @@ def _latched_path(spun: Spun) -> object:
     return pub
 
 
+def test_matched_file_waits_for_the_publisher_then_nothing_of_a_burst_is_lost(
+        tmp_path: Path, spun: Spun) -> None:
+    """A publisher that starts at once when both sides have matched (as the simulator does)
+    loses none of its first messages."""
+    matched = tmp_path / 'matched'
+    rec, bag = _start_recorder(tmp_path, topics=['odom'], matched_file=str(matched),
+                               match_topics=['odom'])
+    time.sleep(0.3)
+    assert not matched.exists()   # no publisher yet
+    # deeper than the burst: a keep-last writer overwrites nothing the reader has not taken
+    pub = spun.node.create_publisher(Odometry, 'odom', QoSProfile(depth=1000))
+    assert wait_for(lambda: pub.get_subscription_count() >= 1 and matched.exists(), 20.0), \
+        rec.text()
+    _publish(spun, pub, 300, rate=5000.0)   # at once, fast
+    assert pub.wait_for_all_acked(Duration(seconds=10.0))
+    assert rec.stop() == 0, rec.text()
+    assert matched.read_text().split() == ['/odom']
+    with open_bag(bag) as b:
+        assert b.topics['/odom'].count == 300
+        assert b.recording_stats['/odom']['missed_before_start'] == 0
+        xs = [b.deserialize(raw, 'nav_msgs/msg/Odometry').pose.pose.position.x
+              for _, _, _, raw in b.raw(['/odom'])]
+    assert xs == [float(i) for i in range(300)]
+
+
+def test_match_topics_not_recorded_is_one_line_and_exit_2(tmp_path: Path) -> None:
+    proc = subprocess.run(
+        [sys.executable, '-m', 'pkblc_ros.ros.recorder_node', *ros_args(
+            {'output': str(tmp_path / 'bag'), 'topics': ['odom'], 'match_topics': ['imu'],
+             'matched_file': str(tmp_path / 'matched')})],
+        capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 2, proc.stdout + proc.stderr
+    lines = [ln for ln in (proc.stdout + proc.stderr).splitlines() if ln.strip()]
+    assert lines == ['recorder: error: match_topics /imu are not recorded (topics)'], lines
+    assert not (tmp_path / 'bag').exists()
+
+
 @pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM])
 def test_signal_leaves_a_complete_bag_with_every_message(tmp_path: Path, spun: Spun,
                                                          sig: int) -> None:
     path_pub = _latched_path(spun)   # published before the recorder exists: latched
-    rec, bag = _start_recorder(tmp_path)
+    matched = tmp_path / 'matched'
+    rec, bag = _start_recorder(tmp_path, matched_file=str(matched), match_topics=['odom'])
     pub = spun.node.create_publisher(Odometry, 'odom', QoSProfile(depth=100))
-    assert wait_for(lambda: pub.get_subscription_count() >= 1, 20.0)
-    time.sleep(0.5)   # the writer has matched the recorder; give the reader side time to match
+    # both sides of the match: the publisher's (its subscription count), the recorder's (the file)
+    assert wait_for(lambda: pub.get_subscription_count() >= 1 and matched.exists(), 20.0), \
+        rec.text()
     _publish(spun, pub, 400)
     assert wait_for(lambda: path_pub.get_subscription_count() >= 1, 10.0)
     time.sleep(0.5)
@@ -146,6 +187,10 @@ def test_lockstep_run_records_one_odometry_per_step_and_bag_metrics_equal_core(
     keys = [(s.sec, s.nanosec) for s in stamps]
     assert len(set(keys)) == steps   # every control step's odometry ...
     assert stats['/odom']['lost'] == 0 and stats['/controller/tracking']['lost'] == 0
+    # nothing of the start missed: the simulator held step 0 until the recorder had matched it
+    assert stats['/odom']['missed_before_start'] == 0
+    assert stats['/ground_truth/odom']['missed_before_start'] == 0
+    assert stats['/ground_truth/odom']['lost'] == 0
     assert stats['/controller/tracking']['received'] == steps
     resent = doc['resent']
     assert len(keys) == steps + resent   # ... exactly once, unless the simulator resent it

@@ -68,8 +68,10 @@ def test_replayed_lockstep_run_reproduces_the_recorded_commands(
     rows: list[dict[str, float]] = []
     spun.node.create_subscription(Float64MultiArray, '/controller/tracking',
                                   lambda m: rows.append(tracking_fields(m)), DEEP)
+    # the controller as the bring-up ran it: the trajectory itself as its reference
     ctl = Proc('pkblc_ros.ros.controller_node',
                {'law': 'pkblc', 'mode': 'lockstep', 'dt': 0.02, 'enable_stamped_cmd_vel': True,
+                'trajectory': 'circle', 'circle.duration': 6.0,
                 # reliable and deep on this loaded box: the replay must not lose a step
                 'qos_overrides./odom.subscription.reliability': 'reliable',
                 'qos_overrides./odom.subscription.depth': 1000},
@@ -77,7 +79,7 @@ def test_replayed_lockstep_run_reproduces_the_recorded_commands(
     assert wait_for(lambda: spun.node.count_publishers('/controller/tracking') > 0, 30.0), \
         ctl.text()
     rep = Proc('pkblc_ros.ros.replay_node',
-               {'bag': str(bag), 'topics': ['/odom', '/reference/path'], 'rate': 0.5},
+               {'bag': str(bag), 'topics': ['/odom'], 'rate': 0.5, 'wait_for_subscribers': 1},
                tmp_path / 'replay.log')
     assert wait_for(lambda: rep.proc.poll() is not None, 120.0), rep.text()
     assert rep.stop() == 0, rep.text()
