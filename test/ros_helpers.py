@@ -5,12 +5,13 @@ assertion must not leave a node alive on the machine).
 """
 from __future__ import annotations
 
+import contextlib
 import signal
 import subprocess
 import sys
 import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -144,3 +145,24 @@ class FaultRobotProcess:
                 self.proc.kill()
                 self.proc.wait()
         self._err.close()
+
+
+@contextlib.contextmanager
+def fault_rig(logs: Path, params: dict[str, Any], ready: str, *, ns: str = ''
+              ) -> Iterator[tuple[FaultRobotProcess, NodeProcess]]:
+    """A foreign robot (``test/fault_robot.py``, TwistStamped, namespace ``ns``) and a real-time
+    controller with ``params`` driving it, for a module's tests in order: started once, the
+    controller's log showing ``ready``; stopped at the end, not after each test."""
+    robot = FaultRobotProcess(logs / 'robot.log', ns=ns, stamped=True)
+    try:
+        ctl = NodeProcess('pkblc_ros.ros.controller_node',
+                          {**params, 'enable_stamped_cmd_vel': True}, logs / 'controller.log',
+                          ('-r', f'__ns:={ns}') if ns else ())
+        RUNNING.remove(ctl)   # not stopped by test/conftest.py after each test
+        try:
+            assert ctl.wait_log(ready), ctl.text()
+            yield robot, ctl
+        finally:
+            ctl.stop(timeout=5.0)
+    finally:
+        robot.close()

@@ -15,30 +15,21 @@ from typing import Any
 import numpy as np
 import pytest
 
-from ros_helpers import FaultRobotProcess, NodeProcess, RUNNING, wait_for  # noqa: I100
+from ros_helpers import fault_rig, FaultRobotProcess, NodeProcess, wait_for  # noqa: I100
 
 RATE = 50.0
 PERIOD = 1.0 / RATE
 ACCEL_V, ACCEL_OMEGA = 1.0, 3.0
 NS = '/robot1'
-CONTROLLER = 'pkblc_ros.ros.controller_node'
 
 
 @pytest.fixture(scope='module')
 def rig(tmp_path_factory: Any) -> Iterator[tuple[FaultRobotProcess, NodeProcess]]:
-    logs = tmp_path_factory.mktemp('fault_paths')
-    robot = FaultRobotProcess(logs / 'robot.log', ns=NS, stamped=True)
-    ctl = NodeProcess(CONTROLLER, {'law': 'pkblc', 'rate_hz': RATE, 'enable_stamped_cmd_vel': True,
-                                   'robot.accel_v': ACCEL_V, 'robot.accel_omega': ACCEL_OMEGA,
-                                   'path_speed': 0.5},
-                      logs / 'controller.log', ('-r', f'__ns:={NS}'))
-    RUNNING.remove(ctl)   # it serves the module's tests: stopped here, not after each test
-    try:
-        assert ctl.wait_log('rate limits 1.0 m/s^2, 3.0 rad/s^2'), ctl.text()
-        yield robot, ctl
-    finally:
-        ctl.stop(timeout=5.0)
-        robot.close()
+    params = {'law': 'pkblc', 'rate_hz': RATE, 'robot.accel_v': ACCEL_V,
+              'robot.accel_omega': ACCEL_OMEGA, 'path_speed': 0.5}
+    with fault_rig(tmp_path_factory.mktemp('fault_paths'), params,
+                   'rate limits 1.0 m/s^2, 3.0 rad/s^2', ns=NS) as rig:
+        yield rig
 
 
 def _zero(c: tuple[float, ...]) -> bool:

@@ -14,28 +14,19 @@ from typing import Any
 
 import pytest
 
-from ros_helpers import FaultRobotProcess, NodeProcess, RUNNING, wait_for  # noqa: I100
+from ros_helpers import fault_rig, FaultRobotProcess, NodeProcess, wait_for  # noqa: I100
 
 RATE = 50.0
 PERIOD = 1.0 / RATE
-CONTROLLER = 'pkblc_ros.ros.controller_node'
 
 
 @pytest.fixture(scope='module')
 def rig(tmp_path_factory: Any) -> Iterator[tuple[FaultRobotProcess, NodeProcess]]:
-    logs = tmp_path_factory.mktemp('fault_timing')
-    robot = FaultRobotProcess(logs / 'robot.log', stamped=True)
-    ctl = NodeProcess(CONTROLLER, {'law': 'pid', 'rate_hz': RATE, 'enable_stamped_cmd_vel': True},
-                      logs / 'controller.log')
-    RUNNING.remove(ctl)   # it serves the module's tests: stopped here, not after each test
-    try:
-        assert ctl.wait_log('ready: law pid'), ctl.text()
+    with fault_rig(tmp_path_factory.mktemp('fault_timing'), {'law': 'pid', 'rate_hz': RATE},
+                   'ready: law pid') as (robot, ctl):
         robot.call('path', kind='line', speed=0.3, duration=120.0, lateral=0.05)
         assert wait_for(lambda: any(c[1] != 0.0 for c in robot.cmds()), 20.0), ctl.text()
         yield robot, ctl
-    finally:
-        ctl.stop(timeout=5.0)
-        robot.close()
 
 
 def _nonzero(c: tuple[float, ...]) -> bool:
