@@ -48,6 +48,8 @@ def _nodes(context, *args, **kwargs):
                  'delay': 0.0 if lockstep else 3.0, 'spacing': 1.0 / rate}
     controller = {'law': arg['law'], 'mode': arg['mode'], 'rate_hz': rate, 'dt': 1.0 / rate,
                   'enable_stamped_cmd_vel': True}
+    if lockstep:   # the trajectory itself as the reference, as pkblc-bringup does
+        controller.update(trajectory=arg['trajectory'], trajectory_start='zero')
     with_estimator = arg['estimator'].lower() == 'true'
     extra = []
     if with_estimator:
