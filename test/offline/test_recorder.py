@@ -86,6 +86,8 @@ def test_matched_file_waits_for_the_publisher_then_nothing_of_a_burst_is_lost(
         rec.text()
     _publish(spun, pub, 300, rate=5000.0)   # at once, fast
     assert pub.wait_for_all_acked(Duration(seconds=10.0))
+    # the recorder has taken what DDS delivered (or it never will: then the count below says so)
+    wait_for(lambda: (read_progress(bag) or {}).get('/odom', 0) >= 300, 10.0)
     assert rec.stop() == 0, rec.text()
     assert matched.read_text().split() == ['/odom']
     with open_bag(bag) as b:

@@ -19,6 +19,8 @@ from pkblc_ros.ros.reference_node import load_waypoints
     (['--rate', '0'], 'must be a positive number'),
     (['--trajectory', 'spiral'], "unknown trajectory 'spiral'"),
     (['--discovery-range', 'MOON'], 'must be one of LOCALHOST'),
+    (['--reference', 'map'], "--reference 'map' must be trajectory or path"),
+    (['--mode', 'realtime', '--reference', 'trajectory'], 'runs in lockstep mode only'),
 ])
 def test_bad_arguments_exit_2_with_one_line(argv: list[str], needle: str,
                                             capsys: pytest.CaptureFixture[str]) -> None:
