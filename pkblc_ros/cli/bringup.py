@@ -68,7 +68,8 @@ class Extra:
     ready); ``odom_subscribers``, ``truth_subscribers``: how many odometry and ground-truth
     subscriptions it adds; ``matched_file``: a file it writes once its subscriptions have matched
     the simulator's publishers (its side of the match). The simulator waits for all of them before
-    step 0, so nothing of step 0 is missed.
+    step 0, so nothing of step 0 is missed. ``sim_params``, ``controller_params``: added to those
+    nodes' parameters (e.g. deeper publisher histories for a recorder).
     """
 
     name: str
@@ -79,6 +80,14 @@ class Extra:
     ready_timeout: float = 30.0
     truth_subscribers: int = 0
     matched_file: str = ''
+    sim_params: dict[str, Any] = dataclasses.field(default_factory=dict)
+    controller_params: dict[str, Any] = dataclasses.field(default_factory=dict)
+
+
+RECORD_DEPTH = 1000
+"""Publisher history depth of the recorded topics of the simulator and the controller with a
+recorder: a lock-step run outpaces a recorder on a loaded machine, and a keep-last writer
+overwrites what its reader has not acknowledged yet (the default depth is 10)."""
 
 
 def recorder_extra(output: str, metadata: dict[str, Any], *, ready_dir: str,
@@ -96,10 +105,14 @@ def recorder_extra(output: str, metadata: dict[str, Any], *, ready_dir: str,
     match = [t for t in (topics.ODOM, topics.GROUND_TRUTH) if t in recorded]
     if match:
         merged.update(matched_file=matched, match_topics=match)
+    deep = {f'qos_overrides./{t}.publisher.depth': RECORD_DEPTH
+            for t in (topics.ODOM, topics.GROUND_TRUTH, topics.CLOCK.lstrip('/'))}
     return Extra(name='recorder', module=MODULES['recorder'], params=merged, ready_file=ready,
                  odom_subscribers=int(topics.ODOM in recorded),
                  truth_subscribers=int(topics.GROUND_TRUTH in recorded),
-                 matched_file=matched if match else '')
+                 matched_file=matched if match else '', sim_params=deep,
+                 controller_params={f'qos_overrides./{topics.CMD_VEL}.publisher.depth':
+                                    RECORD_DEPTH})
 
 
 class _Parser(argparse.ArgumentParser):
@@ -239,6 +252,8 @@ def make_plan(args: argparse.Namespace, work: str, extras: Sequence[Extra]) -> P
                   'enable_stamped_cmd_vel': True,
                   'report_path': str(Path(work) / 'controller_report.json'), **builtin,
                   **_prefixed(cfg.law, cfg.law_params), **_prefixed('robot', cfg.robot)}
+    for e in extras:
+        controller.update(e.controller_params)
     # the controller (+ the reference in real time: it starts on the announced step 0)
     odom_subs = 1 + (0 if lockstep else 1) + sum(e.odom_subscribers for e in extras)
     sim = {'mode': args.mode, 'trajectory': cfg.trajectory_name, 'scenario': cfg.scenario_name,
@@ -251,6 +266,8 @@ def make_plan(args: argparse.Namespace, work: str, extras: Sequence[Extra]) -> P
            'initial_dx': cfg.loop.initial_dx, 'initial_dy': cfg.loop.initial_dy,
            'initial_dtheta': cfg.loop.initial_dtheta, **_prefixed('robot', cfg.robot),
            **_prefixed('scenario', cfg.scenario), **_prefixed('plant', cfg.plant), **shape}
+    for e in extras:
+        sim.update(e.sim_params)
     estimator = None
     if cfg.plant.estimator == 'ekf':      # the EKF over ROS; the controller reads its estimate
         estimator = {'dt': dt, **_prefixed('plant', cfg.plant)}
@@ -288,18 +305,23 @@ class Processes:
     def dead(self) -> list[str]:
         return [n for n, p in self.procs.items() if p.poll() is not None]
 
-    def stop_all(self, grace: float = 10.0) -> dict[str, int]:
-        for p in self.procs.values():
-            if p.poll() is None:
-                p.send_signal(signal.SIGINT)
-        deadline = time.monotonic() + grace
+    def stop_all(self, grace: float = 10.0, last: Sequence[str] = ()) -> dict[str, int]:
+        """SIGINT to every process, those named in ``last`` (the recorder) once the others
+        have exited (so it has what they sent last); each gets ``grace`` seconds, then SIGKILL."""
         codes: dict[str, int] = {}
-        for name, p in self.procs.items():
-            try:
-                codes[name] = p.wait(timeout=max(0.1, deadline - time.monotonic()))
-            except subprocess.TimeoutExpired:
-                p.kill()
-                codes[name] = p.wait()
+        first = [n for n in self.procs if n not in last]
+        for names in (first, [n for n in self.procs if n in last]):
+            for name in names:
+                if self.procs[name].poll() is None:
+                    self.procs[name].send_signal(signal.SIGINT)
+            deadline = time.monotonic() + grace
+            for name in names:
+                p = self.procs[name]
+                try:
+                    codes[name] = p.wait(timeout=max(0.1, deadline - time.monotonic()))
+                except subprocess.TimeoutExpired:
+                    p.kill()
+                    codes[name] = p.wait()
         for log in self._logs.values():
             log.close()
         return codes
@@ -409,7 +431,7 @@ def run(args: argparse.Namespace, extras: Sequence[Extra] = ()) -> int:
             wall = time.monotonic() - t0
     finally:
         origin = collector.origin()   # the latched path, while its publisher is still up
-        codes = procs.stop_all()
+        codes = procs.stop_all(last=[e.name for e in extras])
         collector.close()
     if failed:
         print(f'pkblc-bringup: error: {failed}', file=sys.stderr)

@@ -56,6 +56,7 @@ from typing import Any
 from geometry_msgs.msg import PoseWithCovarianceStamped, Twist, TwistStamped
 from nav_msgs.msg import Odometry, Path
 import numpy as np
+from rclpy.duration import Duration
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy)
 from rclpy.qos_overriding_options import QoSOverridingOptions
@@ -88,6 +89,8 @@ WAITING_FOR_REFERENCE = 'subscribers matched; step 0 announced, waiting for refe
 """Logged (real time, sync_to_reference) once only the reference is missing for step 0."""
 START_LEAD = 1.0
 """Real time with sync_to_reference: step 0 is announced this long (s) before it is taken."""
+END_ACK_WAIT = 5.0
+"""At the end, the longest wait for the reliable subscribers' acknowledgements (s)."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -218,9 +221,12 @@ class KinematicSim(PkblcNode):
         qos_opts = QoSOverridingOptions.with_default_policies()
         self.odom_pub = self.create_publisher(Odometry, topics.ODOM, reliable,
                                               qos_overriding_options=qos_opts)
-        self.truth_pub = self.create_publisher(Odometry, topics.GROUND_TRUTH, reliable)
-        self.imu_pub = self.create_publisher(Imu, topics.IMU, reliable)
-        self.fix_pub = self.create_publisher(PoseWithCovarianceStamped, topics.FIX, reliable)
+        self.truth_pub = self.create_publisher(Odometry, topics.GROUND_TRUTH, reliable,
+                                               qos_overriding_options=qos_opts)
+        self.imu_pub = self.create_publisher(Imu, topics.IMU, reliable,
+                                             qos_overriding_options=qos_opts)
+        self.fix_pub = self.create_publisher(PoseWithCovarianceStamped, topics.FIX, reliable,
+                                             qos_overriding_options=qos_opts)
         self.imu_msg = Imu()
         self.imu_msg.header.frame_id = cfg.base_frame
         self.imu_msg.orientation_covariance[0] = -1.0        # no orientation
@@ -230,7 +236,8 @@ class KinematicSim(PkblcNode):
         self.fix_msg.header.frame_id = cfg.fix_frame
         self.fix_msg.pose.covariance = [float(c) for c in pose_covariance_6x6(
             [plant.fix_sigma_xy ** 2, plant.fix_sigma_xy ** 2, plant.fix_sigma_theta ** 2])]
-        self.clock_pub = (self.create_publisher(Clock, topics.CLOCK, reliable)
+        self.clock_pub = (self.create_publisher(Clock, topics.CLOCK, reliable,
+                                                qos_overriding_options=qos_opts)
                           if cfg.use_clock else None)
         self.odom_msg = self._odometry(cov)
         self.truth_msg = self._odometry([0.0] * 36)
@@ -434,6 +441,7 @@ class KinematicSim(PkblcNode):
             self._run_lockstep(executor, stop)
         self.loop_s = time.monotonic() - self._loop_start
         if self.k >= self.steps:
+            self._wait_acknowledged()
             self._finish()
         if self.cfg.exit_on_end:
             self.done = True
@@ -684,6 +692,18 @@ class KinematicSim(PkblcNode):
             self._publish_step(self.k, self.start_ns + seconds_to_ns(self.k * self.dt))
 
     # ---- end ------------------------------------------------------------------------------
+    def _wait_acknowledged(self) -> None:
+        """Until every reliable subscriber has acknowledged what was published (a recorder that
+        lags the run gets its tail before this node exits), at most END_ACK_WAIT."""
+        pubs = [self.odom_pub, self.truth_pub, self.imu_pub, self.fix_pub, self.clock_pub]
+        end = time.monotonic() + END_ACK_WAIT
+        for pub in pubs:
+            if pub is not None and not pub.wait_for_all_acked(
+                    Duration(seconds=max(end - time.monotonic(), 0.0))):
+                self.get_logger().warning(f'{pub.topic_name}: not every subscriber acknowledged '
+                                          f'the run within {END_ACK_WAIT} s')
+                return
+
     def _finish(self) -> None:
         self.get_logger().info(
             f'done: {self.steps} steps in {self.loop_s:.3f} s, resent {self.resent}, missed '

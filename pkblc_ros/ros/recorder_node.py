@@ -310,6 +310,13 @@ class Recorder(PkblcNode):
             self._dirty = False
 
     def on_stop(self) -> None:
+        """SIGINT / SIGTERM: what DDS has delivered already is taken and written, then the bag
+        is closed."""
+        for topic, sub in list(self._subs.items()):
+            taken = take_message(sub)
+            while taken is not None:
+                self._on_message(topic, taken[0], taken[1])
+                taken = take_message(sub)
         stats = self.stats.as_dict()
         self.bag.close(stats)
         self.progress.remove()

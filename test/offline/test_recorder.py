@@ -74,7 +74,7 @@ def _latched_path(spun: Spun) -> object:
 def test_matched_file_waits_for_the_publisher_then_nothing_of_a_burst_is_lost(
         tmp_path: Path, spun: Spun) -> None:
     """A publisher that starts at once when both sides have matched (as the simulator does)
-    loses none of its first messages."""
+    loses none of its first messages; a stop right after the burst loses none of its last."""
     matched = tmp_path / 'matched'
     rec, bag = _start_recorder(tmp_path, topics=['odom'], matched_file=str(matched),
                                match_topics=['odom'])
@@ -86,8 +86,7 @@ def test_matched_file_waits_for_the_publisher_then_nothing_of_a_burst_is_lost(
         rec.text()
     _publish(spun, pub, 300, rate=5000.0)   # at once, fast
     assert pub.wait_for_all_acked(Duration(seconds=10.0))
-    # the recorder has taken what DDS delivered (or it never will: then the count below says so)
-    wait_for(lambda: (read_progress(bag) or {}).get('/odom', 0) >= 300, 10.0)
+    # stopped at once: what DDS delivered and the recorder had not taken yet is taken at the stop
     assert rec.stop() == 0, rec.text()
     assert matched.read_text().split() == ['/odom']
     with open_bag(bag) as b:
