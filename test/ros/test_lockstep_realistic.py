@@ -72,6 +72,7 @@ def _pose_rmse(res: SimResult, report: dict[str, Any]) -> float:
 
 
 @pytest.mark.parametrize(('law', 'scenario'), [('pkblc', 'realistic'), ('lqr', 'realistic'),
+                                               ('mppi', 'realistic'),
                                                ('pkblc', 'realistic_ekf'),
                                                ('lqr', 'realistic_ekf')])
 def test_lockstep_realistic_run_equals_the_core_on_the_analytic_trajectory(

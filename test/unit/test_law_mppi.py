@@ -65,3 +65,21 @@ def test_on_the_reference_the_command_stays_near_the_feedforward():
     cmd, state = law.step(t, np.array([[s.x, s.y, s.theta]]), ref, law.init_state(1), 0.02)
     assert abs(cmd[0, 0] - s.v) < 0.02 and abs(cmd[0, 1] - s.omega) < 0.1
     assert state['count'][0] == 1 and state['sequence'].shape == (1, 30, 2)
+
+
+@settings(max_examples=20, deadline=None)
+@given(t=st.floats(0.0, 39.0), dx=st.floats(-0.3, 0.3), dy=st.floats(-0.3, 0.3),
+       dth=st.floats(-1.0, 1.0), turns=st.sampled_from([-2, -1, 1, 3]))
+def test_the_command_does_not_depend_on_the_branch_of_the_heading(t, dx, dy, dth, turns):
+    """A wrapped heading (odometry's quaternion) and the unwrapped one (the core's) give the same
+    command bit for bit: the float32 rollouts run in the measured pose's own frame."""
+    traj = make_trajectory('figure_eight')
+    law = make_law('mppi', SMALL)
+    s = traj.sample(np.array([t]))
+    pose = np.array([[float(s.x[0]) + dx, float(s.y[0]) + dy, float(s.theta[0]) + dth]])
+    turned = pose.copy()
+    turned[0, 2] += 2.0 * np.pi * turns
+    ref = Reference.of(traj, t)
+    a, _ = law.step(t, pose, ref, law.init_state(1), 0.02)
+    b, _ = law.step(t, turned, ref, law.init_state(1), 0.02)
+    assert np.array_equal(a, b)

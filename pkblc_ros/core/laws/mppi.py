@@ -18,7 +18,12 @@ control period), nominal sequence ``u_j = (v_j, omega_j)``, j = 0..H-1:
 2. Rollout from the measured pose, each step along its mid-step heading (the protocol's arc
    without its sinc(omega dt / 2) chord factor, 1 - 1e-4 at the largest turn rate): poses
    ``q^k_{j+1}``. The samples, their costs per step and their weighted mean are evaluated in
-   float32 (as Nav2 does), each sample's cost summed over the horizon in float64.
+   float32 (as Nav2 does), each sample's cost summed over the horizon in float64. The rollout
+   runs in the measured pose's body frame (position 0, heading 0) against the reference carried
+   into that frame in float64 (positions rotated by -theta, headings wrapped relative to it):
+   the costs are the same in exact arithmetic, and the float32 work no longer depends on the
+   branch of the measured heading (theta and theta + 2 pi, as a quaternion sends it, give the
+   same command).
 3. Cost of sample k, with the reference ``(x_d, y_d)`` at ``t + (j+1) dt`` (poses),
    ``theta_d`` at mid-step ``t + (j + 1/2) dt`` (the heading the step moves along) and
    ``(v_d, omega_d)`` at ``t + j dt`` (commands)::
@@ -56,7 +61,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from pkblc_ros.core.arrays import FloatArray
+from pkblc_ros.core.arrays import FloatArray, wrap
 from pkblc_ros.core.laws.base import Law, Reference, State, stack_cmd
 from pkblc_ros.core.params import Params, spec
 from pkblc_ros.core.robot import RobotParams
@@ -215,11 +220,9 @@ class Mppi(Law[MppiParams]):
             ff[:, 0] = v_ff[:h]
             ff[:, 1] = w_ff[:h]
             seq = np.where(fresh[:, None, None], ff[None], seq)
-        th_mid = np.asarray(fut.theta, dtype=np.float64)[1::2]
         terms = _Terms(xy_d=np.stack([np.asarray(fut.x, dtype=np.float64)[2::2],
                                       np.asarray(fut.y, dtype=np.float64)[2::2]]),
-                       heading=(-p.w_theta / self._unit) * np.stack(
-                           [np.cos(th_mid), np.sin(th_mid)]).astype(np.float32)[:, None, :, None],
+                       th_mid=np.asarray(fut.theta, dtype=np.float64)[1::2],
                        ff=np.stack([v_ff[:h], w_ff[:h]]))
         counts = state['count']
         last = state['last']
@@ -278,20 +281,26 @@ class Mppi(Law[MppiParams]):
         v, w = vw[0], vw[1]
         a = _scratch('a', shape)
         b = _scratch('b', shape)
-        head = np.multiply(w, f32(dt), out=a[0])
-        head[:, 0] += pose[:, 2, None].astype(f32)
+        # the reference in the body frame of each measured pose (float64, then float32)
+        c0, s0 = np.cos(pose[:, 2])[:, None], np.sin(pose[:, 2])[:, None]
+        dx = terms.xy_d[0][None] - pose[:, 0, None]
+        dy = terms.xy_d[1][None] - pose[:, 1, None]
+        body = np.stack([c0 * dx + s0 * dy, c0 * dy - s0 * dx])           # (2, m, H)
+        rel = wrap(terms.th_mid[None] - pose[:, 2, None])                  # (m, H)
+        head = np.multiply(w, f32(dt), out=a[0])        # heading relative to the measured one
         _running_sum('a0', head, 1)
         head -= np.multiply(w, f32(0.5 * dt), out=a[1])     # mid-step heading
         np.sin(head, out=b[1])
         np.cos(head, out=b[0])                          # b: (cos, sin) of the heading
         xy = np.multiply(b, v, out=a)
-        _running_sum('a', xy, 2)                           # position = start + dt * xy
-        xy += ((pose[:, :2].T[:, :, None] - terms.xy_d[:, None]) / dt).astype(f32)[..., None]
+        _running_sum('a', xy, 2)                           # position = dt * xy in the body frame
+        xy -= (body / dt).astype(f32)[..., None]
         xy *= xy
         stage = np.add(xy[0], xy[1], out=_scratch('stage', shape[1:]))
         stage *= f32(p.w_pos * dt * dt / unit)
         if p.w_theta > 0.0:                             # w_theta (1 - cos) without the 1
-            b *= terms.heading                          # -w_theta cos(theta_mid - theta_d(mid))
+            weight = -p.w_theta / unit                  # -w_theta cos(theta_mid - theta_d(mid))
+            b *= (weight * np.stack([np.cos(rel), np.sin(rel)])).astype(f32)[..., None]
             stage += b[0]
             stage += b[1]
         g = p.gamma * np.array([1.0 / (p.std_v * p.std_v), 1.0 / (p.std_omega * p.std_omega)])
@@ -324,5 +333,5 @@ class _Terms:
     """The reference over the horizon, shared by every robot of a call."""
 
     xy_d: FloatArray                    # (2, H) positions at t + (j + 1) dt
-    heading: npt.NDArray[np.float32]    # (2, 1, H, 1) -w_theta / unit (cos, sin) of theta_d(mid)
+    th_mid: FloatArray                  # (H,) headings at t + (j + 1/2) dt
     ff: FloatArray                      # (2, H) commands at t + j dt
