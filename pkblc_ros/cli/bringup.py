@@ -271,6 +271,7 @@ def make_plan(args: argparse.Namespace, work: str, extras: Sequence[Extra]) -> P
     estimator = None
     if cfg.plant.estimator == 'ekf':      # the EKF over ROS; the controller reads its estimate
         estimator = {'dt': dt, **_prefixed('plant', cfg.plant)}
+        sim['wait_for_sensor_subscribers'] = 1          # its imu and fix, matched before step 0
     return Plan(cfg=cfg, mode=args.mode, dt=dt, steps=steps, report=report, reference=reference,
                 controller=controller, sim=sim, estimator=estimator)
 
@@ -456,7 +457,8 @@ def run(args: argparse.Namespace, extras: Sequence[Extra] = ()) -> int:
              'steps_per_s': int(report['steps']) / report['loop_s'] if report['loop_s'] > 0
              else None,
              'missed_periods': missed, 'sim_missed': report['missed'],
-             'sim_late': report['late'], 'resent': report['resent'],
+             'sim_late': report['late'], 'sim_stale': report.get('stale', 0),
+             'resent': report['resent'],
              'tracking_rows': len(collector_tracking), 'exit_codes': codes,
              'domain_id': int(env['ROS_DOMAIN_ID']), 'sim_report': plan.report}
     say(f'{facts["steps"]} steps in {report["loop_s"]:.2f} s ({facts["steps_per_s"]:.0f} steps/s; '

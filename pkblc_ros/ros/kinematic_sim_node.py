@@ -121,6 +121,9 @@ class SimNodeParams(Params):
                                      'step 0', gt_eq=0, read_only=True)
     wait_for_truth_subscribers: int = spec(0, description='ground_truth/odom subscribers to wait '
                                            'for before step 0', gt_eq=0, read_only=True)
+    wait_for_sensor_subscribers: int = spec(0, description='imu and fix subscribers (each) to '
+                                            'wait for before step 0 (an estimator)', gt_eq=0,
+                                            read_only=True)
     wait_for_file: str = spec('', description='before step 0, also wait until these files exist '
                               "(separated by ':'; a recorder's matched_file: its subscriptions "
                               'have matched this node\'s publishers)', read_only=True)
@@ -272,6 +275,8 @@ class KinematicSim(PkblcNode):
         self.missed = 0
         self.resent = 0
         self.late = 0
+        self.stale = 0      # real time, plant: steps run on a command older than their odometry
+        self._sent_at = 0.0  # real time, plant: when this step's odometry went out
         self.start_ns = 0
         self.loop_s = 0.0
         self.wait_s = 0.0   # lock-step: time spent waiting for commands (the rest is this node's)
@@ -337,6 +342,7 @@ class KinematicSim(PkblcNode):
                 self._send_step(k, k, origin)   # step 0 announced ahead: the robot at rest
                 return
             self._send_step(k, j if j >= 0 else None, origin)
+            self._sent_at = time.monotonic()
             if j >= 0:
                 self.hist_odom_stamp[k] = origin + seconds_to_ns(j * self.dt)
                 self._fixes.pop(j - self.d_s, None)
@@ -413,6 +419,11 @@ class KinematicSim(PkblcNode):
         if have < cfg.wait_for_truth_subscribers:
             missing.append(f'{cfg.wait_for_truth_subscribers} ground truth subscriber(s), '
                            f'have {have}')
+        for pub, what in ((self.imu_pub, 'imu'), (self.fix_pub, 'fix')):
+            have = pub.get_subscription_count()
+            if have < cfg.wait_for_sensor_subscribers:
+                missing.append(f'{cfg.wait_for_sensor_subscribers} {what} subscriber(s), have '
+                               f'{have}')
         files = [f for f in cfg.wait_for_file.split(os.pathsep) if f and not os.path.exists(f)]
         if files:
             missing.append(f'file(s) {", ".join(files)}')
@@ -685,6 +696,8 @@ class KinematicSim(PkblcNode):
         held = self._held
         if held is not None and now - held[0] <= self.cfg.cmd_timeout:
             raw[0, 0], raw[0, 1] = held[1], held[2]
+        if self.hist_odom_stamp[k] >= 0 and (not arrivals or arrivals[-1][0] < self._sent_at):
+            self.stale += 1          # no answer to this step's odometry within its period
         self._advance(k, raw)
         self.pose = self.stepper.pose
         self._t_prev = now
@@ -716,7 +729,8 @@ class KinematicSim(PkblcNode):
             'mode': cfg.mode, 'trajectory': cfg.trajectory, 'scenario': cfg.scenario,
             'seed': cfg.seed, 'trial': cfg.trial, 'dt': self.dt, 'steps': self.steps,
             'start_ns': self.start_ns, 'resent': self.resent, 'missed': self.missed,
-            'late': self.late, 'loop_s': self.loop_s, 'wait_s': self.wait_s,
+            'late': self.late, 'stale': self.stale, 'loop_s': self.loop_s,
+            'wait_s': self.wait_s,
             't': (np.arange(self.steps) * self.dt).tolist(),
             'stamp_ns': self.hist_stamp.tolist(),
             'odom_stamp_ns': (self.hist_odom_stamp if not self.realtime or self.plant_rt

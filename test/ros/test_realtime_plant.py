@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -16,10 +17,28 @@ ARGS = ['--law', 'pkblc', '--trajectory', 'circle', '--seed', '0', '--rate', '50
         '--steps', str(STEPS), '--quiet']
 
 
+TRIES = 3
+
+
+def _on_time_run(tmp_path: Path, scenario: str) -> dict[str, Any]:
+    """A real-time run in which every command made its period: the controller answered every
+    odometry once (``missed_periods`` 0) and the answer reached the simulator within the step
+    (``sim_stale`` 0). A loaded machine can hold a process off the CPU for a period, so up to
+    TRIES runs."""
+    stale = []
+    for i in range(TRIES):
+        rt = run_bringup([*ARGS, '--scenario', scenario, '--mode', 'realtime'],
+                         tmp_path / f'realtime_{i}.json')
+        if rt['sim_stale'] == 0 and rt['missed_periods'] == 0:
+            return rt
+        stale.append((rt['sim_stale'], rt['missed_periods']))
+    pytest.fail(f'every real-time run had commands that missed their period (simulator, '
+                f'controller): {stale} of {STEPS}')
+
+
 @pytest.mark.parametrize('scenario', ['realistic', 'realistic_ekf'])
 def test_the_realistic_plant_runs_in_real_time(tmp_path: Path, scenario: str) -> None:
-    rt = run_bringup([*ARGS, '--scenario', scenario, '--mode', 'realtime'],
-                     tmp_path / 'realtime.json')
+    rt = _on_time_run(tmp_path, scenario)
     assert rt['steps'] == STEPS and 7.5 < rt['loop_s'] < 9.0       # it ran in real time
     rep = json.loads(Path(rt['sim_report']).read_text())
     assert rep['plant']['odometry'] == 'encoders'
@@ -39,6 +58,7 @@ def test_the_realistic_plant_runs_in_real_time(tmp_path: Path, scenario: str) ->
     pose, meas = np.array(rep['pose']), np.array(rep['pose_meas'])
     assert np.abs(meas[0] - pose[0]).max() == 0.0
     assert np.abs(meas[-1, :2] - pose[-1, :2]).max() > 0.01
-    # commands answered within their period: the run is the core's, up to the late ones
-    assert rt['sim_missed'] <= 0.02 * STEPS and rt['sim_late'] <= 0.02 * STEPS
-    assert abs(rt['ros']['rmse'] - rt['core']['rmse']) <= 0.05 * rt['core']['rmse']
+    # every command answered its step's odometry within the period: the run is the core's, up
+    # to the timed path's spline through the reference (the controller's reference in real time)
+    assert rt['sim_missed'] == 0
+    assert abs(rt['ros']['rmse'] - rt['core']['rmse']) <= 0.01 * rt['core']['rmse']
