@@ -166,3 +166,16 @@ def fault_rig(logs: Path, params: dict[str, Any], ready: str, *, ns: str = ''
             ctl.stop(timeout=5.0)
     finally:
         robot.close()
+
+
+def sigterm_and_last(ctl: Any, robot: Any) -> tuple[float, Any, float]:
+    """SIGTERM the controller process and wait for its exit (asserting exit code 0): the seconds
+    it took, the robot's last command 0.1 s later, and that command's receipt after the signal."""
+    t0 = time.monotonic()
+    ctl.proc.send_signal(signal.SIGTERM)
+    code = ctl.proc.wait(timeout=5.0)
+    took = time.monotonic() - t0
+    assert code == 0, ctl.text()
+    time.sleep(0.1)
+    last = robot.cmds()[-1]
+    return took, last, last[0] - t0

@@ -248,15 +248,10 @@ def discussion(result: StudyResult, rows: Sequence[dict[str, Any]]) -> list[str]
         out.append('The predictor brings the delay margin in for: ' + ', '.join(worse) + '.')
     ref = cfg.report.reference_law
     if ref in laws:
-        top = max(at[ref])
-        places = [(d, sorted(laws, key=lambda k: at[k][d]).index(ref) + 1)
-                  for d in (0.0, 100.0, 300.0, top) if d in at[ref]]
-        seen: list[tuple[float, int]] = []
-        for d, pl in places:
-            if all(d != q for q, _ in seen):
-                seen.append((d, pl))
-        out.append(f'{name[ref]} ranks ' + ', '.join(f'{pl} of {len(laws)} at {d:g} ms'
-                                                     for d, pl in seen) + ' (by mean RMSE).')
+        shown = [d for d in dict.fromkeys((0.0, 100.0, 300.0, max(at[ref]))) if d in at[ref]]
+        out.append(f'{name[ref]} ranks ' + ', '.join(
+            f'{sorted(laws, key=lambda k: at[k][d]).index(ref) + 1} of {len(laws)} at {d:g} ms'
+            for d in shown) + ' (by mean RMSE).')
     tau = {d: kendall_tau([at[k][0.0] for k in laws], [at[k][d] for k in laws])
            for d in sorted(at[laws[0]]) if d > 0.0} if len(laws) > 1 else {}
     if tau:

@@ -7,7 +7,6 @@ serve every case, in order; the last case stops the controller."""
 from __future__ import annotations
 
 import math
-import signal
 import time
 from collections.abc import Iterator
 from typing import Any
@@ -15,7 +14,8 @@ from typing import Any
 import numpy as np
 import pytest
 
-from ros_helpers import fault_rig, FaultRobotProcess, NodeProcess, wait_for  # noqa: I100
+from ros_helpers import (fault_rig, FaultRobotProcess, NodeProcess,  # noqa: I100
+                         sigterm_and_last, wait_for)
 
 RATE = 50.0
 PERIOD = 1.0 / RATE
@@ -133,12 +133,6 @@ def test_sigterm_while_commanding_exits_within_0_3_s_with_a_last_zero(rig: Any) 
     robot.call('path', kind='line', speed=0.3, duration=30.0)
     start = len(robot.cmds())
     assert wait_for(lambda: sum(not _zero(c) for c in robot.cmds(start)) > 25, 5.0)
-    t0 = time.monotonic()
-    ctl.proc.send_signal(signal.SIGTERM)
-    code = ctl.proc.wait(timeout=5.0)
-    took = time.monotonic() - t0
-    assert code == 0, ctl.text()
-    time.sleep(0.1)
-    last = robot.cmds()[-1]
-    assert took <= 0.3, (took, last[0] - t0)
-    assert _zero(last) and last[0] - t0 <= 0.3   # the final zero is not rate limited
+    took, last, after = sigterm_and_last(ctl, robot)
+    assert took <= 0.3, (took, after)
+    assert _zero(last) and after <= 0.3   # the final zero is not rate limited

@@ -6,7 +6,6 @@ One robot process and one controller (PID: a stateful law, real time at 50 Hz, T
 serve every case, in order; the last case stops the controller."""
 from __future__ import annotations
 
-import signal
 import statistics
 import time
 from collections.abc import Iterator
@@ -14,7 +13,8 @@ from typing import Any
 
 import pytest
 
-from ros_helpers import fault_rig, FaultRobotProcess, NodeProcess, wait_for  # noqa: I100
+from ros_helpers import (fault_rig, FaultRobotProcess, NodeProcess,  # noqa: I100
+                         sigterm_and_last, wait_for)
 
 RATE = 50.0
 PERIOD = 1.0 / RATE
@@ -125,12 +125,6 @@ def test_sigterm_during_a_large_ingest_stops_with_zero_within_0_3_s(rig: Any) ->
     robot, ctl = rig
     robot.call('path', kind='big', poses=100_000, speed=0.3)
     time.sleep(0.05)
-    t0 = time.monotonic()
-    ctl.proc.send_signal(signal.SIGTERM)
-    code = ctl.proc.wait(timeout=5.0)
-    took = time.monotonic() - t0
-    assert code == 0, ctl.text()
-    time.sleep(0.1)
-    last = robot.cmds()[-1]
-    assert took <= 0.3, (took, last[0] - t0)
-    assert not _nonzero(last) and last[0] - t0 <= 0.3
+    took, last, after = sigterm_and_last(ctl, robot)
+    assert took <= 0.3, (took, after)
+    assert not _nonzero(last) and after <= 0.3

@@ -22,7 +22,7 @@ ARGS = ['--law', 'pkblc', '--trajectory', 'circle', '--seed', '0', '--rate', '50
 TRIES = 3
 
 
-def _on_time_run(tmp_path: Path, scenario: str) -> dict[str, Any]:
+def _on_time_run(tmp_path: Path, scenario: str = 'realistic') -> dict[str, Any]:
     """A real-time run in which every command made its period: the controller answered every
     odometry once (``missed_periods`` 0) and the answer reached the simulator within the step
     (``sim_stale`` 0). A loaded machine can hold a process off the CPU for a period, so up to
@@ -38,9 +38,8 @@ def _on_time_run(tmp_path: Path, scenario: str) -> dict[str, Any]:
                 f'controller): {stale} of {STEPS}')
 
 
-@pytest.mark.parametrize('scenario', ['realistic'])
-def test_the_realistic_plant_runs_in_real_time(tmp_path: Path, scenario: str) -> None:
-    rt = _on_time_run(tmp_path, scenario)
+def test_the_realistic_plant_runs_in_real_time(tmp_path: Path) -> None:
+    rt = _on_time_run(tmp_path)
     assert rt['steps'] == STEPS and 7.5 < rt['loop_s'] < 9.0       # it ran in real time
     rep = json.loads(Path(rt['sim_report']).read_text())
     assert rep['plant']['odometry'] == 'encoders'
