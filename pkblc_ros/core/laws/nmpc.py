@@ -57,7 +57,7 @@ from typing import Any
 
 import numpy as np
 
-from pkblc_ros.core.arrays import clip, FloatArray
+from pkblc_ros.core.arrays import FloatArray
 from pkblc_ros.core.laws.base import Law, Reference, State, stack_cmd
 from pkblc_ros.core.params import Params, spec
 from pkblc_ros.core.robot import RobotParams
@@ -92,76 +92,67 @@ class NmpcParams(Params):
                                  gt=0)
 
 
+# CasADi's sqpmethod constants that the iteration below reproduces: the stopping tests and the
+# Armijo backtracking on the l1 merit function (at most 3 trials: t = 1, 0.8, 0.64, the last one
+# taken whatever its merit)
+_TOL = 1e-9
+_TWO_PI = 2.0 * np.pi
+_MIN_STEP = 1e-12
+_LS_TRIALS, _LS_C1, _LS_BETA = 3, 1e-4, 0.8
+
+
+def _constraint_matrix(horizon: int, half: float, rate: bool) -> FloatArray:
+    """The command constraints' rows on the stacked controls ``(v_0, omega_0, v_1, ...)``: the
+    wheel rims ``v_k +- (L / 2) omega_k`` and, with rate limits, the changes ``u_k - u_{k-1}``."""
+    nu = 2 * horizon
+    k = np.arange(horizon)
+    rims = np.zeros((nu, nu))
+    rims[2 * k, 2 * k] = rims[2 * k + 1, 2 * k] = 1.0
+    rims[2 * k, 2 * k + 1], rims[2 * k + 1, 2 * k + 1] = half, -half
+    if not rate:
+        return rims
+    return np.vstack([rims, np.eye(nu) - np.eye(nu, k=-2)])
+
+
 @functools.lru_cache(maxsize=16)
-def _solver(horizon: int, interval: float, weights: tuple[float, ...], robot: RobotParams,
-            iterations: int) -> Any:
-    """The CasADi SQP solver of the NLP (built once per configuration and process)."""
+def _qp_solver(nu: int, na: int) -> Any:
+    """DAQP through CasADi's conic interface, for a dense QP in ``nu`` variables with ``na`` rows
+    (built once per size and process)."""
     import casadi as ca  # the one heavy import of the package, only when an NMPC is built
 
-    w_pos, w_theta, w_v, w_omega, w_dv, w_domega, w_terminal = weights
-    h = interval
-    q = ca.SX.sym('q', 3, horizon + 1)
-    u = ca.SX.sym('u', 2, horizon)
-    # parameters: reference nodes (x, y, theta) x (H+1), (v_d, omega_d) x H, last sent u
-    ref_q = ca.SX.sym('ref_q', 3, horizon + 1)
-    ref_u = ca.SX.sym('ref_u', 2, horizon)
-    prev = ca.SX.sym('prev', 2)
+    return ca.conic('nmpc_qp', 'daqp', {'h': ca.Sparsity.dense(nu, nu),
+                                        'a': ca.Sparsity.dense(na, nu)}, {'error_on_fail': False})
 
-    def pose_res(k: int, w_p: float, w_h: float) -> list[Any]:
-        # 2 (1 - cos(a - b)) = (cos a - cos b)^2 + (sin a - sin b)^2: a sum of squares
-        sp, sh = float(np.sqrt(w_p)), float(np.sqrt(w_h))
-        return [sp * (q[0, k] - ref_q[0, k]), sp * (q[1, k] - ref_q[1, k]),
-                sh * (ca.cos(q[2, k]) - ca.cos(ref_q[2, k])),
-                sh * (ca.sin(q[2, k]) - ca.sin(ref_q[2, k]))]
 
-    res: list[Any] = []
-    g: list[Any] = []
-    u_last = prev
-    for k in range(horizon):
-        res += pose_res(k, w_pos, w_theta)
-        res += [float(np.sqrt(w_v)) * (u[0, k] - ref_u[0, k]),
-                float(np.sqrt(w_omega)) * (u[1, k] - ref_u[1, k]),
-                float(np.sqrt(w_dv)) * (u[0, k] - u_last[0]),
-                float(np.sqrt(w_domega)) * (u[1, k] - u_last[1])]
-        mid = q[2, k] + 0.5 * h * u[1, k]
-        nxt = ca.vertcat(q[0, k] + h * u[0, k] * ca.cos(mid), q[1, k] + h * u[0, k] * ca.sin(mid),
-                         q[2, k] + h * u[1, k])
-        g.append(q[:, k + 1] - nxt)
-        u_last = u[:, k]
-    res += pose_res(horizon, w_terminal, w_terminal)
-    r = ca.vertcat(*res)
-    cost = ca.dot(r, r)
-    half = 0.5 * robot.wheel_separation
-    for k in range(horizon):      # wheel rim speeds v +- (L / 2) omega
-        g.append(u[0, k] + half * u[1, k])
-        g.append(u[0, k] - half * u[1, k])
-    rate = robot.accel_v > 0.0 or robot.accel_omega > 0.0
-    if rate:
-        u_last = prev
-        for k in range(horizon):
-            g.append(u[:, k] - u_last)
-            u_last = u[:, k]
-    w = ca.vertcat(ca.reshape(q, -1, 1), ca.reshape(u, -1, 1))
-    p = ca.vertcat(ca.reshape(ref_q, -1, 1), ca.reshape(ref_u, -1, 1), prev)
-    nlp: dict[str, Any] = {'x': w, 'p': p, 'f': cost, 'g': ca.vertcat(*g)}
-    # Gauss-Newton Hessian 2 J' J of the residuals: free of the multipliers, positive definite
-    # for positive weights, so every QP is strictly convex and has one solution
-    jac = ca.jacobian(r, w)
-    lam_f = ca.SX.sym('lam_f')
-    lam_g = ca.SX.sym('lam_g', sum(int(e.numel()) for e in g))
-    hess = ca.Function('nmpc_gn_hessian', [w, p, lam_f, lam_g],
-                       [2 * lam_f * ca.mtimes(jac.T, jac)])
-    opts: dict[str, Any] = {
-        'qpsol': 'daqp', 'hess_lag': hess, 'max_iter': iterations, 'print_header': False,
-        'print_iteration': False, 'print_status': False, 'print_time': False,
-        'error_on_fail': False, 'tol_pr': 1e-9, 'tol_du': 1e-9, 'min_step_size': 1e-12,
-        'qpsol_options': {'error_on_fail': False}}
-    return ca.nlpsol('nmpc', 'sqpmethod', nlp, opts), rate
+class _Qp:
+    """The condensed QP's solver with its own input and output arrays, read and written by DAQP
+    in place (CasADi's FunctionBuffer: no conversion of the matrices on every call). DAQP
+    ignores the initial guesses and starts every solve from the unconstrained minimum."""
+
+    def __init__(self, horizon: int, half: float, rate: bool) -> None:
+        a = _constraint_matrix(horizon, half, rate)
+        na, nu = a.shape
+        self.h = np.zeros((nu, nu))               # symmetric: its column-major order is its own
+        self.g, self.lbx, self.ubx = np.zeros(nu), np.zeros(nu), np.zeros(nu)
+        self.lba, self.uba = np.zeros(na), np.zeros(na)
+        self.x, self.lam_x, self.lam_a = np.zeros(nu), np.zeros(nu), np.zeros(na)
+        self._a = np.asfortranarray(a).ravel(order='K')   # column-major, as CasADi reads it
+        self._unused = np.zeros(nu), np.zeros(nu), np.zeros(na)
+        self._buf, self._eval = _qp_solver(nu, na).buffer()
+        args = (self.h, self.g, self._a, self.lba, self.uba, self.lbx, self.ubx) + self._unused
+        for i, arr in enumerate(args):           # h, g, a, lba, uba, lbx, ubx, x0, lam_x0, lam_a0
+            self._buf.set_arg(i, memoryview(arr))
+        for i, arr in ((0, self.x), (2, self.lam_a), (3, self.lam_x)):   # x, cost, lam_a, lam_x
+            self._buf.set_res(i, memoryview(arr))
+
+    def solve(self) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """The solution and the multipliers of the bounds and of the rows (copies)."""
+        self._eval()
+        return self.x.copy(), self.lam_x.copy(), self.lam_a.copy()
 
 
 class Nmpc(Law[NmpcParams]):
-    """Multiple-shooting NMPC, solved by Gauss-Newton real-time iteration (CasADi SQP +
-    DAQP)."""
+    """Multiple-shooting NMPC, solved by Gauss-Newton real-time iteration (condensed QP, DAQP)."""
 
     name = 'nmpc'
     Params = NmpcParams
@@ -172,61 +163,81 @@ class Nmpc(Law[NmpcParams]):
                  robot: RobotParams | None = None) -> None:
         super().__init__(params, robot)
         p = self.params
-        h = p.horizon
-        self._nq = 3 * (h + 1)
-        self._nw = self._nq + 2 * h
+        hz, h = p.horizon, p.interval
         r = self.robot
-        rim = r.wheel_speed_max * r.wheel_radius
-        lbx = np.full(self._nw, -np.inf)
-        ubx = np.full(self._nw, np.inf)
-        lbx[self._nq::2], ubx[self._nq::2] = -r.v_max, r.v_max
-        lbx[self._nq + 1::2], ubx[self._nq + 1::2] = -r.omega_max, r.omega_max
-        self._lbx, self._ubx = lbx, ubx
-        self._rim = rim
-        self._weights = (p.w_pos, p.w_theta, p.w_v, p.w_omega, p.w_dv, p.w_domega, p.w_terminal)
-        self._ng = 3 * h + 2 * h + (2 * h if r.accel_v > 0.0 or r.accel_omega > 0.0 else 0)
-
-    def _get(self, iterations: int) -> Any:
-        p = self.params
-        return _solver(p.horizon, p.interval, self._weights, self.robot, iterations)[0]
+        self._nq = 3 * (hz + 1)
+        self._nw = self._nq + 2 * hz
+        self._rim = r.wheel_speed_max * r.wheel_radius
+        self._half = 0.5 * r.wheel_separation
+        self._rate = r.accel_v > 0.0 or r.accel_omega > 0.0
+        self._ng = 3 * hz + 2 * hz + (2 * hz if self._rate else 0)
+        self._ubu = np.tile([r.v_max, r.omega_max], hz)
+        # the residuals' scales, as the cost is written: sqrt(w) times each error
+        s = np.sqrt
+        self._sp = np.append(np.full(hz, s(p.w_pos)), s(p.w_terminal))          # per node
+        self._sh = np.append(np.full(hz, s(p.w_theta)), s(p.w_terminal))
+        self._su = np.array([s(p.w_v), s(p.w_omega), s(p.w_dv), s(p.w_domega)])  # per interval
+        # heading of node k against the controls: h times every omega_j, j < k
+        self._m_theta = np.zeros((hz + 1, 2 * hz))
+        self._m_theta[:, 1::2] = h * np.tri(hz + 1, hz, k=-1)
+        # the control residuals' (constant) Jacobian D_c and their Gauss-Newton block D_c' D_c
+        eye = np.eye(2 * hz)
+        d_c = np.stack([self._su[0] * eye[0::2], self._su[1] * eye[1::2],
+                        self._su[2] * (eye - np.eye(2 * hz, k=-2))[0::2],
+                        self._su[3] * (eye - np.eye(2 * hz, k=-2))[1::2]], axis=1)
+        self._d_c = d_c.reshape(4 * hz, 2 * hz)
+        self._h_c = self._d_c.T @ self._d_c
+        self._d_c2t = np.ascontiguousarray(2.0 * self._d_c.T)
+        # where B_k (2 x 2, row-major) goes in the (H, 2, 2 H) increments of M's position rows
+        k, i, j = np.meshgrid(np.arange(hz), np.arange(2), np.arange(2), indexing='ij')
+        self._b_at = ((k * 2 + i) * 2 * hz + 2 * k + j).ravel()
+        self._qp: _Qp | None = None
+        self._bounds_dt = np.nan
+        self._bounds_z = (np.empty(0), np.empty(0))
 
     def init_state(self, n: int) -> State:
         return {'w': np.zeros((n, self._nw)), 'lam_x': np.zeros((n, self._nw)),
                 'lam_g': np.zeros((n, self._ng)), 'fresh': np.ones(n, dtype=bool),
                 'last': np.zeros((n, 2)), 'status': np.zeros(n, dtype=np.int64)}
 
-    def _bounds_g(self, dt: float, last: FloatArray) -> tuple[FloatArray, FloatArray]:
-        p = self.params
-        h, r = p.horizon, self.robot
-        lbg = np.zeros(self._ng)
-        ubg = np.zeros(self._ng)
-        lbg[3 * h:5 * h] = -self._rim
-        ubg[3 * h:5 * h] = self._rim
-        if self._ng > 5 * h:
-            av = r.accel_v if r.accel_v > 0.0 else np.inf
-            aw = r.accel_omega if r.accel_omega > 0.0 else np.inf
-            steps = np.full(h, p.interval)
-            steps[0] = dt
-            lim = np.empty(2 * h)
-            lim[0::2] = av * steps
-            lim[1::2] = aw * steps
-            lbg[5 * h:] = -lim
-            ubg[5 * h:] = lim
-        return lbg, ubg
+    def _bounds(self, dt: float) -> tuple[FloatArray, FloatArray]:
+        """The bounds of (w, g): q_0 (the pose, set by the caller), the box, zero defects, the
+        rims and the rate limits (the first over the control period ``dt``); copies."""
+        if self._bounds_dt != dt:
+            p = self.params
+            h, r = p.horizon, self.robot
+            nq, nw = self._nq, self._nw
+            lbz = np.full(nw + self._ng, -np.inf)
+            ubz = np.full(nw + self._ng, np.inf)
+            lbz[nq:nw], ubz[nq:nw] = -self._ubu, self._ubu
+            lbz[nw:nw + 3 * h] = ubz[nw:nw + 3 * h] = 0.0
+            lbz[nw + 3 * h:nw + 5 * h] = -self._rim
+            ubz[nw + 3 * h:nw + 5 * h] = self._rim
+            if self._rate:
+                av = r.accel_v if r.accel_v > 0.0 else np.inf
+                aw = r.accel_omega if r.accel_omega > 0.0 else np.inf
+                steps = np.full(h, p.interval)
+                steps[0] = dt
+                lim = np.empty(2 * h)
+                lim[0::2] = av * steps
+                lim[1::2] = aw * steps
+                lbz[nw + 5 * h:] = -lim
+                ubz[nw + 5 * h:] = lim
+            self._bounds_dt, self._bounds_z = dt, (lbz, ubz)
+        return self._bounds_z[0].copy(), self._bounds_z[1].copy()
 
     def _project(self, u: FloatArray, last: FloatArray, dt: float) -> FloatArray:
         """The first control, projected onto the box, wheel and rate sets (solver residuals)."""
         r = self.robot
-        v = float(clip(u[0], -r.v_max, r.v_max))
-        w = float(clip(u[1], -r.omega_max, r.omega_max))
+        v = min(max(float(u[0]), -r.v_max), r.v_max)
+        w = min(max(float(u[1]), -r.omega_max), r.omega_max)
         if r.accel_v > 0.0:
-            v = float(clip(v, last[0] - r.accel_v * dt, last[0] + r.accel_v * dt))
+            v = min(max(v, last[0] - r.accel_v * dt), last[0] + r.accel_v * dt)
         if r.accel_omega > 0.0:
-            w = float(clip(w, last[1] - r.accel_omega * dt, last[1] + r.accel_omega * dt))
-        half = 0.5 * r.wheel_separation
-        excess = abs(v) + half * abs(w) - self._rim
+            w = min(max(w, last[1] - r.accel_omega * dt), last[1] + r.accel_omega * dt)
+        excess = abs(v) + self._half * abs(w) - self._rim
         if excess > 0.0:                 # shrink toward the last command (feasible by induction)
-            scale = 1.0 - excess / max(abs(v) + half * abs(w), 1e-12)
+            scale = 1.0 - excess / max(abs(v) + self._half * abs(w), 1e-12)
             v, w = v * scale, w * scale
         return np.array([v, w])
 
@@ -236,45 +247,239 @@ class Nmpc(Law[NmpcParams]):
         h = p.horizon
         nodes = t + p.interval * np.arange(h + 1, dtype=np.float64)
         fut = ref.at(nodes)
-        ref_q = np.stack([np.asarray(fut.x), np.asarray(fut.y), np.asarray(fut.theta)], axis=1)
-        ref_u = np.stack([np.asarray(fut.v)[:h], np.asarray(fut.omega)[:h]], axis=1)
+        ref_q = np.empty((h + 1, 3))
+        ref_q[:, 0], ref_q[:, 1], ref_q[:, 2] = fut.x, fut.y, fut.theta
+        ref_u = np.empty((h, 2))
+        ref_u[:, 0], ref_u[:, 1] = np.asarray(fut.v)[:h], np.asarray(fut.omega)[:h]
+        # the cost sees the heading through cos only; the initial guess needs it continuous
+        # along the nodes (unwrapped: the nodes are 2 pi apart where the heading was wrapped)
+        # and within pi of the robot's
+        jump = np.diff(ref_q[:, 2])
+        ref_q[1:, 2] -= np.cumsum(_TWO_PI * np.round(jump / _TWO_PI))
         n = pose.shape[0]
         out = np.empty((n, 2))
         new = {k: np.array(v, copy=True) for k, v in state.items()}
+        lbz, ubz = self._bounds(dt)
         for i in range(n):
             last = state['last'][i]
-            # the cost sees the heading through cos only; the initial guess needs it continuous
-            # along the nodes and within pi of the robot's
             rq = ref_q.copy()
-            rq[:, 2] = np.unwrap(rq[:, 2])
-            rq[:, 2] += 2 * np.pi * np.round((pose[i, 2] - rq[0, 2]) / (2 * np.pi))
-            par = np.concatenate([rq.ravel(), ref_u.ravel(), last])
-            lbx, ubx = self._lbx.copy(), self._ubx.copy()
-            lbx[:3] = ubx[:3] = pose[i]
-            lbg, ubg = self._bounds_g(dt, last)
+            rq[:, 2] += _TWO_PI * np.round((pose[i, 2] - rq[0, 2]) / _TWO_PI)
             if state['fresh'][i]:
                 w0 = np.concatenate([rq.ravel(), ref_u.ravel()])
                 w0[:3] = pose[i]
-                sol = self._get(p.first_iterations)(x0=w0, p=par, lbx=lbx, ubx=ubx, lbg=lbg,
-                                                    ubg=ubg)
+                lam = np.zeros(self._nw + self._ng)
+                iterations = p.first_iterations
             else:
                 # the guess on the branch of the measured heading (odometry wraps it, the
                 # shifted solution does not): the same problem whichever way theta is written
                 w0 = np.array(state['w'][i], copy=True)
-                w0[2:self._nq:3] += 2 * np.pi * np.round((pose[i, 2] - w0[2]) / (2 * np.pi))
-                sol = self._get(p.sqp_iterations)(
-                    x0=w0, p=par, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg,
-                    lam_x0=state['lam_x'][i], lam_g0=state['lam_g'][i])
-            w = np.asarray(sol['x']).ravel()
+                w0[2:self._nq:3] += _TWO_PI * np.round((pose[i, 2] - w0[2]) / _TWO_PI)
+                lam = np.concatenate([state['lam_x'][i], state['lam_g'][i]])
+                iterations = p.sqp_iterations
+            lbz[:3] = ubz[:3] = pose[i]
+            w, lam = self._sqp(w0, lam, iterations, rq, ref_u, last, lbz, ubz)
             cmd = self._project(w[self._nq:self._nq + 2], last, dt)
             out[i] = cmd
             new['w'][i] = self._shift(w, dt)
-            new['lam_x'][i] = np.asarray(sol['lam_x']).ravel()
-            new['lam_g'][i] = np.asarray(sol['lam_g']).ravel()
+            new['lam_x'][i] = lam[:self._nw]
+            new['lam_g'][i] = lam[self._nw:]
             new['fresh'][i] = False
             new['last'][i] = cmd
             new['status'][i] = 0 if np.isfinite(w).all() else 1
         return stack_cmd(out[:, 0].copy(), out[:, 1].copy()), new
+
+    def _sqp(self, w: FloatArray, lam: FloatArray, iterations: int, rq: FloatArray,
+             ru: FloatArray, last: FloatArray, lbz: FloatArray,
+             ubz: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """``iterations`` Gauss-Newton SQP steps from ``w`` (multipliers ``lam`` = (lam_x,
+        lam_g)) within the bounds ``lbz <= (w, g(w)) <= ubz``, each QP condensed onto the
+        controls, with the stopping tests and the l1-merit line search of CasADi's sqpmethod;
+        returns the last iterate and its multipliers."""
+        trig = np.cos(rq[:, 2]), np.sin(rq[:, 2])
+        bounds = lbz, ubz
+        sigma, dx_norm = 0.0, 0.0
+        for it in range(iterations):
+            if it >= 1 and dx_norm <= _MIN_STEP:
+                break
+            ev = self._evaluate(w, rq, ru, last, trig, bounds)
+            if (ev['viol'].max() < _TOL
+                    and np.abs(self._lagrangian_gradient(ev, lam)).max() < _TOL):
+                break
+            dz, dlam = self._qp_step(w, ev, lbz, ubz)
+            # Armijo backtracking on f + sigma |constraint violation|_1
+            sigma = max(sigma, 1.01 * float(np.abs(dlam).max()))
+            infeas = float(ev['viol'].sum())
+            l1 = ev['f'] + sigma * infeas
+            slope = float(dz @ ev['gf']) - sigma * infeas
+            t = 1.0
+            for trial in range(1, _LS_TRIALS + 1):
+                ec = self._evaluate(w + t * dz, rq, ru, last, trig, bounds, linearise=False)
+                if (ec['f'] + sigma * float(ec['viol'].sum()) <= l1 + t * _LS_C1 * slope
+                        or trial == _LS_TRIALS):
+                    break
+                t *= _LS_BETA
+            lam = lam * (1.0 - t) + t * dlam
+            dz = t * dz
+            w = w + dz
+            dx_norm = float(np.abs(dz).max())
+        return w, lam
+
+    def _evaluate(self, w: FloatArray, rq: FloatArray, ru: FloatArray, last: FloatArray,
+                  trig: tuple[FloatArray, FloatArray], bounds: tuple[FloatArray, FloatArray],
+                  linearise: bool = True) -> dict[str, Any]:
+        """Residuals, cost f, constraint values g (dynamics defects, rims, rates) and the bounds'
+        violations of (w, g) at ``w`` and, to linearise, the cost gradient and the midpoint-arc
+        map's derivatives."""
+        hz, h = self.params.horizon, self.params.interval
+        nq = self._nq
+        q = w[:nq].reshape(hz + 1, 3)
+        u = w[nq:].reshape(hz, 2)
+        th = q[:, 2]
+        c, s = np.cos(th), np.sin(th)
+        res = np.empty(4 * (hz + 1) + 4 * hz)          # the residuals, node by node
+        r_p = res[:2 * (hz + 1)].reshape(hz + 1, 2)
+        np.multiply(self._sp[:, None], q[:, :2] - rq[:, :2], out=r_p)
+        r_h = res[2 * (hz + 1):4 * (hz + 1)].reshape(hz + 1, 2)
+        np.subtract(c, trig[0], out=r_h[:, 0])
+        np.subtract(s, trig[1], out=r_h[:, 1])
+        r_h *= self._sh[:, None]
+        r_u = res[4 * (hz + 1):].reshape(hz, 4)
+        change = np.empty((hz, 2))
+        np.subtract(u[0], last, out=change[0])
+        np.subtract(u[1:], u[:-1], out=change[1:])
+        np.subtract(u, ru, out=r_u[:, :2])
+        r_u[:, 2:] = change
+        r_u *= self._su
+        zg = np.empty(self._nw + self._ng)
+        zg[:self._nw] = w
+        g = zg[self._nw:]
+        mid = th[:-1] + 0.5 * h * u[:, 1]
+        cm, sm = np.cos(mid), np.sin(mid)
+        hv = h * u[:, 0]
+        dyn = g[:3 * hz].reshape(hz, 3)
+        dyn[:, 0] = q[1:, 0] - (q[:-1, 0] + hv * cm)
+        dyn[:, 1] = q[1:, 1] - (q[:-1, 1] + hv * sm)
+        dyn[:, 2] = th[1:] - (th[:-1] + h * u[:, 1])
+        rims = g[3 * hz:5 * hz].reshape(hz, 2)
+        half_w = self._half * u[:, 1]
+        np.add(u[:, 0], half_w, out=rims[:, 0])
+        np.subtract(u[:, 0], half_w, out=rims[:, 1])
+        if self._rate:
+            g[5 * hz:] = change.ravel()
+        viol = np.maximum(np.maximum(zg - bounds[1], bounds[0] - zg), 0.0)
+        ev: dict[str, Any] = {'f': float(res @ res), 'g': g, 'viol': viol}
+        if not linearise:
+            return ev
+        gf = np.empty(self._nw)
+        g_q = gf[:nq].reshape(hz + 1, 3)
+        np.multiply(2.0 * self._sp[:, None], r_p, out=g_q[:, :2])
+        g_q[:, 2] = 2.0 * self._sh * (c * r_h[:, 1] - s * r_h[:, 0])
+        gf[nq:] = self._d_c2t @ res[4 * (hz + 1):]
+        a = np.empty((hz, 2))                           # dF_xy / dtheta
+        np.multiply(-hv, sm, out=a[:, 0])
+        np.multiply(hv, cm, out=a[:, 1])
+        b = np.empty((hz, 2, 2))                        # dF_xy / du
+        np.multiply(h, cm, out=b[:, 0, 0])
+        np.multiply(h, sm, out=b[:, 1, 0])
+        np.multiply(0.5 * h, a, out=b[:, :, 1])
+        # the Gauss-Newton weights of the states' steps: |d residual / d state|^2
+        weight = np.empty((hz + 1, 3))
+        weight[:, :2] = self._sp[:, None] ** 2
+        weight[:, 2] = self._sh ** 2 * (c * c + s * s)
+        ev.update(q=q, dyn=dyn, gf=gf, a=a, b=b, weight=weight.ravel())
+        return ev
+
+    def _qp_step(self, w: FloatArray, ev: dict[str, Any], lbz: FloatArray,
+                 ubz: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """The full-space Gauss-Newton QP's step and multipliers, from its condensed form.
+
+        The linearised dynamics ``dq_{k+1} = A_k dq_k + B_k du_k + (F(q_k, u_k) - q_{k+1})``
+        with ``dq_0 = pose - q_0`` make the state step affine in the control step, ``dq = M du +
+        c``; ``A_k = I + [a_k; 0] e_3'`` (only the heading moves the position), so the heading
+        rows of M are constant and the position rows are running sums. The residuals are then
+        affine in ``du``: the QP in the 2 H controls with the box as bounds and the rims and
+        rates as rows. The multipliers of the dynamics and of ``q_0`` follow from the
+        stationarity in the states, a backward recursion (the adjoint)."""
+        hz = self.params.horizon
+        nq, nu = self._nq, 2 * hz
+        q, a, b = ev['q'], ev['a'], ev['b']
+        # M: the heading rows h [j < k] on omega_j; the position rows the sums over j < k of
+        # a_j (heading row j) + B_j on u_j's columns
+        inc = np.zeros((hz, 2, nu))
+        inc.ravel()[self._b_at] = b.ravel()
+        inc += a[:, :, None] * self._m_theta[:hz, None, :]
+        m = np.empty((hz + 1, 3, nu))
+        m[:, 2] = self._m_theta
+        m[0, :2] = 0.0
+        m[1:, :2] = np.cumsum(inc, axis=0)
+        # c: the start's offset and the defects carried along
+        defect = -ev['dyn']
+        c = np.empty((hz + 1, 3))
+        c[0] = lbz[:3] - q[0]
+        np.cumsum(defect[:, 2], out=c[1:, 2])
+        c[1:, 2] += c[0, 2]
+        np.cumsum(a * c[:-1, 2:] + defect[:, :2], axis=0, out=c[1:, :2])
+        c[1:, :2] += c[0, :2]
+        m = m.reshape(nq, nu)
+        c = c.ravel()
+        g_q, weight = ev['gf'][:nq], ev['weight']
+        scaled = m * np.sqrt(weight)[:, None]
+        qp = self._solver()
+        qp.h[:] = 2.0 * (scaled.T @ scaled + self._h_c)
+        qp.g[:] = m.T @ (g_q + 2.0 * weight * c) + ev['gf'][nq:]
+        u = w[nq:]
+        qp.lbx[:] = lbz[nq:self._nw] - u
+        qp.ubx[:] = ubz[nq:self._nw] - u
+        rows = ev['g'][3 * hz:]
+        qp.lba[:] = lbz[self._nw + 3 * hz:] - rows
+        qp.uba[:] = ubz[self._nw + 3 * hz:] - rows
+        du, lam_u, lam_a = qp.solve()
+        dq = m @ du + c
+        # multipliers mu_k of q_{k+1} - F(q_k, u_k) = 0: mu_{k-1} = A_k' mu_k - grad_{q_k}
+        grad = (g_q + 2.0 * weight * dq).reshape(hz + 1, 3)
+        mu = np.empty((hz, 3))
+        np.cumsum(grad[:0:-1, :2], axis=0, out=mu[::-1, :2])
+        mu[:, :2] *= -1.0
+        carried = np.empty(hz)
+        carried[:-1] = np.sum(a[1:] * mu[1:, :2], axis=1)
+        carried[-1] = 0.0
+        carried -= grad[1:, 2]
+        np.cumsum(carried[::-1], out=mu[::-1, 2])
+        dlam = np.zeros(self._nw + self._ng)
+        dlam[:2] = mu[0, :2] - grad[0, :2]
+        dlam[2] = mu[0, 2] + a[0] @ mu[0, :2] - grad[0, 2]
+        dlam[nq:self._nw] = lam_u
+        dlam[self._nw:self._nw + 3 * hz] = mu.ravel()
+        dlam[self._nw + 3 * hz:] = lam_a
+        return np.concatenate([dq, du]), dlam
+
+    def _lagrangian_gradient(self, ev: dict[str, Any], lam: FloatArray) -> FloatArray:
+        """``grad f + J_g' lam_g + lam_x`` at the evaluated point (the dual stopping test)."""
+        hz, h = self.params.horizon, self.params.interval
+        nq = self._nq
+        mu = lam[self._nw:self._nw + 3 * hz].reshape(hz, 3)
+        rows = lam[self._nw + 3 * hz:]
+        a, b = ev['a'], ev['b']
+        g_q = ev['gf'][:nq].reshape(hz + 1, 3).copy()
+        g_q[1:] += mu                                   # d/dq_{k+1} of the defect k
+        g_q[:-1] -= mu
+        g_q[:-1, 2] -= np.sum(a * mu[:, :2], axis=1)    # -A_k' mu_k
+        g_u = ev['gf'][nq:].reshape(hz, 2).copy()
+        g_u -= np.einsum('kij,ki->kj', b, mu[:, :2])   # -B_k' mu_k
+        g_u[:, 1] -= h * mu[:, 2]
+        rim = rows[:2 * hz].reshape(hz, 2)
+        g_u[:, 0] += rim[:, 0] + rim[:, 1]
+        g_u[:, 1] += self._half * (rim[:, 0] - rim[:, 1])
+        if self._rate:
+            rate = rows[2 * hz:].reshape(hz, 2)
+            g_u += rate
+            g_u[:-1] -= rate[1:]
+        return np.concatenate([g_q.ravel(), g_u.ravel()]) + lam[:self._nw]
+
+    def _solver(self) -> _Qp:
+        if self._qp is None:
+            self._qp = _Qp(self.params.horizon, self._half, self._rate)
+        return self._qp
 
     def _shift(self, w: FloatArray, dt: float) -> FloatArray:
         """The solution moved forward by one control period (linear interpolation between nodes,
