@@ -2,12 +2,15 @@
 reference is tracked as well as P-KBLC tracks it, and a batch row is the robot alone."""
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import pytest
 
 from pkblc_ros.core.laws import make_law, Reference
+from pkblc_ros.core.laws.nmpc import Nmpc
 from pkblc_ros.core.metrics import sim_metrics
-from pkblc_ros.core.robot import RobotParams
+from pkblc_ros.core.robot import integrate_arc, RobotParams
 from pkblc_ros.core.sim import initial_pose, LoopParams, simulate
 from pkblc_ros.core.trajectories import make_trajectory
 
@@ -133,7 +136,6 @@ def test_a_batch_row_is_the_robot_run_alone_bit_for_bit():
 def test_a_wrapped_heading_gives_the_same_command():
     """Odometry wraps the heading into (-pi, pi], the core's integrator does not: on a circle
     lapped in 8 s (the heading turns past pi at 4 s) both give the same commands."""
-    from pkblc_ros.core.robot import integrate_arc
     robot = RobotParams(accel_v=0.5, accel_omega=1.0)
     traj = make_trajectory('circle', {'radius': 1.0, 'period': 8.0, 'duration': 8.0})
     law = make_law('nmpc', robot=robot)
@@ -151,3 +153,90 @@ def test_a_wrapped_heading_gives_the_same_command():
         s_a, s_b = law.commanded(s_a, a), law.commanded(s_b, a)
         pose = integrate_arc(pose, a, DT)
     assert wrapped_once
+
+
+@functools.lru_cache(maxsize=4)
+def _full_nlp_sqp(law, iterations):
+    """CasADi's sqpmethod on the full multiple-shooting NLP (states and controls) of ``law``,
+    the reference (tq, tu, last) as parameters, the Gauss-Newton Hessian, DAQP on the
+    uncondensed QP."""
+    import casadi as ca
+    p, r = law.params, law.robot
+    hz, h = p.horizon, p.interval
+    q, u = ca.SX.sym('q', 3, hz + 1), ca.SX.sym('u', 2, hz)
+    tq, tu, last = ca.SX.sym('tq', 3, hz + 1), ca.SX.sym('tu', 2, hz), ca.SX.sym('last', 2)
+    scale = np.sqrt([p.w_pos, p.w_theta, p.w_v, p.w_omega, p.w_dv, p.w_domega, p.w_terminal])
+    res, g, u_last = [], [], last
+    for k in range(hz + 1):
+        sp, sh = (scale[0], scale[1]) if k < hz else (scale[6], scale[6])
+        res += [sp * (q[0, k] - tq[0, k]), sp * (q[1, k] - tq[1, k]),
+                sh * (ca.cos(q[2, k]) - ca.cos(tq[2, k])),
+                sh * (ca.sin(q[2, k]) - ca.sin(tq[2, k]))]
+        if k == hz:
+            break
+        res += [scale[2] * (u[0, k] - tu[0, k]), scale[3] * (u[1, k] - tu[1, k]),
+                scale[4] * (u[0, k] - u_last[0]), scale[5] * (u[1, k] - u_last[1])]
+        mid = q[2, k] + 0.5 * h * u[1, k]
+        g.append(q[:, k + 1] - ca.vertcat(q[0, k] + h * u[0, k] * ca.cos(mid),
+                                          q[1, k] + h * u[0, k] * ca.sin(mid),
+                                          q[2, k] + h * u[1, k]))
+        u_last = u[:, k]
+    half = 0.5 * r.wheel_separation
+    g += [ca.vertcat(u[0, k] + half * u[1, k], u[0, k] - half * u[1, k]) for k in range(hz)]
+    if law._rate:
+        g += [u[:, 0] - last] + [u[:, k] - u[:, k - 1] for k in range(1, hz)]
+    z = ca.vertcat(ca.reshape(q, -1, 1), ca.reshape(u, -1, 1))
+    par = ca.vertcat(ca.reshape(tq, -1, 1), ca.reshape(tu, -1, 1), last)
+    res = ca.vertcat(*res)
+    jac = ca.jacobian(res, z)
+    lam_f, lam_g = ca.SX.sym('lam_f'), ca.SX.sym('lam_g', law._ng)
+    hess = ca.Function('gn', [z, par, lam_f, lam_g], [2 * lam_f * ca.mtimes(jac.T, jac)])
+    nlp = {'x': z, 'p': par, 'f': ca.dot(res, res), 'g': ca.vertcat(*g)}
+    return ca.nlpsol('nmpc', 'sqpmethod', nlp, {
+        'qpsol': 'daqp', 'hess_lag': hess, 'max_iter': iterations, 'tol_pr': 1e-9,
+        'tol_du': 1e-9, 'min_step_size': 1e-12, 'print_header': False,
+        'print_iteration': False, 'print_status': False, 'print_time': False,
+        'error_on_fail': False, 'qpsol_options': {'error_on_fail': False}})
+
+
+class _CasadiSqp(Nmpc):
+    """The reference: the same law with every SQP iterate left to CasADi's own sqpmethod."""
+
+    def _sqp(self, w, lam, iterations, rq, ru, last, lbz, ubz):
+        nw = self._nw
+        sol = _full_nlp_sqp(self, iterations)(
+            x0=w, p=np.concatenate([rq.ravel(), ru.ravel(), last]), lbx=lbz[:nw],
+            ubx=ubz[:nw], lbg=lbz[nw:], ubg=ubz[nw:], lam_x0=lam[:nw], lam_g0=lam[nw:])
+        return (np.asarray(sol['x']).ravel(),
+                np.concatenate([np.asarray(sol['lam_x']).ravel(),
+                                np.asarray(sol['lam_g']).ravel()]))
+
+
+@pytest.mark.parametrize('robot, offset, unique', [
+    (RobotParams(), LoopParams(), True),
+    (RobotParams(accel_v=1.0, accel_omega=4.0),
+     LoopParams(initial_dx=-1.0, initial_dy=0.8, initial_dtheta=2.5), False)])
+def test_the_condensed_solve_is_casadis_sqp_on_the_full_nlp(robot, offset, unique):
+    """Along the reference's closed loop, from its states, the condensed iteration gives its
+    commands and iterates to rounding: the cold start's line search backtracks from the far
+    start (a full step there would be 0.1 m/s off), the warm starts' defects are carried, the
+    rate limits act. The multipliers agree too where they are unique (with the rate limits a
+    chain of rate rows can end on the box, a degenerate active set, and each solver splits the
+    multiplier its own way)."""
+    traj = make_trajectory('figure_eight')
+    ref_law, law = _CasadiSqp(robot=robot), make_law('nmpc', robot=robot)
+    state = ref_law.init_state(1)
+    pose = initial_pose(traj, offset)
+    worst = np.zeros(3)
+    for k in range(120):
+        ref = Reference.of(traj, DT * k)
+        a, s_ref = ref_law.step(DT * k, pose, ref, state, DT)
+        b, s_new = law.step(DT * k, pose, ref, state, DT)
+        lam = np.concatenate([s_ref['lam_x'], s_ref['lam_g']], axis=1)
+        lam_new = np.concatenate([s_new['lam_x'], s_new['lam_g']], axis=1)
+        worst = np.maximum(worst, [np.abs(a - b).max(), np.abs(s_ref['w'] - s_new['w']).max(),
+                                   np.abs(lam - lam_new).max() / (1.0 + np.abs(lam).max())])
+        state = ref_law.commanded(s_ref, a)
+        pose = integrate_arc(pose, a, DT)
+    assert worst[0] < 1e-9 and worst[1] < 1e-9, worst
+    assert worst[2] < 1e-9 or not unique, worst

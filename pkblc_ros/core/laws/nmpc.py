@@ -24,19 +24,45 @@ optimization and nonlinear model predictive control of processes governed by dif
 algebraic equations", J. Process Control 12(4), 2002; Diehl, Bock, Schloeder, SIAM J. Control
 Optim. 43(5), 2005; Gros, Zanon, Quirynen, Bemporad, Diehl, "From linear to nonlinear MPC:
 bridging the gap via the real-time iteration", Int. J. Control 93(1), 2020): ``sqp_iterations``
-(default 1) SQP steps per control step with CasADi's ``sqpmethod`` (Andersson, Gillis, Horn,
-Rawlings, Diehl, "CasADi: a software framework for nonlinear optimization and optimal control",
-Math. Prog. Comp. 11, 2019), warm started from the previous solution shifted by one control
-period (primal variables and multipliers). The first call, which has no previous solution, starts
-from the reference and takes ``first_iterations`` SQP steps.
+(default 1) SQP steps per control step on the NLP in ``w = (q_0 .. q_H, u_0 .. u_{H-1})``, warm
+started from the previous solution shifted by one control period (primal variables and
+multipliers), the shifted states put on the branch of the measured heading. The first call,
+which has no previous solution, starts from the reference and takes ``first_iterations`` SQP
+steps.
+
+Each SQP step is CasADi's ``sqpmethod`` iteration (Andersson, Gillis, Horn, Rawlings, Diehl,
+"CasADi: a software framework for nonlinear optimization and optimal control", Math. Prog. Comp.
+11, 2019) with the Gauss-Newton Hessian: at the iterate w (multipliers lam) it stops when the
+bounds' violation and the Lagrangian's gradient are both below 1e-9 or the last step was below
+1e-12; otherwise it solves the QP
+
+    min_dw  1/2 dw' 2 J'J dw + grad f' dw   s.t.  lb - (w, g(w)) <= (dw, G dw) <= ub - (w, g(w))
+
+(J the residuals' Jacobian, G the constraints'), takes the step ``t dw`` with t the first of 1,
+0.8, 0.64 that passes the Armijo test on the l1 merit ``f + sigma |violation|_1`` (the third
+whatever its merit; ``sigma = max(sigma, 1.01 |QP multipliers|_inf)``) and moves the multipliers
+to ``(1 - t) lam + t lam_QP``. The QP is solved condensed (Bock and Plitt 1984; Jerez, Kerrigan,
+Constantinides, "A condensed and sparse QP formulation for predictive control", IEEE CDC-ECC
+2011): its equality rows, the dynamics linearised at the iterate ``dq_{k+1} = A_k dq_k + B_k
+du_k + (F(q_k, u_k) - q_{k+1})`` (closed form; the defect in brackets is not zero for a shifted
+warm start) with ``dq_0 = pose - q_0``, make the state steps affine in the control steps, ``dq =
+M du + c``; ``A_k = I + [a_k; 0] e_3'`` (only the heading moves the position), so M's heading
+rows are constant and its position rows running sums. What is left is a dense QP in the 2 H
+control steps: Hessian ``M_u' 2 J'J M_u`` (``M_u = [M; I]``), the box as simple bounds, the rims
+and rates as rows, no equality. Its solution is the full QP's control step; the state step is
+``M du + c``, and the multipliers of the dynamics and of ``q_0`` follow from the full QP's
+stationarity in the states, a backward (adjoint) recursion. The result is the full-space SQP
+iterate to rounding (a test runs CasADi's sqpmethod on the full NLP next to it).
 
 The cost is a sum of squared residuals (``2 (1 - cos(a - b)) = (cos a - cos b)^2 + (sin a -
 sin b)^2``) and the QP's Hessian is its Gauss-Newton approximation ``2 J^T J`` (Gros et al.
-2020): free of the multipliers and, for positive weights, positive definite, so each SQP
-step's QP is strictly convex, has one solution, and that solution is a continuous function of
-the pose, the reference and the warm start. The QP is solved by DAQP (Arnstroem, Bemporad,
-Axehill, "A dual active-set solver for embedded quadratic programming using recursive LDL^T
-updates", IEEE Trans. Autom. Control 67(8), 2022), which starts every solve afresh: the command
+2020): free of the multipliers and, for positive weights, positive definite (the condensed one
+too: it contains the control weights' block), so each SQP step's QP is strictly convex, has one
+solution, and that solution is a continuous function of the pose, the reference and the warm
+start. The condensed QP is solved by DAQP (Arnstroem, Bemporad, Axehill, "A dual active-set
+solver for embedded quadratic programming using recursive LDL^T updates", IEEE Trans. Autom.
+Control 67(8), 2022) through CasADi's ``conic`` interface, its arrays shared in place (a
+``FunctionBuffer``). DAQP starts every solve afresh from the unconstrained minimum: the command
 is a function of the call's inputs and the law's state only, never of the solver's earlier calls
 (a qpOASES hot start would carry the previous call's working set, of another robot in a batch).
 The step is thereby continuous in its inputs: the node's odometry and spline reference, a few
@@ -152,7 +178,8 @@ class _Qp:
 
 
 class Nmpc(Law[NmpcParams]):
-    """Multiple-shooting NMPC, solved by Gauss-Newton real-time iteration (condensed QP, DAQP)."""
+    """Multiple-shooting NMPC, solved by Gauss-Newton real-time iteration (the SQP step's QP
+    condensed onto the controls, DAQP)."""
 
     name = 'nmpc'
     Params = NmpcParams
@@ -186,8 +213,13 @@ class Nmpc(Law[NmpcParams]):
                         self._su[2] * (eye - np.eye(2 * hz, k=-2))[0::2],
                         self._su[3] * (eye - np.eye(2 * hz, k=-2))[1::2]], axis=1)
         self._d_c = d_c.reshape(4 * hz, 2 * hz)
-        self._h_c = self._d_c.T @ self._d_c
         self._d_c2t = np.ascontiguousarray(2.0 * self._d_c.T)
+        # twice the Gauss-Newton weights of the states' steps |d residual / d state|^2: sp^2 on
+        # the position, sh^2 (sin^2 + cos^2) = sh^2 on the heading
+        self._w2 = 2.0 * np.stack([self._sp ** 2, self._sp ** 2, self._sh ** 2], axis=1).ravel()
+        # the constant part of the condensed Hessian: the controls' and the headings' blocks
+        self._h_const = 2.0 * (self._d_c.T @ self._d_c
+                               + (self._m_theta.T * self._sh ** 2) @ self._m_theta)
         # where B_k (2 x 2, row-major) goes in the (H, 2, 2 H) increments of M's position rows
         k, i, j = np.meshgrid(np.arange(hz), np.arange(2), np.arange(2), indexing='ij')
         self._b_at = ((k * 2 + i) * 2 * hz + 2 * k + j).ravel()
@@ -382,11 +414,7 @@ class Nmpc(Law[NmpcParams]):
         np.multiply(h, cm, out=b[:, 0, 0])
         np.multiply(h, sm, out=b[:, 1, 0])
         np.multiply(0.5 * h, a, out=b[:, :, 1])
-        # the Gauss-Newton weights of the states' steps: |d residual / d state|^2
-        weight = np.empty((hz + 1, 3))
-        weight[:, :2] = self._sp[:, None] ** 2
-        weight[:, 2] = self._sh ** 2 * (c * c + s * s)
-        ev.update(q=q, dyn=dyn, gf=gf, a=a, b=b, weight=weight.ravel())
+        ev.update(q=q, dyn=dyn, gf=gf, a=a, b=b)
         return ev
 
     def _qp_step(self, w: FloatArray, ev: dict[str, Any], lbz: FloatArray,
@@ -412,21 +440,22 @@ class Nmpc(Law[NmpcParams]):
         m[:, 2] = self._m_theta
         m[0, :2] = 0.0
         m[1:, :2] = np.cumsum(inc, axis=0)
-        # c: the start's offset and the defects carried along
-        defect = -ev['dyn']
+        # c: the start's offset and the defects F(q_k, u_k) - q_{k+1} carried along
+        dyn = ev['dyn']
         c = np.empty((hz + 1, 3))
         c[0] = lbz[:3] - q[0]
-        np.cumsum(defect[:, 2], out=c[1:, 2])
-        c[1:, 2] += c[0, 2]
-        np.cumsum(a * c[:-1, 2:] + defect[:, :2], axis=0, out=c[1:, :2])
+        np.cumsum(dyn[:, 2], out=c[1:, 2])
+        np.subtract(c[0, 2], c[1:, 2], out=c[1:, 2])
+        np.cumsum(a * c[:-1, 2:] - dyn[:, :2], axis=0, out=c[1:, :2])
         c[1:, :2] += c[0, :2]
+        x_p = m[:, :2] * self._sp[:, None, None]
         m = m.reshape(nq, nu)
         c = c.ravel()
-        g_q, weight = ev['gf'][:nq], ev['weight']
-        scaled = m * np.sqrt(weight)[:, None]
+        g_q, w2 = ev['gf'][:nq], self._w2
+        x_p = x_p.reshape(2 * (hz + 1), nu)
         qp = self._solver()
-        qp.h[:] = 2.0 * (scaled.T @ scaled + self._h_c)
-        qp.g[:] = m.T @ (g_q + 2.0 * weight * c) + ev['gf'][nq:]
+        qp.h[:] = 2.0 * (x_p.T @ x_p) + self._h_const
+        qp.g[:] = m.T @ (g_q + w2 * c) + ev['gf'][nq:]
         u = w[nq:]
         qp.lbx[:] = lbz[nq:self._nw] - u
         qp.ubx[:] = ubz[nq:self._nw] - u
@@ -436,7 +465,7 @@ class Nmpc(Law[NmpcParams]):
         du, lam_u, lam_a = qp.solve()
         dq = m @ du + c
         # multipliers mu_k of q_{k+1} - F(q_k, u_k) = 0: mu_{k-1} = A_k' mu_k - grad_{q_k}
-        grad = (g_q + 2.0 * weight * dq).reshape(hz + 1, 3)
+        grad = (g_q + w2 * dq).reshape(hz + 1, 3)
         mu = np.empty((hz, 3))
         np.cumsum(grad[:0:-1, :2], axis=0, out=mu[::-1, :2])
         mu[:, :2] *= -1.0
