@@ -167,9 +167,9 @@ class _Qp:
         self._buf, self._eval = _qp_solver(nu, na).buffer()
         args = (self.h, self.g, self._a, self.lba, self.uba, self.lbx, self.ubx) + self._unused
         for i, arr in enumerate(args):           # h, g, a, lba, uba, lbx, ubx, x0, lam_x0, lam_a0
-            self._buf.set_arg(i, memoryview(arr))
+            self._buf.set_arg(i, arr.data)
         for i, arr in ((0, self.x), (2, self.lam_a), (3, self.lam_x)):   # x, cost, lam_a, lam_x
-            self._buf.set_res(i, memoryview(arr))
+            self._buf.set_res(i, arr.data)
 
     def solve(self) -> tuple[FloatArray, FloatArray, FloatArray]:
         """The solution and the multipliers of the bounds and of the rows (copies)."""
@@ -449,13 +449,12 @@ class Nmpc(Law[NmpcParams]):
         np.cumsum(a * c[:-1, 2:] - dyn[:, :2], axis=0, out=c[1:, :2])
         c[1:, :2] += c[0, :2]
         x_p = m[:, :2] * self._sp[:, None, None]
-        m = m.reshape(nq, nu)
-        c = c.ravel()
+        m_flat, c_flat = m.reshape(nq, nu), c.ravel()
         g_q, w2 = ev['gf'][:nq], self._w2
         x_p = x_p.reshape(2 * (hz + 1), nu)
         qp = self._solver()
         qp.h[:] = 2.0 * (x_p.T @ x_p) + self._h_const
-        qp.g[:] = m.T @ (g_q + w2 * c) + ev['gf'][nq:]
+        qp.g[:] = m_flat.T @ (g_q + w2 * c_flat) + ev['gf'][nq:]
         u = w[nq:]
         qp.lbx[:] = lbz[nq:self._nw] - u
         qp.ubx[:] = ubz[nq:self._nw] - u
@@ -463,7 +462,7 @@ class Nmpc(Law[NmpcParams]):
         qp.lba[:] = lbz[self._nw + 3 * hz:] - rows
         qp.uba[:] = ubz[self._nw + 3 * hz:] - rows
         du, lam_u, lam_a = qp.solve()
-        dq = m @ du + c
+        dq = m_flat @ du + c_flat
         # multipliers mu_k of q_{k+1} - F(q_k, u_k) = 0: mu_{k-1} = A_k' mu_k - grad_{q_k}
         grad = (g_q + w2 * dq).reshape(hz + 1, 3)
         mu = np.empty((hz, 3))
