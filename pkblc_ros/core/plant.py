@@ -215,6 +215,48 @@ def predict_pose(pose: FloatArray, commands: Sequence[FloatArray], dt: float) ->
     return out
 
 
+class _Predictor:
+    """The delay predictor of every predicting row of a batch at once (protocol v3).
+
+    Row i predicts from the measurement of step k - d_s[i] over its loop delay L_i = d_s[i] +
+    d_a[i] with the commands of steps k - L_i .. k - 1, in that order (:func:`predict_pose`).
+    The rows are held sorted by L, longest first, so the rows still integrating at the m-th
+    oldest command of the longest window are a prefix: one :func:`integrate_arc` call per
+    command of the longest window for all rows, each row's arithmetic the same as alone.
+    """
+
+    def __init__(self, ds_row: np.ndarray, da_row: np.ndarray, mask: np.ndarray) -> None:
+        rows = np.flatnonzero(mask)
+        span = ds_row[rows] + da_row[rows]
+        order = np.argsort(-span, kind='stable')
+        self.sorted = rows[order]
+        self.ds = ds_row[self.sorted]
+        spans = span[order]
+        self.longest = int(spans[0]) if rows.size else 0
+        self.active = [int(np.count_nonzero(spans >= self.longest - m))
+                       for m in range(self.longest)]
+        self.position = np.full(ds_row.shape[0], -1, dtype=np.intp)
+        self.position[self.sorted] = np.arange(rows.size)
+
+    def poses(self, plant: PlantStepper, k: int, dt: float) -> FloatArray | None:
+        """The predicted poses of step k of the predicting rows (in :attr:`sorted` order)."""
+        if not self.sorted.size:
+            return None
+        rows = self.sorted
+        pose = plant.meas_ring[(k - self.ds) % plant.meas_depth, rows]
+        for m, count in enumerate(self.active):
+            i = k - self.longest + m
+            cmd = plant.cmd_ring[i % plant.depth, rows[:count]]
+            pose[:count] = integrate_arc(pose[:count], cmd, dt)
+        return pose
+
+    def rows(self, predicted: FloatArray | None, idx: np.ndarray) -> FloatArray:
+        """The predicted poses of the batch rows ``idx``."""
+        assert predicted is not None
+        out: FloatArray = predicted[self.position[idx]]
+        return out
+
+
 @dataclasses.dataclass(frozen=True)
 class PlantBlock:
     """Consecutive rows ``rows`` of a batch that share one plant, one robot (its rate limits) and,
@@ -441,6 +483,7 @@ def simulate_plant(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
         groups.setdefault((int(ds_row[i]), int(lead_row[i])), []).append(i)
     calls = [(d_s, lead, np.asarray(idx, dtype=np.intp)) for (d_s, lead), idx in groups.items()]
     whole = len(calls) == 1
+    predictor = _Predictor(ds_row, da_row, lead_row >= 0)
     lead_max = max(0, int(lead_row.max()))
     table = reference_table(trajectory, dt, k_total + lead_max)
     rows = table.rows()
@@ -465,21 +508,20 @@ def simulate_plant(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
         if hist_pose is not None:
             hist_pose[:, k] = plant.pose
         plant.sense(k)
+        predicted = predictor.poses(plant, k, dt)
         raw = zero_cmd.copy() if not whole else zero_cmd
         new_state: dict[str, np.ndarray] | None = None
         for gi, (d_s, lead, idx) in enumerate(calls):
             if k < d_s:
                 continue
             j = k - d_s
-            seen = plant.measurement(j)
-            if not whole:
-                seen = seen[idx]
             if lead >= 0:                      # the predictor, over d_s + d_a = d_s + lead
-                d_a = lead
-                hist = [plant.command(i) if whole else plant.command(i)[idx]
-                        for i in range(j - d_a, k)]
-                seen = predict_pose(seen, hist, dt)
-                j = k + d_a
+                seen = predictor.rows(predicted, idx)
+                j = k + lead
+            else:
+                seen = plant.measurement(j)
+                if not whole:
+                    seen = seen[idx]
             sample = rows[j]
             ref = Reference(t=sample.t, sample=sample, trajectory=trajectory)
             sub = state if whole else {key: v[idx] for key, v in state.items()}

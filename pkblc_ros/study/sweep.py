@@ -12,7 +12,8 @@ measurement with white noise, no slip, so the delay's effect stands alone) with
 
 Each setting is a scenario of an ordinary study run (the same runner, batches and seeds: common
 random numbers across laws and settings), over the sweep's trajectories and trials. Outputs:
-``sweep.csv`` (mean RMSE and steady-state RMSE per law and setting), Figure 4 (RMSE against delay,
+``sweep.csv`` (mean RMSE and steady-state RMSE per law and setting), ``timing.csv`` (the
+wall-clock figures of its work units, as a study writes them), Figure 4 (RMSE against delay,
 log scale, one line per law; dashed: with the predictor), Figure 5 (RMSE against lag), and the
 delay margins: the smallest swept delay at which a law's mean RMSE exceeds 0.25 m or a run
 diverges (a non-finite metric or a final error above 1 m).
@@ -326,6 +327,7 @@ def run_sweep(config: StudyConfig, out: Path, *, trials: int = 4,
     rows = summarize(result, points)
     out.mkdir(parents=True, exist_ok=True)
     (out / 'sweep.csv').write_text(sweep_csv(rows), encoding='utf-8')
+    (out / 'timing.csv').write_text(report.timing_csv(result), encoding='utf-8')
     (out / 'margins.md').write_text('# Delay margins\n\n' + margins_markdown(result, rows),
                                     encoding='utf-8')
     write_figures(result, rows, out)

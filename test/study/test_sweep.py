@@ -47,7 +47,7 @@ def test_sweep_writes_its_files_and_page_section(tmp_path, monkeypatch):
     result, rows = sweep.run_sweep(cfg, tmp_path / 'out', trials=2, trajectories=('circle',),
                                    workers=1, docs=page, progress=False, command='cmd')
     assert len(rows) == 1 * (1 + 2 * 2 + 1)
-    for name in ('sweep.csv', 'margins.md') + sweep.FIGURES:
+    for name in ('sweep.csv', 'timing.csv', 'margins.md') + sweep.FIGURES:
         assert (tmp_path / 'out' / name).stat().st_size > 0
     text = page.read_text()
     assert 'old' not in text and text.endswith('tail\n') and '## Delay and lag sweeps' in text
