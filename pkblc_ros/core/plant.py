@@ -220,37 +220,47 @@ class _Predictor:
 
     Row i predicts from the measurement of step k - d_s[i] over its loop delay L_i = d_s[i] +
     d_a[i] with the commands of steps k - L_i .. k - 1, in that order (:func:`predict_pose`).
-    The rows are held sorted by L, longest first, so the rows still integrating at the m-th
-    oldest command of the longest window are a prefix: one :func:`integrate_arc` call per
-    command of the longest window for all rows, each row's arithmetic the same as alone.
+    All rows run over the longest window L at once, a row's steps before its own window with a
+    zero command, which moves nothing (``x + 0.0 = x``). The arcs of :func:`integrate_arc` are
+    chained by running sums along the window (``cumsum`` adds in order, so each row's sums are
+    the same additions as its arcs one by one): the same numbers as the loop.
     """
 
     def __init__(self, ds_row: np.ndarray, da_row: np.ndarray, mask: np.ndarray) -> None:
-        rows = np.flatnonzero(mask)
-        span = ds_row[rows] + da_row[rows]
-        order = np.argsort(-span, kind='stable')
-        self.sorted = rows[order]
-        self.ds = ds_row[self.sorted]
-        spans = span[order]
-        self.longest = int(spans[0]) if rows.size else 0
-        self.active = [int(np.count_nonzero(spans >= self.longest - m))
-                       for m in range(self.longest)]
+        self.rows = np.flatnonzero(mask)
+        span = ds_row[self.rows] + da_row[self.rows]
+        self.ds = ds_row[self.rows]
+        self.longest = int(span.max()) if self.rows.size else 0
+        steps = np.arange(self.longest)[:, None]
+        self.idle = steps < (self.longest - span)[None, :]        # (L, P): before the window
         self.position = np.full(ds_row.shape[0], -1, dtype=np.intp)
-        self.position[self.sorted] = np.arange(rows.size)
+        self.position[self.rows] = np.arange(self.rows.size)
 
     def poses(self, plant: PlantStepper, k: int, dt: float) -> FloatArray | None:
-        """The predicted poses of step k of the predicting rows (in :attr:`sorted` order)."""
-        if not self.sorted.size:
+        """The predicted poses of step k of the predicting rows (in :attr:`rows` order)."""
+        if not self.rows.size:
             return None
-        rows = self.sorted
+        rows, big = self.rows, self.longest
         pose = plant.meas_ring[(k - self.ds) % plant.meas_depth, rows]
-        for m, count in enumerate(self.active):
-            i = k - self.longest + m
-            cmd = plant.cmd_ring[i % plant.depth, rows[:count]]
-            pose[:count] = integrate_arc(pose[:count], cmd, dt)
-        return pose
+        if not big:
+            return pose
+        slots = (k - big + np.arange(big)) % plant.depth
+        cmd = plant.cmd_ring[slots[:, None], rows[None, :]]            # (L, P, 2)
+        cmd[self.idle] = 0.0
+        h = 0.5 * dt * cmd[..., 1]
+        c = dt * cmd[..., 0] * sinc(h / np.pi)
+        chain = np.empty((3, big + 1, rows.size))
+        chain[:, 0] = pose.T
+        np.multiply(h, 2.0, out=chain[2, 1:])
+        np.cumsum(chain[2], axis=0, out=chain[2])                      # headings
+        mid = chain[2, :-1] + h
+        np.multiply(c, np.cos(mid), out=chain[0, 1:])
+        np.multiply(c, np.sin(mid), out=chain[1, 1:])
+        np.cumsum(chain[:2], axis=1, out=chain[:2])                    # positions
+        out: FloatArray = np.ascontiguousarray(chain[:, -1].T)
+        return out
 
-    def rows(self, predicted: FloatArray | None, idx: np.ndarray) -> FloatArray:
+    def pick(self, predicted: FloatArray | None, idx: np.ndarray) -> FloatArray:
         """The predicted poses of the batch rows ``idx``."""
         assert predicted is not None
         out: FloatArray = predicted[self.position[idx]]
@@ -516,7 +526,7 @@ def simulate_plant(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
                 continue
             j = k - d_s
             if lead >= 0:                      # the predictor, over d_s + d_a = d_s + lead
-                seen = predictor.rows(predicted, idx)
+                seen = predictor.pick(predicted, idx)
                 j = k + lead
             else:
                 seen = plant.measurement(j)
