@@ -6,7 +6,7 @@ import pytest
 
 from pkblc_ros.core.disturbances import Disturbances, make_scenario
 from pkblc_ros.core.laws import make_law
-from pkblc_ros.core.plant import integrate_increment, PlantParams, SensorStreams
+from pkblc_ros.core.plant import integrate_increment, PlantBlock, PlantParams, SensorStreams
 from pkblc_ros.core.robot import integrate_arc, RobotParams
 from pkblc_ros.core.sim import initial_pose, LoopParams, simulate
 from pkblc_ros.core.trajectories import make_trajectory
@@ -146,6 +146,32 @@ def test_batch_equals_single_runs_with_the_whole_chain():
         one = _run(plant, 'noise_slip', robot=robot, trials=(j,), record='metrics')
         assert np.array_equal(batch.pose[i], one.pose[0])
         assert np.array_equal(batch.cmd[i], one.cmd[0])
+
+
+def test_blocks_of_different_delays_and_predictors_equal_each_block_alone():
+    """One batch whose rows have different loop delays, with and without the predictor (the
+    sweep's case: one law call per delay group, every predictor window at once), gives every
+    block's rows bit for bit as that block run alone."""
+    plants = [PlantParams(sensing_delay=0.06, actuation_delay=0.02, predictor='model'),
+              PlantParams(sensing_delay=0.02),
+              PlantParams(sensing_delay=0.2, actuation_delay=0.1, predictor='model'),
+              PlantParams(actuation_delay=0.04, predictor='model'),
+              PlantParams(sensing_delay=0.06, actuation_delay=0.02)]
+    tr = make_trajectory('figure_eight')
+    robot = RobotParams(accel_v=1.0, accel_omega=4.0)
+    trials = (0, 1)
+    blocks = [PlantBlock(slice(2 * i, 2 * i + 2), p, robot) for i, p in enumerate(plants)]
+    n = 2 * len(plants)
+    dist = Disturbances(make_scenario('noise'), trajectory='figure_eight', trials=trials * 5,
+                        base_seed=4)
+    batch = simulate(make_law('lqr', robot=robot), tr, initial_pose(tr, LoopParams(), n),
+                     disturbances=dist, robot=robot, steps=STEPS, record='full', plant=blocks)
+    for i, p in enumerate(plants):
+        one = _run(p, 'noise', law='lqr', robot=robot, trials=trials)
+        rows = slice(2 * i, 2 * i + 2)
+        assert np.array_equal(batch.pose[rows], one.pose)
+        assert np.array_equal(batch.cmd[rows], one.cmd)
+        assert np.array_equal(batch.pose_meas[rows], one.pose_meas, equal_nan=True)
 
 
 def test_sensor_streams_are_per_trial_and_seeded():
