@@ -27,8 +27,9 @@ from pkblc_ros.errors import ConfigError
 CHUNK = 1024
 """Most steps drawn per generator call. Not part of the streams' definition: numpy Generators draw
 sequentially, so any chunk size gives the same numbers (a test checks it)."""
-CHUNK_ELEMENTS = 8_000_000
-"""Memory bound of one stream's chunk (64 MB of float64): large batches use shorter chunks."""
+CHUNK_ELEMENTS = 4_000_000
+"""Memory bound of one stream's chunk (32 MB of float64, held twice: as drawn and step-major):
+large batches use shorter chunks."""
 
 _NOISE_STREAM, _SLIP_STREAM = 0, 1
 
@@ -94,9 +95,11 @@ class ActuationModel(Protocol):
 class _Chunked:
     """Per-robot standard normals of shape (cols,) per step, drawn many steps per generator call.
 
-    Each robot's block is contiguous (``out=`` fills it in place); a step reads one row per robot.
-    ``transform`` (in place, elementwise) turns each drawn chunk into what a step needs, e.g. the
-    scaled noise: the same values as applying it step by step, in one numpy call per chunk.
+    Each robot's block is contiguous (``out=`` fills it in place); ``transform`` (in place,
+    elementwise) turns each drawn chunk into what a step needs, e.g. the scaled noise: the same
+    values as applying it step by step, in one numpy call per chunk. The chunk is then copied
+    step-major once, so a step reads one contiguous ``(N, cols)`` block instead of one strided
+    row per robot (at large N a gather from N cache lines per step).
     """
 
     def __init__(self, gens: Sequence[np.random.Generator], cols: int,
@@ -109,6 +112,7 @@ class _Chunked:
         self._first = 0
         self._next = 0
         self._raw = np.empty((len(self._gens), self.chunk, cols))
+        self._steps = np.empty((self.chunk, len(self._gens), cols))
 
     def at(self, k: int) -> FloatArray:
         if k < self._first:
@@ -118,8 +122,9 @@ class _Chunked:
                 g.standard_normal(out=self._raw[i])
             if self._transform is not None:
                 self._transform(self._raw)
+            np.copyto(self._steps, self._raw.transpose(1, 0, 2))
             self._first, self._next = self._next, self._next + self.chunk
-        return self._raw[:, k - self._first, :]
+        return self._steps[k - self._first]
 
 
 class GaussianNoise:
