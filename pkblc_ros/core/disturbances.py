@@ -124,7 +124,8 @@ class _Chunked:
                 self._transform(self._raw)
             np.copyto(self._steps, self._raw.transpose(1, 0, 2))
             self._first, self._next = self._next, self._next + self.chunk
-        return self._steps[k - self._first]
+        out: FloatArray = self._steps[k - self._first]
+        return out
 
 
 class GaussianNoise:

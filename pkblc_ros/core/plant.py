@@ -241,7 +241,7 @@ class _Predictor:
         if not self.rows.size:
             return None
         rows, big = self.rows, self.longest
-        pose = plant.meas_ring[(k - self.ds) % plant.meas_depth, rows]
+        pose: FloatArray = plant.meas_ring[(k - self.ds) % plant.meas_depth, rows]
         if not big:
             return pose
         slots = (k - big + np.arange(big)) % plant.depth
