@@ -13,8 +13,9 @@ One control step, horizon H steps of the control period dt (Nav2: ``model_dt`` s
 control period), nominal sequence ``u_j = (v_j, omega_j)``, j = 0..H-1:
 
 1. Samples ``U^k_j = clip(u_j + eps^k_j)``, ``eps ~ N(0, diag(std_v^2, std_omega^2))``, clipped
-   like the robot clips a command (|v|, |omega|, then each wheel speed; Nav2 bounds its noises
-   the same way) and ``eps^k`` recomputed as ``U^k - u`` (the bounded noise).
+   like the robot clips a command (|v|, |omega|, then each wheel speed, whose round trip is
+   evaluated only where a wheel exceeds the rim limit; Nav2 bounds its noises the same way) and
+   ``eps^k`` recomputed as ``U^k - u`` (the bounded noise).
 2. Rollout from the measured pose, each step along its mid-step heading (the protocol's arc
    without its sinc(omega dt / 2) chord factor, 1 - 1e-4 at the largest turn rate): poses
    ``q^k_{j+1}``. The samples, their costs per step and their weighted mean are evaluated in
@@ -23,7 +24,11 @@ control period), nominal sequence ``u_j = (v_j, omega_j)``, j = 0..H-1:
    into that frame in float64 (positions rotated by -theta, headings wrapped relative to it):
    the costs are the same in exact arithmetic, and the float32 work no longer depends on the
    branch of the measured heading (theta and theta + 2 pi, as a quaternion sends it, give the
-   same command).
+   same command). The mid-step headings are the running sums of ``(w_{j-1} + w_j) dt / 2``
+   (``w_{-1} = 0``), the positions ``dt`` times the running sums of ``v (cos, sin)(heading)``;
+   each robot's terms (its reference in its body frame, the heading critic's ``(cos, sin)`` of
+   the reference heading, the effort critic's centres, see below) are evaluated in float64 once
+   per call for every robot of the call, elementwise, then rounded to float32.
 3. Cost of sample k, with the reference ``(x_d, y_d)`` at ``t + (j+1) dt`` (poses),
    ``theta_d`` at mid-step ``t + (j + 1/2) dt`` (the heading the step moves along) and
    ``(v_d, omega_d)`` at ``t + j dt`` (commands)::
@@ -125,7 +130,12 @@ def bound_commands(v: npt.NDArray[Any], omega: npt.NDArray[Any], robot: RobotPar
                    ) -> tuple[npt.NDArray[Any], npt.NDArray[Any]]:
     """Clip (v, omega) arrays of any shape as the robot does (box, then each wheel speed), in
     their own dtype; the inputs are overwritten. ``work``, of shape ``(2,) + v.shape`` and v's
-    dtype, holds the wheel speeds if given."""
+    dtype, is used for the wheel test if given.
+
+    Like :func:`~pkblc_ros.core.robot.saturate`, the wheel round trip (wheel speeds, clipped,
+    back to (v, omega)) is evaluated only where a wheel exceeds the rim limit, i.e. where
+    ``|v| + |omega| L / 2 > r wheel_speed_max`` (in floating point the larger wheel speed is
+    exactly that sum); every other element keeps its box-clipped value bit for bit."""
     np.clip(v, -robot.v_max, robot.v_max, out=v)
     np.clip(omega, -robot.omega_max, robot.omega_max, out=omega)
     lim = robot.wheel_speed_max * robot.wheel_radius       # wheel rim speed limit
@@ -133,15 +143,35 @@ def bound_commands(v: npt.NDArray[Any], omega: npt.NDArray[Any], robot: RobotPar
     if robot.v_max + half * robot.omega_max <= lim:
         return v, omega                                     # the box keeps the wheels inside
     wheels = np.empty((2,) + v.shape, dtype=v.dtype) if work is None else work
-    right, left = wheels[0], wheels[1]
-    np.multiply(omega, half, out=left)
-    np.add(v, left, out=right)
-    np.subtract(v, left, out=left)
-    np.clip(wheels, -lim, lim, out=wheels)
-    np.add(right, left, out=v)
-    v *= 0.5
-    np.subtract(right, left, out=omega)
-    omega *= 1.0 / robot.wheel_separation
+    fast, turn = wheels[0], wheels[1]
+    np.abs(v, out=fast)
+    np.abs(omega, out=turn)
+    turn *= half
+    fast += turn                                            # the larger wheel rim speed
+    hit = fast > lim
+    if not hit.any():
+        return v, omega
+    if v.flags.c_contiguous and omega.flags.c_contiguous:
+        at = np.flatnonzero(hit)                            # a few elements: index them
+        v_flat, w_flat = v.reshape(-1), omega.reshape(-1)
+        vh, wh = v_flat[at], w_flat[at]
+    else:
+        vh, wh = v[hit], omega[hit]
+    left = wh * half
+    right = vh + left
+    left = vh - left
+    np.clip(right, -lim, lim, out=right)
+    np.clip(left, -lim, lim, out=left)
+    vh = right + left
+    vh *= 0.5
+    wh = right - left
+    wh *= 1.0 / robot.wheel_separation
+    if v.flags.c_contiguous and omega.flags.c_contiguous:
+        v_flat[at] = vh
+        w_flat[at] = wh
+    else:
+        v[hit] = vh
+        omega[hit] = wh
     return v, omega
 
 
@@ -220,19 +250,15 @@ class Mppi(Law[MppiParams]):
             ff[:, 0] = v_ff[:h]
             ff[:, 1] = w_ff[:h]
             seq = np.where(fresh[:, None, None], ff[None], seq)
-        terms = _Terms(xy_d=np.stack([np.asarray(fut.x, dtype=np.float64)[2::2],
-                                      np.asarray(fut.y, dtype=np.float64)[2::2]]),
-                       th_mid=np.asarray(fut.theta, dtype=np.float64)[1::2],
-                       ff=np.stack([v_ff[:h], w_ff[:h]]))
+        rows32 = self._rows(pose, seq, state['last'], fut, v_ff[:h], w_ff[:h], dt)
         counts = state['count']
-        last = state['last']
         new = np.empty((n, h, 2))
         for c in np.unique(counts):               # one noise draw per call number
             rows = np.flatnonzero(counts == c)
             eps = self.noise(int(c))
             for lo in range(0, len(rows), CHUNK_ROWS):
                 r = rows[lo:lo + CHUNK_ROWS]
-                new[r] = self._update(pose[r], seq[r], last[r], eps, terms, dt)
+                new[r] = self._update(rows32.take(r), eps, dt)
         cmd = stack_cmd(new[:, 0, 0].copy(), new[:, 0, 1].copy())
         shifted = np.empty_like(new)
         shifted[:, :-1] = new[:, 1:]
@@ -247,16 +273,55 @@ class Mppi(Law[MppiParams]):
         p = self.params
         return p.w_effort if p.w_effort > 0.0 else 1.0
 
-    def _update(self, pose: FloatArray, seq: FloatArray, last: FloatArray,
-                eps: npt.NDArray[np.float32], terms: _Terms, dt: float) -> FloatArray:
+    def _rows(self, pose: FloatArray, seq: FloatArray, last: FloatArray, fut: Any,
+              v_ff: FloatArray, w_ff: FloatArray, dt: float) -> _Rows:
+        """The per-robot terms of a call in float64, then float32 (elementwise: a robot's
+        values do not depend on the batch): the nominal sequences, the reference in each measured
+        pose's body frame, the heading critic's factors and the effort critic's centres."""
+        p = self.params
+        f32 = np.float32
+        unit = self._unit
+        n, h = seq.shape[0], seq.shape[1]
+        xd = np.asarray(fut.x, dtype=np.float64)[2::2]
+        yd = np.asarray(fut.y, dtype=np.float64)[2::2]
+        th_mid = np.asarray(fut.theta, dtype=np.float64)[1::2]
+        u = np.empty((2, n, h), dtype=f32)                  # nominal: v, omega
+        u[0] = seq[:, :, 0]
+        u[1] = seq[:, :, 1]
+        c0, s0 = np.cos(pose[:, 2])[:, None], np.sin(pose[:, 2])[:, None]
+        dx = xd[None] - pose[:, 0, None]
+        dy = yd[None] - pose[:, 1, None]
+        ref = np.empty((2, n, h, 1), dtype=f32)            # body-frame reference / dt
+        ref[0, :, :, 0] = (c0 * dx + s0 * dy) / dt
+        ref[1, :, :, 0] = (c0 * dy - s0 * dx) / dt
+        head = None
+        if p.w_theta > 0.0:                                 # -w_theta (cos, sin)(theta_d - theta)
+            rel = wrap(th_mid[None] - pose[:, 2, None])     # (n, H)
+            weight = -p.w_theta / unit
+            head = np.empty((2, n, h, 1), dtype=f32)
+            head[0, :, :, 0] = weight * np.cos(rel)
+            head[1, :, :, 0] = weight * np.sin(rel)
+        g = p.gamma * np.array([1.0 / (p.std_v * p.std_v), 1.0 / (p.std_omega * p.std_omega)])
+        u64 = u.astype(np.float64)
+        ff = np.stack([v_ff, w_ff])
+        quad = None
+        if p.w_effort > 0.0:
+            # w_e (U - u_ff)^2 + g u (U - u) = w_e (U - c)^2 + const, c = u_ff - g u / (2 w_e)
+            quad = (ff[:, None] - (0.5 / p.w_effort) * g[:, None, None] * u64).astype(f32)
+        elif p.gamma > 0.0:                                 # g u . U without the constant
+            quad = (g[:, None, None] * u64).astype(f32)
+        return _Rows(u=u, ref=ref, head=head, quad=None if quad is None else quad[..., None],
+                     last=last.T.astype(f32)[..., None])
+
+    def _update(self, rows: _Rows, eps: npt.NDArray[np.float32], dt: float) -> FloatArray:
         """The new nominal sequences ``(m, H, 2)`` of m robots sharing the noise ``eps``."""
         p = self.params
-        m = pose.shape[0]
+        u = rows.u
+        m = u.shape[1]
         shape = (2, m, p.horizon, p.samples)
-        u = np.moveaxis(seq, 2, 0).astype(np.float32)   # nominal (2, m, H): v, omega
         vw = np.add(u[..., None], eps[:, None], out=_scratch('vw', shape))   # the samples
         bound_commands(vw[0], vw[1], self.robot, _scratch('a', shape))
-        cost = self._cost(pose, u, vw, terms, last, dt)
+        cost = self._cost(rows, vw, dt)
         cost -= cost.min(axis=1, keepdims=True)
         cost *= -self._unit / p.temperature
         weights = np.exp(cost)
@@ -268,12 +333,10 @@ class Mppi(Law[MppiParams]):
         new[:, :, 1] = mean[1]
         return new
 
-    def _cost(self, pose: FloatArray, u: npt.NDArray[np.float32],
-              vw: npt.NDArray[np.float32], terms: _Terms, last: FloatArray,
-              dt: float) -> FloatArray:
+    def _cost(self, rows: _Rows, vw: npt.NDArray[np.float32], dt: float) -> FloatArray:
         """S^k of every sample ``(m, K)``, up to a constant per robot (which the weights do not
-        see) and in units of :attr:`_unit`; u is the nominal ``(2, m, H)``, vw the bounded
-        samples ``(2, m, H, K)``, both float32."""
+        see) and in units of :attr:`_unit`; vw holds the bounded samples ``(2, m, H, K)``
+        (float32)."""
         p = self.params
         f32 = np.float32
         unit = self._unit
@@ -281,45 +344,37 @@ class Mppi(Law[MppiParams]):
         v, w = vw[0], vw[1]
         a = _scratch('a', shape)
         b = _scratch('b', shape)
-        # the reference in the body frame of each measured pose (float64, then float32)
-        c0, s0 = np.cos(pose[:, 2])[:, None], np.sin(pose[:, 2])[:, None]
-        dx = terms.xy_d[0][None] - pose[:, 0, None]
-        dy = terms.xy_d[1][None] - pose[:, 1, None]
-        body = np.stack([c0 * dx + s0 * dy, c0 * dy - s0 * dx])           # (2, m, H)
-        rel = wrap(terms.th_mid[None] - pose[:, 2, None])                  # (m, H)
-        head = np.multiply(w, f32(dt), out=a[0])        # heading relative to the measured one
+        # mid-step heading relative to the measured one: dt (sum_{i<j} w_i + w_j / 2), the
+        # running sum of q_0 = w_0 dt / 2, q_j = (w_{j-1} + w_j) dt / 2
+        half = np.multiply(w, f32(0.5 * dt), out=a[1])
+        head = a[0]
+        head[:, 0] = half[:, 0]
+        np.add(half[:, :-1], half[:, 1:], out=head[:, 1:])
         _running_sum('a0', head, 1)
-        head -= np.multiply(w, f32(0.5 * dt), out=a[1])     # mid-step heading
         np.sin(head, out=b[1])
         np.cos(head, out=b[0])                          # b: (cos, sin) of the heading
         xy = np.multiply(b, v, out=a)
         _running_sum('a', xy, 2)                           # position = dt * xy in the body frame
-        xy -= (body / dt).astype(f32)[..., None]
+        xy -= rows.ref
         xy *= xy
         stage = np.add(xy[0], xy[1], out=_scratch('stage', shape[1:]))
         stage *= f32(p.w_pos * dt * dt / unit)
-        if p.w_theta > 0.0:                             # w_theta (1 - cos) without the 1
-            weight = -p.w_theta / unit                  # -w_theta cos(theta_mid - theta_d(mid))
-            b *= (weight * np.stack([np.cos(rel), np.sin(rel)])).astype(f32)[..., None]
+        if rows.head is not None:                       # w_theta (1 - cos) without the 1
+            b *= rows.head                              # -w_theta cos(theta_mid - theta_d(mid))
             stage += b[0]
             stage += b[1]
-        g = p.gamma * np.array([1.0 / (p.std_v * p.std_v), 1.0 / (p.std_omega * p.std_omega)])
-        u64 = u.astype(np.float64)
-        if p.w_effort > 0.0:
-            # w_e (U - u_ff)^2 + g u (U - u) = w_e (U - c)^2 + const, c = u_ff - g u / (2 w_e)
-            centre = terms.ff[:, None] - (0.5 / p.w_effort) * g[:, None, None] * u64
-            err = np.subtract(vw, centre.astype(f32)[..., None], out=a)
-            err *= err
+        if rows.quad is not None:
+            if p.w_effort > 0.0:                        # (U - c)^2
+                err = np.subtract(vw, rows.quad, out=a)
+                err *= err
+            else:                                       # g u . U
+                err = np.multiply(vw, rows.quad, out=a)
             stage += err[0]
             stage += err[1]
-        elif p.gamma > 0.0:                             # g u . U without the constant
-            lin = np.multiply(vw, (g[:, None, None] * u64).astype(f32)[..., None], out=a)
-            stage += lin[0]
-            stage += lin[1]
         if p.w_smooth > 0.0:
             rate = a
             np.subtract(vw[:, :, 1:], vw[:, :, :-1], out=rate[:, :, 1:])
-            np.subtract(vw[:, :, 0], last.T.astype(f32)[..., None], out=rate[:, :, 0])
+            np.subtract(vw[:, :, 0], rows.last, out=rate[:, :, 0])
             rate *= rate
             np.add(rate[0], rate[1], out=rate[0])
             rate[0] *= f32(p.w_smooth / dt / unit)
@@ -329,9 +384,17 @@ class Mppi(Law[MppiParams]):
 
 
 @dataclasses.dataclass(frozen=True)
-class _Terms:
-    """The reference over the horizon, shared by every robot of a call."""
+class _Rows:
+    """The float32 terms of the robots of a call (robot axis 1)."""
 
-    xy_d: FloatArray                    # (2, H) positions at t + (j + 1) dt
-    th_mid: FloatArray                  # (H,) headings at t + (j + 1/2) dt
-    ff: FloatArray                      # (2, H) commands at t + j dt
+    u: npt.NDArray[np.float32]              # (2, n, H) nominal sequences: v, omega
+    ref: npt.NDArray[np.float32]            # (2, n, H, 1) body-frame reference positions / dt
+    head: npt.NDArray[np.float32] | None    # (2, n, H, 1) -w_theta (cos, sin) of its heading
+    quad: npt.NDArray[np.float32] | None    # (2, n, H, 1) effort centres (or g u without effort)
+    last: npt.NDArray[np.float32]           # (2, n, 1) the command sent last
+
+    def take(self, r: npt.NDArray[np.intp]) -> _Rows:
+        """Robots r only."""
+        return _Rows(u=self.u[:, r], ref=self.ref[:, r],
+                     head=None if self.head is None else self.head[:, r],
+                     quad=None if self.quad is None else self.quad[:, r], last=self.last[:, r])
