@@ -115,6 +115,17 @@ class _Chunked:
         self._steps = np.empty((self.chunk, len(self._gens), cols))
 
     def at(self, k: int) -> FloatArray:
+        out: FloatArray = self.block(k)[k - self._first]
+        return out
+
+    @property
+    def first(self) -> int:
+        """The first step of the chunk :meth:`block` last returned."""
+        return self._first
+
+    def block(self, k: int) -> FloatArray:
+        """The drawn (and transformed) chunk holding step k, step-major ``(chunk, robots,
+        cols)`` (step k is its row ``k - first``); valid until a later chunk is read."""
         if k < self._first:
             raise ValueError('disturbance streams are read forward only')
         while k >= self._next:        # skipped chunks are drawn so the stream stays fixed
@@ -124,8 +135,8 @@ class _Chunked:
                 self._transform(self._raw)
             np.copyto(self._steps, self._raw.transpose(1, 0, 2))
             self._first, self._next = self._next, self._next + self.chunk
-        out: FloatArray = self._steps[k - self._first]
-        return out
+        steps: FloatArray = self._steps
+        return steps
 
 
 class GaussianNoise:
@@ -137,6 +148,11 @@ class GaussianNoise:
 
     def measure(self, k: int, pose: FloatArray) -> FloatArray:
         return self._noise.at(k) + pose      # chunks hold sigma * N(0, 1)
+
+    @property
+    def stream(self) -> _Chunked:
+        """The chunked noise sigma * N(0, 1), ``(chunk, robots, 3)``: measured = it + true."""
+        return self._noise
 
 
 class WheelSlip:
@@ -162,6 +178,11 @@ class WheelSlip:
 
     def actuate(self, k: int, cmd: FloatArray) -> FloatArray:
         return (1.0 - self._slip.at(k)) * cmd
+
+    @property
+    def stream(self) -> _Chunked:
+        """The chunked slip s, ``(chunk, robots, 2)``: executed = (1 - s) commanded."""
+        return self._slip
 
 
 class DisturbanceSource(Protocol):

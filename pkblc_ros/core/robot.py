@@ -68,34 +68,51 @@ def saturate(cmd: FloatArray, robot: RobotParams) -> tuple[FloatArray, BoolArray
     Non-finite inputs become a zero command, flagged as saturated, so nothing non-finite reaches
     the actuators (checked once for the whole batch; the per-robot mask only when one is found).
     """
+    lo, hi = _limits(robot)
+    two_r = 2.0 * robot.wheel_radius
+    wmax = robot.wheel_speed_max
+    mag = np.abs(cmd)
+    if (mag <= hi).all():                 # finite and inside the box: no clip of v or omega acts
+        out = cmd.copy()
+        # |2 v| = 2 |v| and |L w| = L |w| exactly: the wheel test below on the magnitudes
+        wheel_hit = (2.0 * mag[:, 0] + robot.wheel_separation * mag[:, 1]) / two_r > wmax
+        if wheel_hit.any():
+            _wheel_clip(out, wheel_hit, robot)
+        return out, wheel_hit
     raw = cmd
     finite = None
     if not np.isfinite(cmd).all():
         finite = np.isfinite(cmd[:, 0]) & np.isfinite(cmd[:, 1])
         raw = np.where(finite[:, None], cmd, 0.0)
-    lo, hi = _limits(robot)
     out = clip(raw, lo, hi)                              # [v, omega] clipped
     touched = out != raw
     saturated = touched[:, 0] | touched[:, 1]
-    two_v = 2.0 * out[:, 0]
-    lw = robot.wheel_separation * out[:, 1]
-    two_r = 2.0 * robot.wheel_radius
-    wmax = robot.wheel_speed_max
     # max(|2v + L w|, |2v - L w|) / 2r = (|2v| + |L w|) / 2r exactly in floating point (rounding
     # is monotonic and sign-symmetric), so this is the test of each wheel speed against the limit
-    wheel_hit = (np.abs(two_v) + np.abs(lw)) / two_r > wmax
+    lw = robot.wheel_separation * out[:, 1]
+    wheel_hit = (np.abs(2.0 * out[:, 0]) + np.abs(lw)) / two_r > wmax
     if wheel_hit.any():
-        w_right = clip((two_v + lw) / two_r, -wmax, wmax)
-        w_left = clip((two_v - lw) / two_r, -wmax, wmax)
-        r = robot.wheel_radius
-        v_w = (r * (w_right + w_left) * 0.5)[wheel_hit]
-        w_w = (r * (w_right - w_left) / robot.wheel_separation)[wheel_hit]
-        out[wheel_hit, 0] = v_w
-        out[wheel_hit, 1] = w_w
+        _wheel_clip(out, wheel_hit, robot)
         saturated |= wheel_hit
     if finite is not None:
         saturated |= ~finite
     return out, saturated
+
+
+def _wheel_clip(out: FloatArray, wheel_hit: BoolArray, robot: RobotParams) -> None:
+    """Rows ``wheel_hit`` of the box-clipped ``out (N, 2)``, in place: each wheel speed clipped,
+    back to (v, omega)."""
+    two_v = 2.0 * out[:, 0]
+    lw = robot.wheel_separation * out[:, 1]
+    two_r = 2.0 * robot.wheel_radius
+    wmax = robot.wheel_speed_max
+    w_right = clip((two_v + lw) / two_r, -wmax, wmax)
+    w_left = clip((two_v - lw) / two_r, -wmax, wmax)
+    r = robot.wheel_radius
+    v_w = (r * (w_right + w_left) * 0.5)[wheel_hit]
+    w_w = (r * (w_right - w_left) / robot.wheel_separation)[wheel_hit]
+    out[wheel_hit, 0] = v_w
+    out[wheel_hit, 1] = w_w
 
 
 def rate_limit(cmd: FloatArray, prev: FloatArray, robot: RobotParams,

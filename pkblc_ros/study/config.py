@@ -219,8 +219,9 @@ class StudyConfig:
         return out
 
 
-class _UniqueKeyLoader(yaml.SafeLoader):
-    """A SafeLoader that rejects duplicate mapping keys (a silent typo source)."""
+class _UniqueKeyLoader(getattr(yaml, 'CSafeLoader', yaml.SafeLoader)):  # type: ignore[misc]
+    """A SafeLoader (libyaml's parser when PyYAML has it) that rejects duplicate mapping keys (a
+    silent typo source)."""
 
 
 def _construct_mapping(loader: yaml.SafeLoader, node: yaml.MappingNode) -> dict[Any, Any]:

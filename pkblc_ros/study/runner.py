@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 
 from pkblc_ros.core.arrays import FloatArray
-from pkblc_ros.core.disturbances import Disturbances, ScenarioParams
+from pkblc_ros.core.disturbances import Disturbances, GaussianNoise, ScenarioParams, WheelSlip
 from pkblc_ros.core.laws import make_law
 from pkblc_ros.core.metrics import ALL_METRIC_NAMES, MetricParams, sim_metrics
 from pkblc_ros.core.plant import PlantBlock, PlantParams, SensorStreams
@@ -161,7 +161,11 @@ class ScenarioBatch:
 
     Each block is handled by its own core :class:`Disturbances`, so row i sees exactly the draws
     it would see in a batch of its scenario alone. The blocks are consecutive and cover the batch
-    in order (as :func:`run_unit` builds them), so a step is one concatenation of the blocks.
+    in order (as :func:`run_unit` builds them). When every block's models are the study's
+    (Gaussian noise, wheel slip) with one chunk size, the blocks' chunks are gathered into one
+    table per chunk of steps: measured = noise + true pose (``-0.0`` for a block without noise,
+    which adds nothing, bit for bit), executed = ``(1 - s)`` commanded (``1.0`` for a block
+    without slip); otherwise a step concatenates the blocks' own results.
     """
 
     def __init__(self, parts: Sequence[tuple[slice, Disturbances]]) -> None:
@@ -173,6 +177,10 @@ class ScenarioBatch:
             start = sl.stop
         self._measure = [(s, d) for s, d in self.parts if d.measurement]
         self._actuate = [(s, d) for s, d in self.parts if d.actuation]
+        self._noise = _Gathered(start, 3, -0.0, [
+            (s, d.measurement) for s, d in self._measure], GaussianNoise, lambda c: c)
+        self._slip = _Gathered(start, 2, 1.0, [
+            (s, d.actuation) for s, d in self._actuate], WheelSlip, lambda c: 1.0 - c)
 
     @property
     def n(self) -> int:
@@ -181,12 +189,46 @@ class ScenarioBatch:
     def measure(self, k: int, pose: FloatArray) -> FloatArray:
         if not self._measure:
             return pose
+        if self._noise.ok:
+            return self._noise.at(k) + pose
         return np.concatenate([d.measure(k, pose[sl]) for sl, d in self.parts])
 
     def actuate(self, k: int, cmd: FloatArray) -> FloatArray:
         if not self._actuate:
             return cmd
+        if self._slip.ok:
+            return self._slip.at(k) * cmd
         return np.concatenate([d.actuate(k, cmd[sl]) for sl, d in self.parts])
+
+
+class _Gathered:
+    """One model type's per-step values of every block of a :class:`ScenarioBatch`, gathered
+    chunk by chunk into one step-major ``(chunk, rows, cols)`` table (``fill`` for the rows of
+    the blocks without the model); ``ok`` is False when a block's models are not exactly one of
+    ``kind`` or the chunk sizes differ (then the batch concatenates per step)."""
+
+    def __init__(self, n: int, cols: int, fill: float, parts: Sequence[tuple[slice, Any]],
+                 kind: Any, value: Callable[[FloatArray], FloatArray]) -> None:
+        self._parts = [(sl, models[0].stream) for sl, models in parts
+                       if len(models) == 1 and type(models[0]) is kind]
+        chunks = {stream.chunk for _, stream in self._parts}
+        self.ok = len(self._parts) == len(parts) and len(chunks) == 1
+        self._chunk = chunks.pop() if self.ok else 0
+        self._value = value
+        self._table = np.full((self._chunk, n, cols), fill) if self.ok else None
+        self._first = 0
+        self._next = 0
+
+    def at(self, k: int) -> FloatArray:
+        table = self._table
+        assert table is not None
+        if not self._first <= k < self._next:
+            for sl, stream in self._parts:
+                table[:, sl] = self._value(stream.block(k))
+                self._first = stream.first
+            self._next = self._first + self._chunk
+        out: FloatArray = table[k - self._first]
+        return out
 
 
 _TRAJ_CACHE: dict[tuple[str, tuple[tuple[str, Any], ...]], Trajectory] = {}

@@ -96,3 +96,26 @@ def test_kept_trace_matches_its_metrics(small_config):
     assert np.sqrt(np.mean(tr['error'] ** 2)) == rmse
     assert tr['pose'].shape == (len(tr['t']), 3) and np.isfinite(tr['V']).all()
     assert not np.array_equal(tr['pose_meas'], tr['pose'])   # the law saw noisy measurements
+
+
+def test_a_batch_across_scenarios_reads_each_block_s_own_streams():
+    """The gathered tables give, bit for bit, what each block's own Disturbances gives, over a
+    chunk boundary (ideal rows measured as the true pose, unslipped rows as commanded)."""
+    from pkblc_ros.core.disturbances import CHUNK, SCENARIOS
+    from pkblc_ros.study.runner import ScenarioBatch
+
+    def blocks():
+        return [(slice(2 * i, 2 * i + 2),
+                 Disturbances(SCENARIOS[name], trajectory='circle', trials=[0, 3], base_seed=5))
+                for i, name in enumerate(('ideal', 'noise_slip', 'noise'))]
+
+    batch, alone = ScenarioBatch(blocks()), blocks()
+    rng = np.random.default_rng(0)
+    for k in (0, 1, CHUNK - 1, CHUNK, CHUNK + 7):
+        pose = rng.standard_normal((6, 3))
+        pose[0, 0] = -0.0
+        cmd = rng.standard_normal((6, 2))
+        for got, want in ((batch.measure(k, pose), [d.measure(k, pose[s]) for s, d in alone]),
+                          (batch.actuate(k, cmd), [d.actuate(k, cmd[s]) for s, d in alone])):
+            want = np.concatenate(want)
+            assert got.tobytes() == want.tobytes()
