@@ -15,6 +15,7 @@ status 2 and one line on stderr naming the problem, before anything is simulated
 from __future__ import annotations
 
 import argparse
+import importlib
 import os
 import signal
 import sys
@@ -95,6 +96,15 @@ def _check_workers(workers: int | None) -> None:
         raise ConfigError(f'--workers with value {workers} must be at least 1')
 
 
+def _import_early(names: Sequence[str]) -> None:
+    """Import modules now if they can be (an error shows where the module is used)."""
+    for name in names:
+        try:
+            importlib.import_module(name)
+        except ImportError:
+            pass
+
+
 def _run(args: argparse.Namespace) -> int:
     from pkblc_ros.study.config import load_config
     _check_workers(args.workers)
@@ -105,8 +115,13 @@ def _run(args: argparse.Namespace) -> int:
         raise ConfigError(f'--out {out} exists and is not a directory')
     from pkblc_ros.study import report
     from pkblc_ros.study.runner import run_study
+    later = []            # imported while the workers run (matplotlib and rerun are slow to load)
+    if config.report.figures and not args.no_figures:
+        later.append('pkblc_ros.study.figures')
+    if config.report.rerun and not args.no_rerun:
+        later.append('pkblc_ros.study.rerun_log')
     result = run_study(config, workers=args.workers, scheduler=args.scheduler,
-                       progress=not args.quiet)
+                       progress=not args.quiet, idle=lambda: _import_early(later))
     report.write_report(result, out)
     if config.report.figures and not args.no_figures:
         from pkblc_ros.study import figures

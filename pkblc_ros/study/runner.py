@@ -346,6 +346,8 @@ class Executor:
             single_threaded_blas()
             methods = multiprocessing.get_all_start_methods()
             ctx = multiprocessing.get_context('forkserver' if 'forkserver' in methods else 'spawn')
+            if 'forkserver' in methods:   # import the worker's modules once, not once per worker
+                ctx.set_forkserver_preload(['pkblc_ros.study.runner'])
             self._pool = cf.ProcessPoolExecutor(max_workers=self.workers, mp_context=ctx,
                                                 initializer=_warm)
         return self
@@ -358,17 +360,22 @@ class Executor:
             self._client.close()
             self._client = None
 
-    def _completed(self, units: Sequence[WorkUnit]) -> Iterator[tuple[int, UnitResult]]:
+    def _completed(self, units: Sequence[WorkUnit],
+                   idle: Callable[[], object] | None) -> Iterator[tuple[int, UnitResult]]:
         order = sorted(range(len(units)), key=lambda i: -units[i].cost)
         if self._client is not None:
             from distributed import as_completed
             futures = {self._client.submit(run_unit, units[i], pure=False, priority=-rank): i
                        for rank, i in enumerate(order)}
+            if idle is not None:
+                idle()
             for fut in as_completed(list(futures)):
                 yield futures[fut], fut.result()
         elif self._pool is not None and len(units) > 1:
             pfutures = {self._pool.submit(run_unit, units[i]): i for i in order}
             try:
+                if idle is not None:
+                    idle()
                 for fut in cf.as_completed(pfutures):
                     yield pfutures[fut], fut.result()
             except BaseException:
@@ -376,15 +383,20 @@ class Executor:
                     fut.cancel()
                 raise
         else:
+            if idle is not None:
+                idle()
             for i, unit in enumerate(units):
                 yield i, run_unit(unit)
 
-    def run(self, units: Sequence[WorkUnit], *, progress: bool = False) -> list[UnitResult]:
-        """Run units; results in unit order, whatever order they finish in."""
+    def run(self, units: Sequence[WorkUnit], *, progress: bool = False,
+            idle: Callable[[], object] | None = None) -> list[UnitResult]:
+        """Run units; results in unit order, whatever order they finish in. ``idle`` is called
+        once the units are submitted, while they run (this process would only wait): e.g. the
+        imports of what comes after."""
         bar = _progress(len(units), progress)
         out: list[UnitResult | None] = [None] * len(units)
         try:
-            for i, res in self._completed(units):
+            for i, res in self._completed(units, idle):
                 out[i] = res
                 bar(1)
         finally:
@@ -395,12 +407,14 @@ class Executor:
 
 
 def execute(units: Sequence[WorkUnit], *, workers: int | None = None,
-            scheduler: str | None = None, progress: bool = True) -> tuple[list[UnitResult], str]:
-    """Run units on a fresh executor; results in unit order, and the executor's description."""
+            scheduler: str | None = None, progress: bool = True,
+            idle: Callable[[], object] | None = None) -> tuple[list[UnitResult], str]:
+    """Run units on a fresh executor; results in unit order, and the executor's description
+    (``idle``: see :meth:`Executor.run`)."""
     ex = Executor(workers=min(workers or default_workers(), max(len(units), 1)),
                   scheduler=scheduler)
     with ex:
-        return ex.run(units, progress=progress), ex.description
+        return ex.run(units, progress=progress, idle=idle), ex.description
 
 
 def _progress(total: int, enabled: bool) -> Callable[..., None]:
@@ -428,11 +442,14 @@ def default_workers() -> int:
 
 
 def run_study(config: StudyConfig, *, workers: int | None = None, scheduler: str | None = None,
-              progress: bool = True, keep: bool = True) -> StudyResult:
-    """Run every (law, trajectory, scenario, trial) of a study."""
+              progress: bool = True, keep: bool = True,
+              idle: Callable[[], object] | None = None) -> StudyResult:
+    """Run every (law, trajectory, scenario, trial) of a study (``idle``: see
+    :meth:`Executor.run`)."""
     start = time.perf_counter()
     units = plan(config, keep=keep)
-    results, executor = execute(units, workers=workers, scheduler=scheduler, progress=progress)
+    results, executor = execute(units, workers=workers, scheduler=scheduler, progress=progress,
+                                idle=idle)
     scen = config.scenario_names
     law, traj, scenario, trial, blocks = [], [], [], [], []
     traces: dict[tuple[str, str, str], dict[str, np.ndarray]] = {}

@@ -119,3 +119,12 @@ def test_a_batch_across_scenarios_reads_each_block_s_own_streams():
                           (batch.actuate(k, cmd), [d.actuate(k, cmd[s]) for s, d in alone])):
             want = np.concatenate(want)
             assert got.tobytes() == want.tobytes()
+
+
+def test_idle_is_called_once_and_changes_nothing(small_config):
+    cfg = load_config(small_config)
+    calls = []
+    with_idle = run_study(cfg, workers=2, progress=False, keep=False,
+                          idle=lambda: calls.append(len(calls)))
+    assert calls == [0]
+    _same(with_idle, run_study(cfg, workers=1, progress=False, keep=False))
