@@ -114,18 +114,28 @@ def _run(args: argparse.Namespace) -> int:
     if out.exists() and not out.is_dir():
         raise ConfigError(f'--out {out} exists and is not a directory')
     from pkblc_ros.study import report
-    from pkblc_ros.study.runner import run_study
+    from pkblc_ros.study.runner import Early, run_study, StudyResult
     later = []            # imported while the workers run (matplotlib and rerun are slow to load)
-    if config.report.figures and not args.no_figures:
+    draw = config.report.figures and not args.no_figures
+    if draw:
         later.append('pkblc_ros.study.figures')
     if config.report.rerun and not args.no_rerun:
         later.append('pkblc_ros.study.rerun_log')
-    result = run_study(config, workers=args.workers, scheduler=args.scheduler,
-                       progress=not args.quiet, idle=lambda: _import_early(later))
-    report.write_report(result, out)
-    if config.report.figures and not args.no_figures:
+    drawn: list[object] = []
+
+    def trace_figures(part: StudyResult) -> None:   # Figures 1-2 while the other units run
         from pkblc_ros.study import figures
-        figures.write_figures(result, out)
+        drawn.extend(figures.write_figures(part, out, slice(0, figures.TRACE_FIGURES)))
+
+    figure_trajectory = config.report.figure_trajectory
+    early = Early(wants=lambda unit: unit.trajectory == figure_trajectory,
+                  then=trace_figures) if draw else None
+    result = run_study(config, workers=args.workers, scheduler=args.scheduler,
+                       progress=not args.quiet, idle=lambda: _import_early(later), early=early)
+    report.write_report(result, out)
+    if draw:
+        from pkblc_ros.study import figures
+        figures.write_figures(result, out, slice(figures.TRACE_FIGURES if drawn else 0, None))
     if config.report.rerun and not args.no_rerun:
         from pkblc_ros.study import rerun_log
         rerun_log.write_recording(result, out / 'study.rrd')

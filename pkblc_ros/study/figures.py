@@ -113,11 +113,17 @@ def figure_rmse(result: StudyResult, path: Path) -> None:
     plt.close(fig)
 
 
-def write_figures(result: StudyResult, out: str | Path) -> list[Path]:
+TRACE_FIGURES = 2
+"""Figures 1 and 2 draw only the traces of the figure trajectory and scenario (so they can be
+drawn from the study of those units alone); Figure 3 draws Table 1."""
+
+
+def write_figures(result: StudyResult, out: str | Path, which: slice = slice(None)
+                  ) -> list[Path]:
+    """Write Figures 1-3 (``which`` of them) into the folder ``out``; their paths."""
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
     paths = [folder / name for name in FIGURES]
-    figure_trajectories(result, paths[0])
-    figure_error(result, paths[1])
-    figure_rmse(result, paths[2])
-    return paths
+    for draw, path in list(zip((figure_trajectories, figure_error, figure_rmse), paths))[which]:
+        draw(result, path)
+    return paths[which]

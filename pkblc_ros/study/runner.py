@@ -24,7 +24,7 @@ import os
 import sys
 import threading
 import time
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Collection, Iterator, Sequence
 from typing import Any
 
 import numpy as np
@@ -360,9 +360,9 @@ class Executor:
             self._client.close()
             self._client = None
 
-    def _completed(self, units: Sequence[WorkUnit],
-                   idle: Callable[[], object] | None) -> Iterator[tuple[int, UnitResult]]:
-        order = sorted(range(len(units)), key=lambda i: -units[i].cost)
+    def _completed(self, units: Sequence[WorkUnit], idle: Callable[[], object] | None,
+                   first: Collection[int]) -> Iterator[tuple[int, UnitResult]]:
+        order = sorted(range(len(units)), key=lambda i: (i not in first, -units[i].cost))
         if self._client is not None:
             from distributed import as_completed
             futures = {self._client.submit(run_unit, units[i], pure=False, priority=-rank): i
@@ -389,15 +389,20 @@ class Executor:
                 yield i, run_unit(unit)
 
     def run(self, units: Sequence[WorkUnit], *, progress: bool = False,
-            idle: Callable[[], object] | None = None) -> list[UnitResult]:
+            idle: Callable[[], object] | None = None, first: Collection[int] = (),
+            done: Callable[[int, UnitResult], object] | None = None) -> list[UnitResult]:
         """Run units; results in unit order, whatever order they finish in. ``idle`` is called
         once the units are submitted, while they run (this process would only wait): e.g. the
-        imports of what comes after."""
+        imports of what comes after. The units ``first`` (indices) are started before the
+        others (each group in decreasing cost); ``done(i, result)`` is called here as each unit
+        finishes."""
         bar = _progress(len(units), progress)
         out: list[UnitResult | None] = [None] * len(units)
         try:
-            for i, res in self._completed(units, idle):
+            for i, res in self._completed(units, idle, first):
                 out[i] = res
+                if done is not None:
+                    done(i, res)
                 bar(1)
         finally:
             bar(0, close=True)
@@ -408,13 +413,16 @@ class Executor:
 
 def execute(units: Sequence[WorkUnit], *, workers: int | None = None,
             scheduler: str | None = None, progress: bool = True,
-            idle: Callable[[], object] | None = None) -> tuple[list[UnitResult], str]:
+            idle: Callable[[], object] | None = None, first: Collection[int] = (),
+            done: Callable[[int, UnitResult], object] | None = None
+            ) -> tuple[list[UnitResult], str]:
     """Run units on a fresh executor; results in unit order, and the executor's description
-    (``idle``: see :meth:`Executor.run`)."""
+    (``idle``, ``first``, ``done``: see :meth:`Executor.run`)."""
     ex = Executor(workers=min(workers or default_workers(), max(len(units), 1)),
                   scheduler=scheduler)
     with ex:
-        return ex.run(units, progress=progress, idle=idle), ex.description
+        return (ex.run(units, progress=progress, idle=idle, first=first, done=done),
+                ex.description)
 
 
 def _progress(total: int, enabled: bool) -> Callable[..., None]:
@@ -441,15 +449,45 @@ def default_workers() -> int:
         return max(1, os.cpu_count() or 1)
 
 
+@dataclasses.dataclass(frozen=True)
+class Early:
+    """Work on part of a study done as soon as that part is: ``wants`` picks the units (they are
+    started first), ``then`` is called once, in this process while the other units run, with the
+    study of those units alone (the rows and traces the whole study has for them)."""
+
+    wants: Callable[[WorkUnit], bool]
+    then: Callable[[StudyResult], object]
+
+
 def run_study(config: StudyConfig, *, workers: int | None = None, scheduler: str | None = None,
               progress: bool = True, keep: bool = True,
-              idle: Callable[[], object] | None = None) -> StudyResult:
+              idle: Callable[[], object] | None = None, early: Early | None = None
+              ) -> StudyResult:
     """Run every (law, trajectory, scenario, trial) of a study (``idle``: see
-    :meth:`Executor.run`)."""
+    :meth:`Executor.run`; ``early``: see :class:`Early`)."""
     start = time.perf_counter()
     units = plan(config, keep=keep)
+    first = [i for i, unit in enumerate(units) if early is not None and early.wants(unit)]
+    got: dict[int, UnitResult] = {}
+
+    def done(i: int, res: UnitResult) -> None:
+        if early is None or i not in pending:
+            return
+        got[i] = res
+        pending.discard(i)
+        if not pending:
+            early.then(_assemble(config, [units[j] for j in first], [got[j] for j in first],
+                                 time.perf_counter() - start, ''))
+
+    pending = set(first)
     results, executor = execute(units, workers=workers, scheduler=scheduler, progress=progress,
-                                idle=idle)
+                                idle=idle, first=pending.copy(), done=done if first else None)
+    return _assemble(config, units, results, time.perf_counter() - start, executor)
+
+
+def _assemble(config: StudyConfig, units: Sequence[WorkUnit], results: Sequence[UnitResult],
+              wall_seconds: float, executor: str) -> StudyResult:
+    """The study of these units (in this order) and their results."""
     scen = config.scenario_names
     law, traj, scenario, trial, blocks = [], [], [], [], []
     traces: dict[tuple[str, str, str], dict[str, np.ndarray]] = {}
@@ -474,4 +512,4 @@ def run_study(config: StudyConfig, *, workers: int | None = None, scheduler: str
     values = np.vstack(blocks) if blocks else np.empty((0, len(ALL_METRIC_NAMES)))
     table = RunTable(law=law, trajectory=traj, scenario=scenario, trial=trial, values=values)
     return StudyResult(config=config, table=table, traces=traces, timing=timing,
-                       wall_seconds=time.perf_counter() - start, executor=executor)
+                       wall_seconds=wall_seconds, executor=executor)

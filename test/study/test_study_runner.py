@@ -11,7 +11,7 @@ from pkblc_ros.core.laws import make_law
 from pkblc_ros.core.metrics import ALL_METRIC_NAMES, sim_metrics
 from pkblc_ros.core.sim import initial_pose, simulate
 from pkblc_ros.study.config import load_config
-from pkblc_ros.study.runner import plan, run_study
+from pkblc_ros.study.runner import Early, plan, run_study
 
 
 def _same(a, b):
@@ -128,3 +128,18 @@ def test_idle_is_called_once_and_changes_nothing(small_config):
                           idle=lambda: calls.append(len(calls)))
     assert calls == [0]
     _same(with_idle, run_study(cfg, workers=1, progress=False, keep=False))
+
+
+def test_early_work_sees_the_study_of_its_units_alone(small_config):
+    cfg = load_config(small_config)
+    traj = cfg.trajectory_names[-1]
+    seen = []
+    res = run_study(cfg, workers=2, progress=False,
+                    early=Early(wants=lambda unit: unit.trajectory == traj, then=seen.append))
+    assert len(seen) == 1
+    part = seen[0]
+    mask = np.asarray(res.table.trajectory) == traj
+    assert set(part.table.trajectory) == {traj} and len(part.table) == mask.sum()
+    assert np.array_equal(part.table.values, res.table.values[mask], equal_nan=True)
+    assert part.traces.keys() == {key for key in res.traces if key[1] == traj}
+    _same(res, run_study(cfg, workers=1, progress=False))
