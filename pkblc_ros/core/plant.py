@@ -57,7 +57,7 @@ from pkblc_ros.core.disturbances import _Chunked, DisturbanceSource, stream_seed
 from pkblc_ros.core.laws.base import Law, Reference
 from pkblc_ros.core.params import Params, spec
 from pkblc_ros.core.robot import integrate_arc, rate_limit, RobotParams, saturate
-from pkblc_ros.core.trajectories import Trajectory
+from pkblc_ros.core.trajectories import RefSample, Trajectory
 from pkblc_ros.errors import ConfigError, ShapeError
 
 if TYPE_CHECKING:   # sim imports this module: its result type only for the annotations
@@ -494,9 +494,12 @@ def simulate_plant(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
     calls = [(d_s, lead, np.asarray(idx, dtype=np.intp)) for (d_s, lead), idx in groups.items()]
     whole = len(calls) == 1
     predictor = _Predictor(ds_row, da_row, lead_row >= 0)
+    at_once = law.row_times and not whole
     lead_max = max(0, int(lead_row.max()))
     table = reference_table(trajectory, dt, k_total + lead_max)
     rows = table.rows()
+    table_cols = [np.asarray(getattr(table, f.name), dtype=np.float64)
+                  for f in dataclasses.fields(RefSample)]
     tr = Traces.make(n, k_total, record, trace_rows)
     rows_t, sel, nf = tr.rows, tr.sel, tr.nf
     hist_pose, hist_cmd, hist_sat, hist_raw = tr.pose, tr.cmd, tr.saturated, tr.raw
@@ -521,8 +524,36 @@ def simulate_plant(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
         predicted = predictor.poses(plant, k, dt)
         raw = zero_cmd.copy() if not whole else zero_cmd
         new_state: dict[str, np.ndarray] | None = None
+        if at_once:               # one call for the rows of every group called at k
+            live = np.flatnonzero(k >= ds_row)
+            if live.size:
+                ahead = lead_row[live] >= 0
+                j_rows = np.where(ahead, k + lead_row[live], k - ds_row[live])
+                seen = plant.meas_ring[(k - ds_row[live]) % plant.meas_depth, live]
+                if ahead.any():
+                    seen[ahead] = predictor.pick(predicted, live[ahead])
+                sample = RefSample(*(col[j_rows] for col in table_cols))
+                times: Any = sample.t
+                every_row = live.size == n
+                sub = state if every_row else {key: v[live] for key, v in state.items()}
+                t0 = clock()
+                out, sub = law.step(times, seen, Reference(t=times, sample=sample,
+                                                           trajectory=trajectory), sub, dt)
+                law_time += clock() - t0
+                if every_row:
+                    raw, state = out, sub
+                else:             # the rows not called yet keep their state
+                    raw[live] = out
+                    new_state = {key: v.copy() for key, v in state.items()}
+                    for key, v in sub.items():
+                        new_state[key][live] = v
+                if hist_meas is not None:
+                    hist_meas[live, k] = seen
+                for gi, (d_s, lead, _) in enumerate(calls):
+                    if k >= d_s:
+                        used[gi, k] = k + lead if lead >= 0 else k - d_s
         for gi, (d_s, lead, idx) in enumerate(calls):
-            if k < d_s:
+            if at_once or k < d_s:
                 continue
             j = k - d_s
             if lead >= 0:                      # the predictor, over d_s + d_a = d_s + lead

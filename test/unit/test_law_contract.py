@@ -79,6 +79,41 @@ def test_a_batch_of_n_equals_n_single_calls_bit_for_bit(name):
         assert np.array_equal(batch.robot(i).pose, one.pose), f'robot {i}'
 
 
+ROW_TIMES = [n for n in LAW_NAMES if law_class(n).row_times]
+
+
+def test_the_cheap_laws_take_one_time_per_row():
+    assert {'pkblc', 'pkblc_i', 'sliding_mode', 'pid', 'pure_pursuit', 'stanley',
+            'adaptive_pure_pursuit', 'pure_pursuit_classic'} <= set(ROW_TIMES)
+
+
+@pytest.mark.parametrize('name', ROW_TIMES)
+def test_a_step_with_one_time_per_row_equals_each_row_at_its_time(name):
+    """``row_times``: row i of one call at times t (N,) is the call of robot i alone at t_i,
+    bit for bit, over several steps (the state carried), the first step included."""
+    traj = make_trajectory('figure_eight')
+    law = make_law(name)
+    times = np.array([0.0, 3.1, 11.7, 26.04, 38.5])
+    n = times.size
+    rng = np.random.default_rng(7)
+    ref0 = traj.sample(times)
+    pose = np.column_stack([ref0.x, ref0.y, ref0.theta]) + rng.normal(0.0, 0.1, (n, 3))
+    state = law.init_state(n)
+    singles = [law.init_state(1) for _ in range(n)]
+    for step in range(4):
+        t = times + 0.02 * step
+        sample = traj.sample(t)
+        cmd, state = law.step(t, pose, Reference(t=t, sample=sample, trajectory=traj), state,
+                              0.02)
+        state = law.commanded(state, cmd)
+        for i in range(n):
+            one, singles[i] = law.step(float(t[i]), pose[i:i + 1], Reference.of(traj, t[i]),
+                                       singles[i], 0.02)
+            singles[i] = law.commanded(singles[i], one)
+            assert np.array_equal(cmd[i], one[0]), f'{name}, row {i}, step {step}'
+        pose = pose + 0.02 * rng.normal(0.0, 0.2, (n, 3))
+
+
 @pytest.mark.parametrize('name', WITH_FF)
 @pytest.mark.parametrize('traj_name', TRAJ)
 def test_zero_error_gives_exactly_the_feedforward_command(name, traj_name):

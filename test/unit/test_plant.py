@@ -148,10 +148,12 @@ def test_batch_equals_single_runs_with_the_whole_chain():
         assert np.array_equal(batch.cmd[i], one.cmd[0])
 
 
-def test_blocks_of_different_delays_and_predictors_equal_each_block_alone():
+@pytest.mark.parametrize('law', ['lqr', 'pkblc', 'pure_pursuit'])
+def test_blocks_of_different_delays_and_predictors_equal_each_block_alone(law):
     """One batch whose rows have different loop delays, with and without the predictor (the
-    sweep's case: one law call per delay group, every predictor window at once), gives every
-    block's rows bit for bit as that block run alone."""
+    sweep's case: every predictor window at once), gives every block's rows bit for bit as that
+    block run alone. LQR is called once per delay group, P-KBLC and pure pursuit once per step
+    for every group (``row_times``)."""
     plants = [PlantParams(sensing_delay=0.06, actuation_delay=0.02, predictor='model'),
               PlantParams(sensing_delay=0.02),
               PlantParams(sensing_delay=0.2, actuation_delay=0.1, predictor='model'),
@@ -164,10 +166,10 @@ def test_blocks_of_different_delays_and_predictors_equal_each_block_alone():
     n = 2 * len(plants)
     dist = Disturbances(make_scenario('noise'), trajectory='figure_eight', trials=trials * 5,
                         base_seed=4)
-    batch = simulate(make_law('lqr', robot=robot), tr, initial_pose(tr, LoopParams(), n),
+    batch = simulate(make_law(law, robot=robot), tr, initial_pose(tr, LoopParams(), n),
                      disturbances=dist, robot=robot, steps=STEPS, record='full', plant=blocks)
     for i, p in enumerate(plants):
-        one = _run(p, 'noise', law='lqr', robot=robot, trials=trials)
+        one = _run(p, 'noise', law=law, robot=robot, trials=trials)
         rows = slice(2 * i, 2 * i + 2)
         assert np.array_equal(batch.pose[rows], one.pose)
         assert np.array_equal(batch.cmd[rows], one.cmd)

@@ -102,10 +102,11 @@ class Progress:
     v_sched: FloatArray    # speed the lookahead / softening is scheduled on, (N,)
 
 
-def _clock_segment(geometry: PathGeometry, t: float, n: int) -> npt.NDArray[np.intp]:
+def _clock_segment(geometry: PathGeometry, t: Any, n: int) -> npt.NDArray[np.intp]:
+    """The segment of the reference point at t (a time, or one per robot), for n robots."""
     nseg = len(geometry.seg)
-    idx = int(np.clip(np.searchsorted(geometry.t, t, side='right') - 1, 0, nseg - 1))
-    return np.full(n, idx, dtype=np.intp)
+    idx = np.clip(np.searchsorted(geometry.t, t, side='right') - 1, 0, nseg - 1)
+    return np.broadcast_to(np.asarray(idx, dtype=np.intp), (n,)).copy()
 
 
 def _select(mask: npt.NDArray[np.bool_], a: Closest, b: Closest) -> Closest:
@@ -132,6 +133,7 @@ class PathFollower(Law[PF]):
 
     has_feedforward = False
     model_based = False
+    row_times = True
 
     def init_state(self, n: int) -> State:
         return {'segment': np.full(n, -1, dtype=np.intp)}

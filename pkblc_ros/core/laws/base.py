@@ -65,6 +65,11 @@ class Law(Generic[P]):
     """Zero tracking error gives exactly (v_d, omega_d)."""
     model_based: ClassVar[bool] = True
     """Follows the timed reference (not only the path geometry)."""
+    row_times: ClassVar[bool] = False
+    """``step`` also takes one time per robot: ``t`` an ``(N,)`` array and ``ref.sample`` fields
+    ``(N,)`` arrays, row i at its own time, each row computed as it would be alone. A loop whose
+    rows see different times (the plant's delay groups) then calls the law once per step instead
+    of once per group; the others are called per group."""
 
     def __init__(self, params: P | Mapping[str, Any] | None = None,
                  robot: RobotParams | None = None) -> None:

@@ -79,6 +79,7 @@ class Pid(Law[PidParams]):
 
     name = 'pid'
     Params = PidParams
+    row_times = True
     has_feedforward = True
     model_based = False
 

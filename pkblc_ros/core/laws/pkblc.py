@@ -155,6 +155,7 @@ class Pkblc(Law[PkblcParams]):
 
     name = 'pkblc'
     Params = PkblcParams
+    row_times = True
 
     def step(self, t: float, pose: FloatArray, ref: Reference, state: State,
              dt: float) -> tuple[FloatArray, State]:

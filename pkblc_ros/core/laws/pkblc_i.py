@@ -111,6 +111,7 @@ class PkblcI(Law[PkblcIParams]):
 
     name = 'pkblc_i'
     Params = PkblcIParams
+    row_times = True
 
     def init_state(self, n: int) -> State:
         return {'z': np.zeros((n, 2)), 'increment': np.zeros((n, 2)), 'raw': np.zeros((n, 2))}

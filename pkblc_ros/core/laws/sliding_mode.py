@@ -84,6 +84,7 @@ class SlidingMode(Law[SlidingModeParams]):
 
     name = 'sliding_mode'
     Params = SlidingModeParams
+    row_times = True
     has_feedforward = True
     model_based = True
 
