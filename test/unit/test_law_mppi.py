@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 from scipy import stats
 
 from pkblc_ros.core.laws import make_law, Reference
-from pkblc_ros.core.laws.mppi import bound_commands
+from pkblc_ros.core.laws.mppi import bound_commands, NOISE_KEPT
 from pkblc_ros.core.robot import RobotParams, saturate
 from pkblc_ros.core.sim import initial_pose, LoopParams, simulate
 from pkblc_ros.core.trajectories import make_trajectory
@@ -30,6 +30,28 @@ def test_the_noise_is_a_function_of_seed_and_call_only():
     assert np.array_equal(law.noise(3), make_law('mppi', SMALL).noise(3))
     assert not np.array_equal(law.noise(3), law.noise(4))
     assert not np.array_equal(law.noise(3), make_law('mppi', {**SMALL, 'seed': 1}).noise(3))
+
+
+def test_rows_running_behind_each_other_draw_each_call_number_once():
+    """Rows whose call counters differ (the plant's delay groups) share the kept draws: the same
+    numbers as a fresh draw, read-only, and no more than NOISE_KEPT of them held."""
+    law = make_law('mppi', {'samples': 50, 'horizon': 5})
+    traj = make_trajectory('circle')
+    pose = initial_pose(traj, LoopParams(), 3)
+    state = law.init_state(3)
+    state['count'] = np.array([7, 5, 0])
+    drawn = []
+    law.noise = lambda c, draw=law.noise: drawn.append(c) or draw(c)
+    for k in range(3):
+        law.step(0.02 * k, pose, Reference.of(traj, 0.02 * k), state, 0.02)
+        state['count'] = state['count'] + 1
+    assert sorted(drawn) == [0, 1, 2, 5, 6, 7, 8, 9]
+    kept = law._noise_kept(5)
+    assert not kept.flags.writeable
+    assert np.array_equal(kept, make_law('mppi', {'samples': 50, 'horizon': 5}).noise(5))
+    for c in range(100, 100 + 2 * NOISE_KEPT):
+        law._noise_kept(c)
+    assert len(law._kept) == NOISE_KEPT
 
 
 def test_the_noise_is_gaussian_with_the_configured_spread():

@@ -110,6 +110,11 @@ TINY_WEIGHT = 1e-30
 """Sample weights below this are taken as 0: in float32 they would be subnormal numbers, which
 multiply about a hundred times slower, and their share of the mean is below float32 resolution."""
 
+NOISE_KEPT = 40
+"""Noise draws a law keeps, the latest call numbers (about 0.24 MB each at the default sizes).
+A loop whose rows run behind each other by up to this many calls (the plant's sensing-delay
+groups: the rows of a delay of d steps make call n at step n + d) draws each number once."""
+
 _SCRATCH = threading.local()
 
 
@@ -235,6 +240,19 @@ class Mppi(Law[MppiParams]):
         eps[1] *= f32(p.std_omega)
         return eps
 
+    def _noise_kept(self, count: int) -> npt.NDArray[np.float32]:
+        """:meth:`noise` of ``count``, kept for the :data:`NOISE_KEPT` latest call numbers (a
+        pure function of the parameters and the count: the same array whoever asks)."""
+        kept: dict[int, npt.NDArray[np.float32]] = self.__dict__.setdefault('_kept', {})
+        eps = kept.get(count)
+        if eps is None:
+            eps = self.noise(count)
+            eps.flags.writeable = False
+            kept[count] = eps
+            if len(kept) > NOISE_KEPT:
+                del kept[min(kept)]
+        return eps
+
     def step(self, t: float, pose: FloatArray, ref: Reference, state: State,
              dt: float) -> tuple[FloatArray, State]:
         p = self.params
@@ -255,7 +273,7 @@ class Mppi(Law[MppiParams]):
         new = np.empty((n, h, 2))
         for c in np.unique(counts):               # one noise draw per call number
             rows = np.flatnonzero(counts == c)
-            eps = self.noise(int(c))
+            eps = self._noise_kept(int(c))
             for lo in range(0, len(rows), CHUNK_ROWS):
                 r = rows[lo:lo + CHUNK_ROWS]
                 new[r] = self._update(rows32.take(r), eps, dt)
