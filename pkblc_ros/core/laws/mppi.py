@@ -54,6 +54,9 @@ and its sums run over one robot's samples (no matrix products, whose blocking co
 batch size). The samples are laid out ``(v or omega, robot, horizon step, sample)``, so the
 rollout's running sums are vector adds over contiguous rows, one robot at a time.
 
+A call may take one time per robot (``row_times``: ``t`` an ``(N,)`` array), each robot's horizon
+reference sampled at its own times; a robot's terms are the same as at its time alone.
+
 The law has no exact feedforward (a sampled optimum is not (v_d, omega_d) at zero error) and is
 model based (it predicts the timed reference).
 """
@@ -203,6 +206,7 @@ class Mppi(Law[MppiParams]):
     Params = MppiParams
     has_feedforward = False
     model_based = True
+    row_times = True
 
     def init_state(self, n: int) -> State:
         p = self.params
@@ -257,18 +261,23 @@ class Mppi(Law[MppiParams]):
              dt: float) -> tuple[FloatArray, State]:
         p = self.params
         n, h = pose.shape[0], p.horizon
-        times = t + dt * np.arange(2 * h + 1, dtype=np.float64) * 0.5
-        fut = ref.at(times)                       # every half step: poses, mid-step headings
-        v_ff = np.asarray(fut.v, dtype=np.float64)[0::2]
-        w_ff = np.asarray(fut.omega, dtype=np.float64)[0::2]
+        offsets = dt * np.arange(2 * h + 1, dtype=np.float64) * 0.5
+        # every half step: poses, mid-step headings; one row of times per robot (row_times) or
+        # one row for all, the fields (1 | n, 2 H + 1)
+        times = np.atleast_1d(np.asarray(t, dtype=np.float64))[:, None] + offsets[None, :]
+        sampled = ref.at(times.ravel())
+        fut = _Future(*(np.asarray(getattr(sampled, name), dtype=np.float64).reshape(times.shape)
+                        for name in ('x', 'y', 'theta', 'v', 'omega')))
+        v_ff = fut.v[:, 0::2]
+        w_ff = fut.omega[:, 0::2]
         seq = state['sequence']
         fresh = state['fresh']
         if fresh.any():
-            ff = np.empty((h, 2))
-            ff[:, 0] = v_ff[:h]
-            ff[:, 1] = w_ff[:h]
-            seq = np.where(fresh[:, None, None], ff[None], seq)
-        rows32 = self._rows(pose, seq, state['last'], fut, v_ff[:h], w_ff[:h], dt)
+            ff = np.empty((v_ff.shape[0], h, 2))
+            ff[:, :, 0] = v_ff[:, :h]
+            ff[:, :, 1] = w_ff[:, :h]
+            seq = np.where(fresh[:, None, None], ff, seq)
+        rows32 = self._rows(pose, seq, state['last'], fut, v_ff[:, :h], w_ff[:, :h], dt)
         counts = state['count']
         new = np.empty((n, h, 2))
         for c in np.unique(counts):               # one noise draw per call number
@@ -280,8 +289,8 @@ class Mppi(Law[MppiParams]):
         cmd = stack_cmd(new[:, 0, 0].copy(), new[:, 0, 1].copy())
         shifted = np.empty_like(new)
         shifted[:, :-1] = new[:, 1:]
-        shifted[:, -1, 0] = v_ff[h]
-        shifted[:, -1, 1] = w_ff[h]
+        shifted[:, -1, 0] = v_ff[:, h]
+        shifted[:, -1, 1] = w_ff[:, h]
         return cmd, {'sequence': shifted, 'fresh': np.zeros(n, dtype=bool), 'last': cmd.copy(),
                      'count': counts + 1}
 
@@ -291,7 +300,7 @@ class Mppi(Law[MppiParams]):
         p = self.params
         return p.w_effort if p.w_effort > 0.0 else 1.0
 
-    def _rows(self, pose: FloatArray, seq: FloatArray, last: FloatArray, fut: Any,
+    def _rows(self, pose: FloatArray, seq: FloatArray, last: FloatArray, fut: _Future,
               v_ff: FloatArray, w_ff: FloatArray, dt: float) -> _Rows:
         """The per-robot terms of a call in float64, then float32 (elementwise: a robot's
         values do not depend on the batch): the nominal sequences, the reference in each measured
@@ -300,32 +309,32 @@ class Mppi(Law[MppiParams]):
         f32 = np.float32
         unit = self._unit
         n, h = seq.shape[0], seq.shape[1]
-        xd = np.asarray(fut.x, dtype=np.float64)[2::2]
-        yd = np.asarray(fut.y, dtype=np.float64)[2::2]
-        th_mid = np.asarray(fut.theta, dtype=np.float64)[1::2]
+        xd = fut.x[:, 2::2]                                 # (1 | n, H)
+        yd = fut.y[:, 2::2]
+        th_mid = fut.theta[:, 1::2]
         u = np.empty((2, n, h), dtype=f32)                  # nominal: v, omega
         u[0] = seq[:, :, 0]
         u[1] = seq[:, :, 1]
         c0, s0 = np.cos(pose[:, 2])[:, None], np.sin(pose[:, 2])[:, None]
-        dx = xd[None] - pose[:, 0, None]
-        dy = yd[None] - pose[:, 1, None]
+        dx = xd - pose[:, 0, None]
+        dy = yd - pose[:, 1, None]
         ref = np.empty((2, n, h, 1), dtype=f32)            # body-frame reference / dt
         ref[0, :, :, 0] = (c0 * dx + s0 * dy) / dt
         ref[1, :, :, 0] = (c0 * dy - s0 * dx) / dt
         head = None
         if p.w_theta > 0.0:                                 # -w_theta (cos, sin)(theta_d - theta)
-            rel = wrap(th_mid[None] - pose[:, 2, None])     # (n, H)
+            rel = wrap(th_mid - pose[:, 2, None])           # (n, H)
             weight = -p.w_theta / unit
             head = np.empty((2, n, h, 1), dtype=f32)
             head[0, :, :, 0] = weight * np.cos(rel)
             head[1, :, :, 0] = weight * np.sin(rel)
         g = p.gamma * np.array([1.0 / (p.std_v * p.std_v), 1.0 / (p.std_omega * p.std_omega)])
         u64 = u.astype(np.float64)
-        ff = np.stack([v_ff, w_ff])
+        ff = np.stack([v_ff, w_ff])                         # (2, 1 | n, H)
         quad = None
         if p.w_effort > 0.0:
             # w_e (U - u_ff)^2 + g u (U - u) = w_e (U - c)^2 + const, c = u_ff - g u / (2 w_e)
-            quad = (ff[:, None] - (0.5 / p.w_effort) * g[:, None, None] * u64).astype(f32)
+            quad = (ff - (0.5 / p.w_effort) * g[:, None, None] * u64).astype(f32)
         elif p.gamma > 0.0:                                 # g u . U without the constant
             quad = (g[:, None, None] * u64).astype(f32)
         return _Rows(u=u, ref=ref, head=head, quad=None if quad is None else quad[..., None],
@@ -399,6 +408,18 @@ class Mppi(Law[MppiParams]):
             stage += rate[0]
         cost: FloatArray = stage.sum(axis=1, dtype=np.float64)
         return cost
+
+
+@dataclasses.dataclass(frozen=True)
+class _Future:
+    """The reference every half step of the horizon, ``(1 | n, 2 H + 1)`` each: one row for all
+    robots, or one per robot (one time per robot)."""
+
+    x: FloatArray
+    y: FloatArray
+    theta: FloatArray
+    v: FloatArray
+    omega: FloatArray
 
 
 @dataclasses.dataclass(frozen=True)
