@@ -47,7 +47,7 @@ BLAS_ENV = ('OPENBLAS_NUM_THREADS', 'OMP_NUM_THREADS', 'MKL_NUM_THREADS')
 """Set to 1 for the workers (unless the user set them): the laws solve many tiny (3 x 3) problems,
 where a multi-threaded BLAS is several times slower than one thread (LQR: about 4x here)."""
 
-COST_HINT = {'mppi': 45.0, 'nmpc': 45.0, 'mpc_grid': 4.5, 'pure_pursuit': 3.0,
+COST_HINT = {'mppi': 45.0, 'nmpc': 15.0, 'mpc_grid': 4.5, 'pure_pursuit': 3.0,
              'adaptive_pure_pursuit': 3.0, 'stanley': 3.0, 'pid': 1.5, 'lqr': 1.5,
              'sliding_mode': 1.1}
 """Relative cost of a robot-step per law (P-KBLC = 1; measured work-unit wall times of the paper
