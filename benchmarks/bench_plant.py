@@ -7,12 +7,13 @@ written out by hand (``benchmarks.bare_plant.bare_plant_pkblc``), and of the bat
 (``bare_ekf``), with the ratio ceiling / figure (target: <= 2). Figures, never assertions: run
 it on a quiet machine.
 
-    python -m benchmarks.bench_plant [--n 10000] [--steps 2000] [--quick]
+    python -m benchmarks.bench_plant [--n 10000] [--steps 2000] [--repeats 3] [--quick]
                                      [--docs docs/benchmarks.md]
 """
 from __future__ import annotations
 
 import argparse
+import statistics
 import sys
 import time
 
@@ -65,6 +66,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument('--n', type=int, default=10_000, help='robots per batch')
     ap.add_argument('--steps', type=int, default=2000, help='steps of the plant run')
     ap.add_argument('--ekf-steps', type=int, default=500, help='steps of the EKF run')
+    ap.add_argument('--repeats', type=int, default=3,
+                    help='runs of each measure, core and ceiling alternating; the median is '
+                    'reported (the first run of a process pays its page faults)')
     ap.add_argument('--quick', action='store_true', help='N = 1000, 200 steps (a smoke run)')
     ap.add_argument('--docs', metavar='PAGE', help='write the section "plant" of this page')
     args = ap.parse_args(argv)
@@ -72,9 +76,11 @@ def main(argv: list[str] | None = None) -> int:
                            else (args.n, args.steps, args.ekf_steps))
     host = docpage.machine()
     print(f'{host}; N = {n}')
-    sim = plant_rate(n, steps)
-    bare = bare_plant_pkblc(n, steps, True)[0]
-    core_ekf, bare_e = ekf_rates(n, ekf_steps)
+    reps = 1 if args.quick else max(1, args.repeats)
+    runs = [(plant_rate(n, steps), bare_plant_pkblc(n, steps, True)[0]) for _ in range(reps)]
+    sim, bare = (statistics.median(r[i] for r in runs) for i in (0, 1))
+    runs = [ekf_rates(n, ekf_steps) for _ in range(reps)]
+    core_ekf, bare_e = (statistics.median(r[i] for r in runs) for i in (0, 1))
     nn = f'{n:,}'.replace(',', ' ')
     rows = [docpage.Row(f'realistic plant + P-KBLC, N = {nn}, {steps} steps', sim, bare,
                         'robot-steps/s', 'the same plant and law as one numpy loop'),
@@ -90,7 +96,8 @@ def main(argv: list[str] | None = None) -> int:
         'The core draws its slip from one seeded stream per trial (common random numbers '
         'across laws), the bare loop from one generator: at large N that draw is a large share '
         'of the plant step. EKF: `core.ekf.BatchEkf` against the same filter without its '
-        'history buffer. Target: ratio <= 2.')
+        f'history buffer. Each figure is the median of {reps} runs, core and ceiling alternating. '
+        'Target: ratio <= 2.')
     return 0
 
 

@@ -27,9 +27,8 @@ from pkblc_ros.errors import ConfigError
 CHUNK = 1024
 """Most steps drawn per generator call. Not part of the streams' definition: numpy Generators draw
 sequentially, so any chunk size gives the same numbers (a test checks it)."""
-CHUNK_ELEMENTS = 4_000_000
-"""Memory bound of one stream's chunk (32 MB of float64, held twice: as drawn and step-major):
-large batches use shorter chunks."""
+CHUNK_ELEMENTS = 8_000_000
+"""Memory bound of one stream's chunk (64 MB of float64): large batches use shorter chunks."""
 
 _NOISE_STREAM, _SLIP_STREAM = 0, 1
 
@@ -95,11 +94,12 @@ class ActuationModel(Protocol):
 class _Chunked:
     """Per-robot standard normals of shape (cols,) per step, drawn many steps per generator call.
 
-    Each robot's block is contiguous (``out=`` fills it in place); ``transform`` (in place,
-    elementwise) turns each drawn chunk into what a step needs, e.g. the scaled noise: the same
-    values as applying it step by step, in one numpy call per chunk. The chunk is then copied
-    step-major once, so a step reads one contiguous ``(N, cols)`` block instead of one strided
-    row per robot (at large N a gather from N cache lines per step).
+    The chunk is held step-major, ``(chunk, robots, cols)``, so a step reads one contiguous
+    ``(N, cols)`` block (a robot-major chunk makes that a gather from N cache lines per step at
+    large N); each robot's draw goes through one small contiguous buffer (``out=`` needs one)
+    into its column. ``transform`` (in place, elementwise, on the step-major chunk) turns each
+    drawn chunk into what a step needs, e.g. the scaled noise: the same values as applying it
+    step by step, in one numpy call per chunk.
     """
 
     def __init__(self, gens: Sequence[np.random.Generator], cols: int,
@@ -111,7 +111,7 @@ class _Chunked:
         self.chunk = int(min(CHUNK, max(16, CHUNK_ELEMENTS // (n * cols))))
         self._first = 0
         self._next = 0
-        self._raw = np.empty((len(self._gens), self.chunk, cols))
+        self._draw = np.empty((self.chunk, cols))
         self._steps = np.empty((self.chunk, len(self._gens), cols))
 
     def at(self, k: int) -> FloatArray:
@@ -130,10 +130,10 @@ class _Chunked:
             raise ValueError('disturbance streams are read forward only')
         while k >= self._next:        # skipped chunks are drawn so the stream stays fixed
             for i, g in enumerate(self._gens):
-                g.standard_normal(out=self._raw[i])
+                g.standard_normal(out=self._draw)
+                self._steps[:, i] = self._draw
             if self._transform is not None:
-                self._transform(self._raw)
-            np.copyto(self._steps, self._raw.transpose(1, 0, 2))
+                self._transform(self._steps)
             self._first, self._next = self._next, self._next + self.chunk
         steps: FloatArray = self._steps
         return steps
@@ -169,10 +169,10 @@ class WheelSlip:
         self._slip = _Chunked(gens, 2, self._to_slip)
 
     def _to_slip(self, raw: FloatArray) -> None:
-        """Chunk of normals (N, chunk, 2) -> clip(S + jitter z, 0, slip_max), in place."""
+        """Chunk of normals (chunk, N, 2) -> clip(S + jitter z, 0, slip_max), in place."""
         sc = self.scenario
         np.multiply(raw, sc.slip_jitter, out=raw)
-        raw += self.mean[:, None, :]
+        raw += self.mean[None, :, :]
         np.maximum(raw, 0.0, out=raw)
         np.minimum(raw, sc.slip_max, out=raw)
 
