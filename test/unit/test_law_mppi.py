@@ -48,6 +48,7 @@ def test_rows_running_behind_each_other_draw_each_call_number_once():
     assert sorted(drawn) == [0, 1, 2, 5, 6, 7, 8, 9]
     kept = law._noise_kept(5)
     assert not kept.flags.writeable
+    assert law._noise_kept(200, keep=False) is not law._noise_kept(200, keep=False)
     assert np.array_equal(kept, make_law('mppi', {'samples': 50, 'horizon': 5}).noise(5))
     for c in range(100, 100 + 2 * NOISE_KEPT):
         law._noise_kept(c)

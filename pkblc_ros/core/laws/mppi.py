@@ -244,17 +244,21 @@ class Mppi(Law[MppiParams]):
         eps[1] *= f32(p.std_omega)
         return eps
 
-    def _noise_kept(self, count: int) -> npt.NDArray[np.float32]:
-        """:meth:`noise` of ``count``, kept for the :data:`NOISE_KEPT` latest call numbers (a
-        pure function of the parameters and the count: the same array whoever asks)."""
+    def _noise_kept(self, count: int, keep: bool = True) -> npt.NDArray[np.float32]:
+        """:meth:`noise` of ``count`` (a pure function of the parameters and the count: the same
+        array whoever asks), kept for the :data:`NOISE_KEPT` latest call numbers when ``keep``:
+        a call whose rows are at different call numbers (rows that run behind each other) keeps
+        them; one whose rows are all at one number (one robot, a plain batch) draws afresh, as
+        holding arrays it will not read again costs it fresh memory on every call."""
         kept: dict[int, npt.NDArray[np.float32]] = self.__dict__.setdefault('_kept', {})
         eps = kept.get(count)
         if eps is None:
             eps = self.noise(count)
-            eps.flags.writeable = False
-            kept[count] = eps
-            if len(kept) > NOISE_KEPT:
-                del kept[min(kept)]
+            if keep:
+                eps.flags.writeable = False
+                kept[count] = eps
+                if len(kept) > NOISE_KEPT:
+                    del kept[min(kept)]
         return eps
 
     def step(self, t: float, pose: FloatArray, ref: Reference, state: State,
@@ -280,9 +284,10 @@ class Mppi(Law[MppiParams]):
         rows32 = self._rows(pose, seq, state['last'], fut, v_ff[:, :h], w_ff[:, :h], dt)
         counts = state['count']
         new = np.empty((n, h, 2))
-        for c in np.unique(counts):               # one noise draw per call number
+        calls = np.unique(counts)
+        for c in calls:                           # one noise draw per call number
             rows = np.flatnonzero(counts == c)
-            eps = self._noise_kept(int(c))
+            eps = self._noise_kept(int(c), keep=calls.size > 1)
             for lo in range(0, len(rows), CHUNK_ROWS):
                 r = rows[lo:lo + CHUNK_ROWS]
                 new[r] = self._update(rows32.take(r), eps, dt)
