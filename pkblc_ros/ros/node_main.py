@@ -7,6 +7,11 @@ a wake-up timer, so ``spin_once()`` runs without a timeout, which in rclpy build
 call and costs several times the wait itself), the node's
 :meth:`PkblcNode.on_stop` runs while the context is still alive, and the process exits 0.
 A :class:`~pkblc_ros.errors.ConfigError` at start-up is printed as one line and exits 2.
+
+Once :meth:`PkblcNode.on_stop` has run, the rest (destroying the node, shutting rclpy down, the
+interpreter's exit) gets ``TEARDOWN_GRACE`` seconds: a middleware teardown that hangs past it is
+logged in one line and the process exits with the node's code, as a launcher would otherwise
+have to kill it.
 """
 from __future__ import annotations
 
@@ -29,6 +34,9 @@ from pkblc_ros.ros.waiting import SubscriptionWaiter  # noqa: F401 (re-exported)
 
 TICK = 0.05
 """Longest time the spin loop blocks before it looks at the stop flag (s)."""
+
+TEARDOWN_GRACE = 5.0
+"""Seconds the teardown after a node's last words may take before the process exits anyway."""
 
 
 def _nothing() -> None:
@@ -67,6 +75,17 @@ def exit_now(code: int) -> None:
         except (OSError, ValueError):
             pass
     os._exit(code)
+
+
+def _exit_if_stuck(prog: str, code: Callable[[], int], seconds: float) -> None:
+    """A daemon thread that ends the process with ``code()`` if it still runs after ``seconds``
+    (the teardown hangs); a process that finishes first takes the thread with it."""
+    def watch() -> None:
+        threading.Event().wait(seconds)
+        print(f'{prog}: teardown did not finish within {seconds:g} s; exiting', file=sys.stderr)
+        exit_now(code())
+
+    threading.Thread(target=watch, name='teardown-watchdog', daemon=True).start()
 
 
 def main_for(factory: Callable[[], PkblcNode], args: Sequence[str] | None = None, *,
@@ -113,6 +132,8 @@ def main_for(factory: Callable[[], PkblcNode], args: Sequence[str] | None = None
             try:
                 node.on_stop()
             finally:
+                stopped = node
+                _exit_if_stuck(prog, lambda: stopped.exit_code, TEARDOWN_GRACE)
                 executor.remove_node(node)
                 node.destroy_node()
         return node.exit_code
