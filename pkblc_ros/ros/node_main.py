@@ -8,10 +8,10 @@ call and costs several times the wait itself), the node's
 :meth:`PkblcNode.on_stop` runs while the context is still alive, and the process exits 0.
 A :class:`~pkblc_ros.errors.ConfigError` at start-up is printed as one line and exits 2.
 
-Once :meth:`PkblcNode.on_stop` has run, the rest (destroying the node, shutting rclpy down, the
-interpreter's exit) gets ``TEARDOWN_GRACE`` seconds: a middleware teardown that hangs past it is
-logged in one line and the process exits with the node's code, as a launcher would otherwise
-have to kill it.
+Once :meth:`PkblcNode.on_stop` has run, the rest (destroying the node, shutting rclpy down and,
+for a program, the interpreter's exit) gets ``TEARDOWN_GRACE`` seconds: a middleware teardown
+that hangs past it is logged in one line and the process exits with the node's code, as a
+launcher would otherwise have to kill it.
 """
 from __future__ import annotations
 
@@ -77,15 +77,20 @@ def exit_now(code: int) -> None:
     os._exit(code)
 
 
-def _exit_if_stuck(prog: str, code: Callable[[], int], seconds: float) -> None:
+def _exit_if_stuck(prog: str, code: Callable[[], int], seconds: float) -> threading.Event:
     """A daemon thread that ends the process with ``code()`` if it still runs after ``seconds``
-    (the teardown hangs); a process that finishes first takes the thread with it."""
+    (the teardown hangs), unless the returned event is set first; a process that finishes first
+    takes the thread with it."""
+    finished = threading.Event()
+
     def watch() -> None:
-        threading.Event().wait(seconds)
+        if finished.wait(seconds):
+            return
         print(f'{prog}: teardown did not finish within {seconds:g} s; exiting', file=sys.stderr)
         exit_now(code())
 
     threading.Thread(target=watch, name='teardown-watchdog', daemon=True).start()
+    return finished
 
 
 def main_for(factory: Callable[[], PkblcNode], args: Sequence[str] | None = None, *,
@@ -93,6 +98,7 @@ def main_for(factory: Callable[[], PkblcNode], args: Sequence[str] | None = None
     """Run one node: init, build, spin, stop; return the process exit code."""
     stop = threading.Event()
     received: list[int] = []
+    watchdog: threading.Event | None = None
 
     def handler(signum: int, frame: object) -> None:
         received.append(signum)
@@ -133,7 +139,7 @@ def main_for(factory: Callable[[], PkblcNode], args: Sequence[str] | None = None
                 node.on_stop()
             finally:
                 stopped = node
-                _exit_if_stuck(prog, lambda: stopped.exit_code, TEARDOWN_GRACE)
+                watchdog = _exit_if_stuck(prog, lambda: stopped.exit_code, TEARDOWN_GRACE)
                 executor.remove_node(node)
                 node.destroy_node()
         return node.exit_code
@@ -141,3 +147,6 @@ def main_for(factory: Callable[[], PkblcNode], args: Sequence[str] | None = None
         rclpy.try_shutdown()
         for s, h in old.items():
             signal.signal(s, h)
+        if watchdog is not None and args is not None:
+            watchdog.set()        # called in-process: the caller lives on; as a program
+            #                       (args None) the watch covers the interpreter's exit too

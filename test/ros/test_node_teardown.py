@@ -23,6 +23,30 @@ sys.exit(node_main.main_for(Stuck, sys.argv, prog='stuck'))
 '''
 
 
+IN_PROCESS = '''
+import time
+from pkblc_ros.ros import node_main
+
+class Quick(node_main.PkblcNode):
+    def __init__(self):
+        super().__init__('quick')
+        self.done = True
+
+node_main.TEARDOWN_GRACE = 0.5
+assert node_main.main_for(Quick, [], prog='quick') == 0
+time.sleep(1.5)            # the caller lives on past the grace: the watch was called off
+print('alive', flush=True)
+'''
+
+
+def test_called_in_process_the_caller_outlives_the_grace() -> None:
+    res = subprocess.run([sys.executable, '-c', IN_PROCESS], capture_output=True, text=True,
+                         timeout=30.0)
+    assert res.returncode == 0, res.stderr
+    assert res.stdout.strip() == 'alive'
+    assert 'teardown' not in res.stderr
+
+
 def test_a_hung_teardown_ends_the_process_with_the_nodes_code_and_one_line() -> None:
     proc = subprocess.Popen([sys.executable, '-c', SCRIPT], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
