@@ -206,20 +206,12 @@ class Encoders:
         return ds, dth
 
 
-def predict_pose(pose: FloatArray, commands: Sequence[FloatArray], dt: float) -> FloatArray:
-    """The delay predictor: ``pose (N, 3)`` moved by each command ``(N, 2)`` in turn over dt
-    (the nominal model: exact arcs of the commanded twist)."""
-    out = pose
-    for cmd in commands:
-        out = integrate_arc(out, cmd, dt)
-    return out
-
-
 class _Predictor:
     """The delay predictor of every predicting row of a batch at once (protocol v3).
 
     Row i predicts from the measurement of step k - d_s[i] over its loop delay L_i = d_s[i] +
-    d_a[i] with the commands of steps k - L_i .. k - 1, in that order (:func:`predict_pose`).
+    d_a[i] with the commands of steps k - L_i .. k - 1, in that order (one
+    :func:`~pkblc_ros.core.robot.integrate_arc` each: the nominal model's exact arcs).
     All rows run over the longest window L at once, a row's steps before its own window with a
     zero command, which moves nothing (``x + 0.0 = x``). The arcs of :func:`integrate_arc` are
     chained by running sums along the window (``cumsum`` adds in order, so each row's sums are
@@ -453,6 +445,18 @@ class PlantStepper:
         return exe
 
 
+def _rows_of(state: dict[str, np.ndarray], idx: np.ndarray) -> dict[str, np.ndarray]:
+    """Rows ``idx`` of a law state (every array is batch-first)."""
+    return {key: v[idx] for key, v in state.items()}
+
+
+def _put_rows(state: dict[str, np.ndarray], idx: np.ndarray,
+              sub: dict[str, np.ndarray]) -> None:
+    """Write the state ``sub`` of rows ``idx`` into ``state``, in place."""
+    for key, v in sub.items():
+        state[key][idx] = v
+
+
 def simulate_plant(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
                    blocks: Sequence[PlantBlock], disturbances: DisturbanceSource | None,
                    robot: RobotParams, dt: float, k_total: int, record: str,
@@ -522,9 +526,10 @@ def simulate_plant(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
             hist_pose[:, k] = plant.pose
         plant.sense(k)
         predicted = predictor.poses(plant, k, dt)
-        raw = zero_cmd.copy() if not whole else zero_cmd
-        new_state: dict[str, np.ndarray] | None = None
-        if at_once:               # one call for the rows of every group called at k
+        # the law calls of step k: (rows, reference sample, what they see); a law with one time
+        # per robot gets every called row in one call, the others one call per delay group
+        step_calls: list[tuple[np.ndarray, RefSample, FloatArray]] = []
+        if at_once:
             live = np.flatnonzero(k >= ds_row)
             if live.size:
                 ahead = lead_row[live] >= 0
@@ -532,56 +537,40 @@ def simulate_plant(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
                 seen = plant.meas_ring[(k - ds_row[live]) % plant.meas_depth, live]
                 if ahead.any():
                     seen[ahead] = predictor.pick(predicted, live[ahead])
-                sample = RefSample(*(col[j_rows] for col in table_cols))
-                times: Any = sample.t
-                every_row = live.size == n
-                sub = state if every_row else {key: v[live] for key, v in state.items()}
-                t0 = clock()
-                out, sub = law.step(times, seen, Reference(t=times, sample=sample,
-                                                           trajectory=trajectory), sub, dt)
-                law_time += clock() - t0
-                if every_row:
-                    raw, state = out, sub
-                else:             # the rows not called yet keep their state
-                    raw[live] = out
-                    new_state = {key: v.copy() for key, v in state.items()}
-                    for key, v in sub.items():
-                        new_state[key][live] = v
-                if hist_meas is not None:
-                    hist_meas[live, k] = seen
-                for gi, (d_s, lead, _) in enumerate(calls):
-                    if k >= d_s:
-                        used[gi, k] = k + lead if lead >= 0 else k - d_s
-        for gi, (d_s, lead, idx) in enumerate(calls):
-            if at_once or k < d_s:
-                continue
-            j = k - d_s
-            if lead >= 0:                      # the predictor, over d_s + d_a = d_s + lead
-                seen = predictor.pick(predicted, idx)
-                j = k + lead
-            else:
-                seen = plant.measurement(j)
-                if not whole:
-                    seen = seen[idx]
-            sample = rows[j]
-            ref = Reference(t=sample.t, sample=sample, trajectory=trajectory)
-            sub = state if whole else {key: v[idx] for key, v in state.items()}
+                step_calls.append((live, RefSample(*(col[j_rows] for col in table_cols)), seen))
+        else:
+            for d_s, lead, idx in calls:
+                if k < d_s:
+                    continue
+                if lead >= 0:                  # the predictor, over d_s + d_a = d_s + lead
+                    seen, j = predictor.pick(predicted, idx), k + lead
+                else:
+                    seen, j = plant.measurement(k - d_s), k - d_s
+                    seen = seen if whole else seen[idx]
+                step_calls.append((idx, rows[j], seen))
+        raw = zero_cmd if whole else zero_cmd.copy()
+        new_state: dict[str, np.ndarray] | None = None
+        for idx, sample, seen in step_calls:
+            every_row = idx.size == n
+            sub = state if every_row else _rows_of(state, idx)
             t0 = clock()
-            out, sub = law.step(sample.t, seen, ref, sub, dt)
+            out, sub = law.step(sample.t, seen, Reference(t=sample.t, sample=sample,
+                                                          trajectory=trajectory), sub, dt)
             law_time += clock() - t0
-            if whole:
+            if every_row:
                 raw, state = out, sub
-            else:                 # the groups' rows are disjoint: each reads the old state
+            else:                 # the calls' rows are disjoint: each reads the old state
                 raw[idx] = out
                 if new_state is None:
                     new_state = {key: v.copy() for key, v in state.items()}
-                for key, v in sub.items():
-                    new_state[key][idx] = v
+                _put_rows(new_state, idx, sub)
             if hist_meas is not None:
                 hist_meas[idx, k] = seen
-            used[gi, k] = j
         if new_state is not None:
             state = new_state
+        for gi, (d_s, lead, _) in enumerate(calls):
+            if k >= d_s:
+                used[gi, k] = k + lead if lead >= 0 else k - d_s
         cmd, sat = plant.limit(raw)
         if told:
             called = used[group_of, k] >= 0
@@ -589,10 +578,9 @@ def simulate_plant(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
                 state = law.commanded(state, cmd)
             elif called.any():
                 idx = np.flatnonzero(called)
-                sub = law.commanded({key: v[idx] for key, v in state.items()}, cmd[idx])
+                sub = law.commanded(_rows_of(state, idx), cmd[idx])
                 state = {key: v.copy() for key, v in state.items()}
-                for key, v in sub.items():
-                    state[key][idx] = v
+                _put_rows(state, idx, sub)
         if hist_cmd is not None and hist_sat is not None:
             hist_cmd[:, k] = cmd
             hist_sat[:, k] = sat

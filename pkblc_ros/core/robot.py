@@ -69,13 +69,10 @@ def saturate(cmd: FloatArray, robot: RobotParams) -> tuple[FloatArray, BoolArray
     the actuators (checked once for the whole batch; the per-robot mask only when one is found).
     """
     lo, hi = _limits(robot)
-    two_r = 2.0 * robot.wheel_radius
-    wmax = robot.wheel_speed_max
     mag = np.abs(cmd)
     if (mag <= hi).all():                 # finite and inside the box: no clip of v or omega acts
         out = cmd.copy()
-        # |2 v| = 2 |v| and |L w| = L |w| exactly: the wheel test below on the magnitudes
-        wheel_hit = (2.0 * mag[:, 0] + robot.wheel_separation * mag[:, 1]) / two_r > wmax
+        wheel_hit = _wheel_hit(mag, robot)
         if wheel_hit.any():
             _wheel_clip(out, wheel_hit, robot)
         return out, wheel_hit
@@ -87,16 +84,22 @@ def saturate(cmd: FloatArray, robot: RobotParams) -> tuple[FloatArray, BoolArray
     out = clip(raw, lo, hi)                              # [v, omega] clipped
     touched = out != raw
     saturated = touched[:, 0] | touched[:, 1]
-    # max(|2v + L w|, |2v - L w|) / 2r = (|2v| + |L w|) / 2r exactly in floating point (rounding
-    # is monotonic and sign-symmetric), so this is the test of each wheel speed against the limit
-    lw = robot.wheel_separation * out[:, 1]
-    wheel_hit = (np.abs(2.0 * out[:, 0]) + np.abs(lw)) / two_r > wmax
+    wheel_hit = _wheel_hit(np.abs(out), robot)
     if wheel_hit.any():
         _wheel_clip(out, wheel_hit, robot)
         saturated |= wheel_hit
     if finite is not None:
         saturated |= ~finite
     return out, saturated
+
+
+def _wheel_hit(mag: FloatArray, robot: RobotParams) -> BoolArray:
+    """The rows whose larger wheel speed exceeds the limit, from ``|[v, omega]| (N, 2)``:
+    max(|2v + L w|, |2v - L w|) / 2r = (2 |v| + L |w|) / 2r exactly in floating point (rounding
+    is monotonic and sign-symmetric, and |2v| = 2 |v|, |L w| = L |w| exactly)."""
+    hit: BoolArray = ((2.0 * mag[:, 0] + robot.wheel_separation * mag[:, 1])
+                      / (2.0 * robot.wheel_radius) > robot.wheel_speed_max)
+    return hit
 
 
 def _wheel_clip(out: FloatArray, wheel_hit: BoolArray, robot: RobotParams) -> None:

@@ -64,6 +64,7 @@ from __future__ import annotations
 
 import dataclasses
 import threading
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
@@ -208,6 +209,12 @@ class Mppi(Law[MppiParams]):
     model_based = True
     row_times = True
 
+    def __init__(self, params: MppiParams | Mapping[str, Any] | None = None,
+                 robot: RobotParams | None = None) -> None:
+        super().__init__(params, robot)
+        self._kept: dict[int, npt.NDArray[np.float32]] = {}
+        """Noise draws by call number (:meth:`_noise_kept`)."""
+
     def init_state(self, n: int) -> State:
         p = self.params
         return {'sequence': np.zeros((n, p.horizon, 2)), 'fresh': np.ones(n, dtype=bool),
@@ -250,7 +257,7 @@ class Mppi(Law[MppiParams]):
         a call whose rows are at different call numbers (rows that run behind each other) keeps
         them; one whose rows are all at one number (one robot, a plain batch) draws afresh, as
         holding arrays it will not read again costs it fresh memory on every call."""
-        kept: dict[int, npt.NDArray[np.float32]] = self.__dict__.setdefault('_kept', {})
+        kept = self._kept
         eps = kept.get(count)
         if eps is None:
             eps = self.noise(count)
