@@ -97,10 +97,16 @@ def test_controller_drives_a_namespaced_robot_over_remapped_twist_stamped(
         x, y, th = robot.pose
         error = math.hypot(s.x - x, s.y - y)
         assert error < 0.05, error   # from 0.10 m at the start
-        # fresh stamps: each command is stamped when it is sent (ROS time), within 50 ms
+        # fresh stamps: each command is stamped when it is sent (ROS time). Its receipt follows
+        # within a loopback round trip (about 1 ms), so the median lag is a few ms; a stalled
+        # thread on a shared machine may delay one receipt by tens of ms, never by a second.
+        # A stamp taken from anything older (odometry, the path's time zero) fails the median.
         recent = robot.stamps[-100:]
-        assert all(0 <= recv - stamp < 50_000_000 for stamp, recv in recent)
-        assert len({stamp for stamp, _ in recent}) == len(recent)
+        lags = sorted(recv - stamp for stamp, recv in recent)
+        assert lags[0] >= 0 and lags[-1] < 1_000_000_000, (lags[0], lags[-1])
+        assert lags[len(lags) // 2] < 10_000_000, lags[len(lags) // 2]
+        stamps = [stamp for stamp, _ in recent]
+        assert all(b > a for a, b in zip(stamps, stamps[1:]))
         assert abs(math.remainder(quaternion_to_yaw(0.0, 0.0, math.sin(th / 2), math.cos(th / 2))
                                   - s.theta, 2 * math.pi)) < 0.2
     finally:
