@@ -3,9 +3,10 @@
 They follow the PATH GEOMETRY (:class:`~pkblc_ros.core.trajectories.PathGeometry`), not the clock:
 
 * **Progress-tracked closest point.** ``state['segment'] (N,)`` holds the path segment of the
-  previous step and is the ``hint`` of ``PathGeometry.closest``, whose search window
-  (``[s - 0.3 m, s + 1.0 m]``) keeps the progress on the right branch where the path crosses itself
-  (the figure-eight). On the first step (``segment = -1``) the progress is initialised either at
+  previous step and is the ``hint`` of ``PathGeometry.closest``, whose search window (the
+  segments from 0.1 m behind the hint to 0.25 m ahead of it, counted at the path's mean segment
+  length) keeps the progress on the right branch where the path crosses itself (the
+  figure-eight). On the first step (``segment = -1``) the progress is initialised either at
   the reference time's point (``initial_search = 'clock'``, the default: a window search around the
   segment of ``geometry.t`` at t) or by a global nearest-point search (``'global'``). The default
   matters at the figure-eight, whose start is its crossing point (the protocol's initial offset

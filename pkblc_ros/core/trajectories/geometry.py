@@ -114,12 +114,14 @@ class PathGeometry:
                 back: float = 0.1, ahead: float = 0.25) -> Closest:
         """Closest point for each robot ``xy (N, 2)``.
 
-        With ``hint`` (segment indices from the previous step) the search is limited to the window
-        ``[s_hint - back, s_hint + ahead]`` metres, which keeps progress along a self-crossing path
-        (the figure-eight) on the right branch; without it the search is global. Per candidate
-        segment (start a, direction d): ``u = clip((p - a) . d / max(|d|^2, 1e-24), 0, 1)`` and
-        the squared distance ``|a + u d - p|^2``; the first candidate within 1e-18 of the
-        minimum wins (ties go to the earliest segment). Hints are clipped to the path's segments.
+        With ``hint`` (segment indices from the previous step) the search is limited to the
+        segments ``hint - ceil(back / spacing) .. hint + ceil(ahead / spacing)`` (about
+        ``[s_hint - back, s_hint + ahead]`` metres; ``spacing`` is the mean segment length), which
+        keeps progress along a self-crossing path (the figure-eight) on the right branch; without
+        it the search is global. Per candidate segment (start a, direction d):
+        ``u = clip((p - a) . d / max(|d|^2, 1e-24), 0, 1)`` and the squared distance
+        ``|a + u d - p|^2``; the first candidate within 1e-18 of the minimum wins (ties go to the
+        earliest segment). Hints are clipped to the path's segments.
         """
         nseg = len(self.seg)
         rows = np.arange(len(xy))
