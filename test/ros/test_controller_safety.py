@@ -54,7 +54,7 @@ class Robot:
         self.mode = 'good'
         self.sent: dict[int, tuple[float, float, float]] = {}   # odometry stamp -> pose
         self._stop = threading.Event()
-        self.last_odom = 0.0
+        self.last_odom_ns = 0   # ROS time of the latest good odometry (the clock of the stamps)
         self._thread = threading.Thread(target=self._loop, daemon=True)
         self._thread.start()
 
@@ -83,7 +83,7 @@ class Robot:
                 self.sent[now] = (p.x, p.y, float(s.theta))
                 self.odom_pub.publish(msg)
                 if self.mode == 'good':
-                    self.last_odom = time.monotonic()
+                    self.last_odom_ns = now
             time.sleep(1.0 / RATE)
 
     def close(self) -> None:
@@ -127,14 +127,19 @@ def test_stale_odometry_gives_zero_within_timeout_plus_one_period(rig: Any) -> N
     robot, ctl = rig
     robot.mode = 'silent'
     time.sleep(0.05)
-    t_last = robot.last_odom
-    assert wait_for(lambda: any(_zero(c) for c in robot.commands_since(t_last)), 2.0)
-    first_zero = next(c[0] for c in robot.commands_since(t_last) if _zero(c))
+    t_last = robot.last_odom_ns
+
+    # judged by each command's stamp (when the controller sent it, the odometry's clock), not by
+    # when this process got round to receiving it (a loaded box may hold its executor back)
+    def sent_since(t_ns: int) -> list[tuple[float, float, float, int]]:
+        return [c for c in list(robot.cmds) if c[3] >= t_ns]
+    assert wait_for(lambda: any(_zero(c) for c in sent_since(t_last)), 2.0)
+    first_zero = next(c[3] for c in sent_since(t_last) if _zero(c))
     # scheduling slack of 30 ms on top of the bound (a loaded 2-core box)
-    assert first_zero - t_last <= ODOM_TIMEOUT + 1.0 / RATE + 0.03
-    assert all(not _zero(c) for c in robot.commands_since(t_last) if c[0] < t_last + 0.1)
+    assert (first_zero - t_last) * 1e-9 <= ODOM_TIMEOUT + 1.0 / RATE + 0.03
+    assert all(not _zero(c) for c in sent_since(t_last) if c[3] < t_last + 100_000_000)
     time.sleep(0.2)
-    assert all(_zero(c) for c in robot.commands_since(first_zero))
+    assert all(_zero(c) for c in sent_since(first_zero))
 
 
 def test_reference_end_gives_zero_command(probe: Any, start_node: Any) -> None:
