@@ -9,7 +9,8 @@ bit a v2 run. When any key is on, step k replaces v2 steps 4 to 9 by (protocol v
     4'. k >= d_s: the law is called at t_{k-d_s} with the reference at t_{k-d_s} and the
         measurement taken at step k-d_s; k < d_s: raw command (0, 0), the law is not called
     5'. law -> raw command;  6'. saturation (v2 step 6)
-    6b. rate limit (robot.accel_v, robot.accel_omega; core.robot.rate_limit) -> (v_k, omega_k)
+    6b. rate limit (robot.accel_v, robot.accel_omega; core.robot.rate_limit, which keeps the
+        wheel-speed limit) -> (v_k, omega_k)
     7'. E_u += (v_k^2 + omega_k^2) dt (recorded command)
     7b. the wheels get (v_{k-d_a}, omega_{k-d_a}) ((0, 0) for k < d_a), as wheel speeds with the
         nominal r, L: phi*_R = (2v + L omega) / (2r), phi*_L = (2v - L omega) / (2r)

@@ -124,9 +124,15 @@ def rate_limit(cmd: FloatArray, prev: FloatArray, robot: RobotParams,
 
     ``v_k = v_{k-1} + clip(v_s - v_{k-1}, -accel_v dt, +accel_v dt)``, the same for omega with
     ``accel_omega`` (a limit of 0 is off), as ros2_control's diff_drive_controller limits each of
-    linear and angular velocity on its own. ``cmd`` and ``prev`` are ``(N, 2)`` [v, omega]; the
-    previous command of the first step is (0, 0). With both limits off ``cmd`` is returned as is
-    (bit for bit v2). ``limited[i]`` is True when a limit acted on robot i.
+    linear and angular velocity on its own. ``cmd`` (the saturated command) and ``prev`` are
+    ``(N, 2)`` [v, omega]; the previous command of the first step is (0, 0). With both limits off
+    ``cmd`` is returned as is (bit for bit v2). ``limited[i]`` is True when a limit acted on
+    robot i.
+
+    Limiting the components one at a time can leave the wheel-speed limit (the set of commands
+    within it is a diamond, not a box): from (0.95, 2.0) towards (0.97, 1.8) at 1 m/s^2 and
+    4 rad/s^2 over 20 ms it gives (0.97, 1.92), 25.16 rad/s on a 25 rad/s wheel. Such rows (only
+    those) are brought back inside both limits by :func:`_keep_wheels`.
     """
     if not robot.rate_limited:
         return cmd, np.zeros(cmd.shape[0], dtype=bool)
@@ -140,7 +146,51 @@ def rate_limit(cmd: FloatArray, prev: FloatArray, robot: RobotParams,
             hit = lim != delta
             out[hit, j] = prev[hit, j] + lim[hit]
             limited |= hit
+    if limited.any():
+        over = limited & _wheel_hit(np.abs(out), robot)
+        if over.any():
+            out[over] = _keep_wheels(cmd[over], prev[over], out[over], robot, dt)
     return out, limited
+
+
+def _keep_wheels(target: FloatArray, prev: FloatArray, per_axis: FloatArray, robot: RobotParams,
+                 dt: float) -> FloatArray:
+    """Commands within both the rate limit and the wheel-speed limit, for rows whose
+    per-component rate limit ``per_axis`` left the wheel limit (``target``: the saturated command,
+    inside the wheel limit).
+
+    ``q = prev + mu (target - prev)`` is the largest step towards the target along the straight
+    line that the rate limit allows (mu <= 1): inside both limits when ``prev`` is (both sets are
+    convex and hold ``prev`` and ``target``, resp. ``prev`` and ``per_axis``). The command is
+    then the point of the segment from ``q`` to ``per_axis`` (both inside the rate limit) where
+    the first wheel reaches its limit: as close to the per-component result as the wheels allow,
+    and never held at ``prev`` while the target moves inside the limits. When ``prev`` itself is
+    outside the wheel limit, the wheels win: ``per_axis`` with each wheel speed clipped."""
+    inf = np.inf
+    steps = np.array([robot.accel_v * dt if robot.accel_v > 0.0 else inf,
+                      robot.accel_omega * dt if robot.accel_omega > 0.0 else inf])
+    d = target - prev
+    with np.errstate(divide='ignore', invalid='ignore'):
+        mu = np.minimum(1.0, np.min(np.where(d != 0.0, steps / np.abs(d), inf), axis=1))
+    q = prev + mu[:, None] * d
+    half_l = 0.5 * robot.wheel_separation
+    wmax = robot.wheel_speed_max * robot.wheel_radius      # rim speed limit
+    lam = np.ones(len(q))
+    for sign in (1.0, -1.0):                                # right, left wheel rim speeds
+        at_q = q[:, 0] + sign * half_l * q[:, 1]
+        at_r = per_axis[:, 0] + sign * half_l * per_axis[:, 1]
+        bound = np.where(at_r > 0.0, wmax, -wmax)
+        out_r = np.abs(at_r) > wmax
+        with np.errstate(divide='ignore', invalid='ignore'):
+            lam_w = (bound - at_q) / (at_r - at_q)
+        lam = np.where(out_r, np.minimum(lam, lam_w), lam)
+    out = q + np.clip(lam, 0.0, 1.0)[:, None] * (per_axis - q)
+    prev_out = _wheel_hit(np.abs(prev), robot)
+    if prev_out.any():
+        clipped = per_axis[prev_out].copy()
+        _wheel_clip(clipped, np.ones(len(clipped), dtype=bool), robot)
+        out[prev_out] = clipped
+    return out
 
 
 def within_limits(v: float, omega: float, robot: RobotParams, *, rel_tol: float = 1e-9) -> bool:

@@ -830,7 +830,7 @@ class Controller(LifecycleNodeMixin, PkblcNode):
         if self._told:
             self.state = self.law.commanded(self.state, cmd)
         v, w = float(cmd[0, 0]), float(cmd[0, 1])
-        if not within_limits(v, w, self.robot):   # defence in depth; saturate guarantees it
+        if not within_limits(v, w, self.robot):   # defence in depth: saturate, _limit keep it
             v, w = 0.0, 0.0
         if self._logged_reason is not None:
             self._logged_reason = None

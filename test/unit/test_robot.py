@@ -10,7 +10,7 @@ from hypothesis.extra.numpy import arrays
 from scipy.integrate import solve_ivp
 
 from pkblc_ros.core.robot import (integrate_arc, rate_limit, RobotParams, saturate,
-                                  twist_to_wheels, wheels_to_twist)
+                                  twist_to_wheels, wheels_to_twist, within_limits)
 from pkblc_ros.errors import ConfigError
 
 ROBOT = RobotParams()
@@ -114,20 +114,49 @@ def test_bad_robot_params_name_field_value_and_rule(field, value):
         RobotParams(**{field: value})
 
 
+def _inside_wheels(cmd: np.ndarray, robot: RobotParams) -> bool:
+    return all(within_limits(float(v), float(w), robot) for v, w in cmd)
+
+
 @settings(max_examples=60)
 @given(arrays(np.float64, (40, 2), elements=finite), st.floats(0.1, 5.0), st.floats(0.1, 20.0))
 def test_rate_limit_never_exceeds_its_bound_and_follows_its_definition(seq, a_v, a_w):
+    # the commands a loop rate-limits are saturated; from (0, 0) every command stays inside the
+    # rate limit and the wheel limit, equals the per-component definition whenever that is
+    # inside the wheel limit, and otherwise still moves each component towards its target
     robot = RobotParams(accel_v=a_v, accel_omega=a_w)
     dt = 0.02
+    step = np.array([a_v * dt, a_w * dt])
     prev = np.zeros((1, 2))
     for k in range(seq.shape[0]):
-        cmd, hit = rate_limit(seq[k:k + 1], prev, robot, dt)
-        step = np.array([a_v * dt, a_w * dt])
-        want = prev + np.clip(seq[k:k + 1] - prev, -step, step)
-        np.testing.assert_allclose(cmd, want, rtol=0, atol=1e-12)
+        target = saturate(seq[k:k + 1], robot)[0]
+        cmd, hit = rate_limit(target, prev, robot, dt)
+        want = prev + np.clip(target - prev, -step, step)
         assert np.all(np.abs(cmd - prev) <= step * (1 + 1e-12))
-        assert bool(hit[0]) == bool(np.any(np.abs(seq[k] - prev[0]) > step))
+        assert _inside_wheels(cmd, robot)
+        assert bool(hit[0]) == bool(np.any(np.abs(target[0] - prev[0]) > step))
+        if _inside_wheels(want, robot):
+            np.testing.assert_allclose(cmd, want, rtol=0, atol=1e-12)
+        else:
+            gap, left = np.abs(target - prev), np.abs(target - cmd)
+            assert np.all(left <= gap * (1 + 1e-12)) and np.all(left[gap > 0] < gap[gap > 0])
         prev = cmd
+
+
+def test_rate_limit_keeps_the_wheels_inside_their_limit_and_reaches_the_target():
+    # per component, (0.95, 2.0) -> (0.97, 1.8) would give (0.97, 1.92): 25.16 rad/s on a
+    # 25 rad/s wheel; the command stays on the wheel limit instead, and reaches the target
+    robot = RobotParams(accel_v=1.0, accel_omega=4.0)
+    prev, target = np.array([[0.95, 2.0]]), np.array([[0.97, 1.8]])
+    assert _inside_wheels(prev, robot) and _inside_wheels(target, robot)
+    cmd, hit = rate_limit(target, prev, robot, 0.02)
+    assert hit[0] and _inside_wheels(cmd, robot)
+    assert np.all(np.abs(cmd - prev) <= np.array([0.02, 0.08]) * (1 + 1e-12))
+    np.testing.assert_allclose(np.abs(twist_to_wheels(cmd, robot)).max(), 25.0, rtol=1e-12)
+    for _ in range(10):
+        prev, _ = rate_limit(target, prev, robot, 0.02)
+        assert _inside_wheels(prev, robot)
+    np.testing.assert_array_equal(prev, target)
 
 
 def test_rate_limit_off_passes_the_command_through_and_one_axis_alone():
