@@ -852,12 +852,14 @@ class Controller(LifecycleNodeMixin, PkblcNode):
                            (sample.x, sample.y, sample.theta, sample.v),
                            (float(raw[0, 0]), float(raw[0, 1])), 1.0 if saturated else 0.0, v, w)
 
-    def _limit(self, cmd: np.ndarray) -> np.ndarray:
-        """The rate limit over the step's period (core.robot.rate_limit), counted."""
+    def _limit(self, cmd: np.ndarray, tracking: bool = True) -> np.ndarray:
+        """The rate limit over the step's period (core.robot.rate_limit); a tracking command it
+        changes is counted (the rate-limited share is of the tracking commands)."""
         if not self.robot.rate_limited:
             return cmd
         out, limited = rate_limit(cmd, self._prev, self.robot, self.law_dt)
-        self.limited_count += bool(limited[0])
+        if tracking:
+            self.limited_count += bool(limited[0])
         return out
 
     def _check_offset(self) -> None:
@@ -897,7 +899,7 @@ class Controller(LifecycleNodeMixin, PkblcNode):
         """Zero, through the rate limit (a stop ramps down)."""
         if not self.robot.rate_limited:
             return 0.0, 0.0
-        cmd = self._limit(np.zeros((1, 2)))
+        cmd = self._limit(np.zeros((1, 2)), tracking=False)
         return float(cmd[0, 0]), float(cmd[0, 1])
 
     def _track_inputs(self, odom_s: float, tau: float, pose: Sequence[float],
