@@ -685,13 +685,17 @@ class Controller(LifecycleNodeMixin, PkblcNode):
 
     def _time_jump(self, back: float) -> None:
         """Odometry time went back by more than the threshold: restart the law and the latest
-        odometry; a profiled path keeps its place (its origin moves with the clock)."""
+        odometry; a reference whose origin we took from the odometry (a profiled path, a
+        built-in trajectory started on the first odometry) keeps its place: its origin moves with
+        the clock."""
         self.time_jumps += 1
         self.get_logger().warning(
             f'odometry time jumped back by {back:.3f} s (more than time_jump_threshold '
             f'{self.cfg.time_jump_threshold} s): law state and latest odometry reset')
         self.state = self.law.init_state(1)
-        if self.path is not None and self.path_timing == 'profile' and not self._anchor:
+        ours = self.path_timing == 'profile' or (self.builtin is not None
+                                                 and self.cfg.trajectory_start == 'first_odom')
+        if self.path is not None and ours and not self._anchor:
             self.path_origin_ns -= int(round(back * 1e9))
         self.odom = None
         self.odom_received = None

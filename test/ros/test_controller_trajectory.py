@@ -73,3 +73,61 @@ def test_builtin_trajectory_starts_on_the_first_odometry_and_gives_the_feedforwa
         assert abs(r['t_ref'] - (r['odom_stamp'] - START_NS * 1e-9)) < 1e-6, r
         assert abs(r['v'] - ref.v) < 1e-9 and abs(r['omega'] - ref.omega) < 1e-9, r
     assert any(abs(v - ref.v) < 1e-9 for v, _ in cmds)   # the feedforward, on cmd_vel
+
+
+def test_builtin_trajectory_keeps_its_place_when_the_odometry_clock_steps_back(
+        probe: Any, start_node: Any) -> None:
+    # the robot's clock steps back by 5 s after 1 s of tracking (a bag loop, a sim reset): the
+    # law restarts, and the reference, whose origin came from the first odometry, goes on from
+    # where it was (it does not wait 5 s at "reference has not started")
+    node = probe.node
+    rows: list[dict[str, float]] = []
+    node.create_subscription(Float64MultiArray, '/controller/tracking',
+                             lambda m: rows.append(tracking_fields(m)), QoSProfile(depth=200))
+    odom = node.create_publisher(Odometry, 'odom', 10)
+    ctl = start_node('pkblc_ros.ros.controller_node',
+                     {'law': 'pkblc', 'mode': 'realtime', 'rate_hz': 50.0,
+                      'trajectory': 'circle', 'trajectory_start': 'first_odom',
+                      **{f'circle.{k}': v for k, v in SHAPE.items()}})
+    assert ctl.wait_log('from the first odometry'), ctl.text()
+    assert wait_for(lambda: odom.get_subscription_count() > 0, 20.0), ctl.text()
+    traj = make_trajectory('circle', SHAPE)
+    stop = threading.Event()
+    jump_at, back_ns = 1.0, 5_000_000_000
+    times: dict[int, float] = {}   # odometry stamp -> the robot's trajectory time
+
+    def robot() -> None:
+        msg = Odometry()
+        msg.header.frame_id = 'odom'
+        k = 0
+        while not stop.is_set():
+            t = k * 0.02
+            ref = traj.sample(np.array([t])).row(0)
+            stamp = START_NS + round(t * 1e9) - (back_ns if t >= jump_at else 0)
+            times[stamp] = t
+            ns_to_time(stamp, msg.header.stamp)
+            msg.pose.pose.position.x, msg.pose.pose.position.y = ref.x, ref.y
+            set_quaternion(msg.pose.pose.orientation, ref.theta)
+            odom.publish(msg)
+            time.sleep(0.02)
+            if k or any(np.isfinite(r['t_ref']) for r in rows):
+                k += 1
+    th = threading.Thread(target=robot, daemon=True)
+    th.start()
+    try:
+        # the stamps after the jump are the only ones before START_NS (for 4 s)
+        assert wait_for(lambda: any(r['odom_stamp'] * 1e9 < START_NS and
+                                    r['t_ref'] > jump_at + 1.0 for r in rows), 20.0), ctl.text()
+    finally:
+        stop.set()
+        th.join()
+    assert ctl.wait_log('odometry time jumped back by'), ctl.text()
+    # the origin moves by the jump the controller saw (5 s less the period between the two
+    # odometry messages it compared; logged to 1 ms): the reference time is the robot's
+    back = float(ctl.text().split('odometry time jumped back by ')[1].split(' s')[0])
+    assert 4.9 <= back <= 5.0, back
+    after = [r for r in rows if r['odom_stamp'] * 1e9 < START_NS]
+    assert after and all(np.isfinite(r['t_ref']) for r in after)
+    for r in after:
+        t = times[min(times, key=lambda s: abs(s - r['odom_stamp'] * 1e9))]
+        assert abs(r['t_ref'] - (t - back_ns * 1e-9 + back)) <= 1e-3, (r['t_ref'], t, back)
