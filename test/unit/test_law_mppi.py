@@ -3,6 +3,7 @@ timed reference tracked."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy import stats
@@ -67,6 +68,24 @@ def test_the_noise_is_gaussian_with_the_configured_spread():
     assert abs(np.corrcoef(z)[0, 1]) < 0.02        # v and omega independent
     steps = law.noise(0).astype(np.float64)[0]     # (H, K): successive horizon steps independent
     assert abs(np.corrcoef(steps[:-1].ravel(), steps[1:].ravel())[0, 1]) < 0.02
+
+
+def test_a_step_leaves_the_callers_ufunc_buffer_size_as_it_was(monkeypatch):
+    law = make_law('mppi', SMALL)
+    traj = make_trajectory('circle')
+    pose = initial_pose(traj, LoopParams(), 2)
+    with np.errstate():                               # restores numpy's own setting on exit
+        np.setbufsize(4096)
+        law.step(0.0, pose, Reference.of(traj, 0.0), law.init_state(2), 0.02)
+        assert np.getbufsize() == 4096
+
+        def fail(*args):
+            assert np.getbufsize() != 4096            # the law's own, while it works
+            raise FloatingPointError('stop')
+        monkeypatch.setattr(law, '_stage', fail)
+        with pytest.raises(FloatingPointError):       # restored when the work fails too
+            law.step(0.0, pose, Reference.of(traj, 0.0), law.init_state(2), 0.02)
+        assert np.getbufsize() == 4096
 
 
 def test_runs_repeat_bit_for_bit_and_the_seed_changes_them():

@@ -119,6 +119,15 @@ NOISE_KEPT = 40
 A loop whose rows run behind each other by up to this many calls (the plant's sensing-delay
 groups: the rows of a delay of d steps make call n at step n + d) draws each number once."""
 
+ROW_BUFFER = 16
+"""NumPy's ufunc buffer size (elements) while the float32 samples are worked on (the caller's is
+restored before the float64 sums): smaller than a row of K samples. For an elementwise operation
+whose operands are not all contiguous arrays of one shape (a term per horizon step against every
+sample, a slice along the horizon) NumPy's iterator copies operands through buffers of its
+default 8192 elements when the rows are shorter than that; with buffers smaller than a row it
+loops over the rows in place. Buffers only copy (these operations have no casts), so every value
+is the same."""
+
 _SCRATCH = threading.local()
 
 
@@ -196,8 +205,9 @@ def _running_sum(name: str, a: npt.NDArray[np.float32], axis: int) -> None:
         lead = (slice(None),) * axis
         made = bufs[key] = (where, [(a[lead + (j - 1,)], a[lead + (j,)])
                                     for j in range(1, a.shape[axis])])
+    add = np.add
     for prev, cur in made[1]:
-        np.add(prev, cur, out=cur)
+        add(prev, cur, cur)
 
 
 class Mppi(Law[MppiParams]):
@@ -358,9 +368,14 @@ class Mppi(Law[MppiParams]):
         u = rows.u
         m = u.shape[1]
         shape = (2, m, p.horizon, p.samples)
-        vw = np.add(u[..., None], eps[:, None], out=_scratch('vw', shape))   # the samples
-        bound_commands(vw[0], vw[1], self.robot, _scratch('a', shape))
-        cost = self._cost(rows, vw, dt)
+        buffer = np.setbufsize(ROW_BUFFER)
+        try:
+            vw = np.add(u[..., None], eps[:, None], out=_scratch('vw', shape))   # the samples
+            bound_commands(vw[0], vw[1], self.robot, _scratch('a', shape))
+            stage = self._stage(rows, vw, dt)
+        finally:
+            np.setbufsize(buffer)
+        cost: FloatArray = stage.sum(axis=1, dtype=np.float64)
         cost -= cost.min(axis=1, keepdims=True)
         cost *= -self._unit / p.temperature
         weights = np.exp(cost)
@@ -372,9 +387,11 @@ class Mppi(Law[MppiParams]):
         new[:, :, 1] = mean[1]
         return new
 
-    def _cost(self, rows: _Rows, vw: npt.NDArray[np.float32], dt: float) -> FloatArray:
-        """S^k of every sample ``(m, K)``, up to a constant per robot (which the weights do not
-        see) and in units of :attr:`_unit`; vw holds the bounded samples ``(2, m, H, K)``
+    def _stage(self, rows: _Rows, vw: npt.NDArray[np.float32],
+               dt: float) -> npt.NDArray[np.float32]:
+        """The terms of S^k per horizon step ``(m, H, K)`` of every sample (float32; S^k is
+        their sum over the horizon in float64), up to a constant per robot (which the weights do
+        not see) and in units of :attr:`_unit`; vw holds the bounded samples ``(2, m, H, K)``
         (float32)."""
         p = self.params
         f32 = np.float32
@@ -393,10 +410,11 @@ class Mppi(Law[MppiParams]):
         np.sin(head, out=b[1])
         np.cos(head, out=b[0])                          # b: (cos, sin) of the heading
         xy = np.multiply(b, v, out=a)
-        _running_sum('a', xy, 2)                           # position = dt * xy in the body frame
+        _running_sum('a0', xy[0], 1)                    # position = dt * xy in the body frame
+        _running_sum('a1', xy[1], 1)
         xy -= rows.ref
         xy *= xy
-        stage = np.add(xy[0], xy[1], out=_scratch('stage', shape[1:]))
+        stage: npt.NDArray[np.float32] = np.add(xy[0], xy[1], out=_scratch('stage', shape[1:]))
         stage *= f32(p.w_pos * dt * dt / unit)
         if rows.head is not None:                       # w_theta (1 - cos) without the 1
             b *= rows.head                              # -w_theta cos(theta_mid - theta_d(mid))
@@ -418,8 +436,7 @@ class Mppi(Law[MppiParams]):
             np.add(rate[0], rate[1], out=rate[0])
             rate[0] *= f32(p.w_smooth / dt / unit)
             stage += rate[0]
-        cost: FloatArray = stage.sum(axis=1, dtype=np.float64)
-        return cost
+        return stage
 
 
 @dataclasses.dataclass(frozen=True)
