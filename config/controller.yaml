@@ -1,30 +1,69 @@
 # controller parameters: the node, the robot limits and every law's default gains.
 # Only the section of the selected `law` is declared; the others are ignored.
-# Generated from the params dataclasses (pkblc_ros/core/laws/*, core/robot.py); keep in sync
-# (test/ros/test_config_files.py checks it).
+# Written from the params dataclasses by `python -m pkblc_ros.ros.param_files`; edit those
+# (test/ros/test_config_files.py checks this file is what it writes).
 controller:
   ros__parameters:
     law: pkblc  # tracking law (see pkblc_ros.core.laws.LAW_NAMES)
-    # realtime: timer at rate_hz from the latest odometry; lockstep: compute on each odometry
-    # message (one of 'realtime', 'lockstep')
+    # realtime: one command per period of rate_hz from the latest odometry; lockstep: compute on
+    # each odometry message (one of 'realtime', 'lockstep')
     mode: realtime
     rate_hz: 50.0  # real-time control rate [Hz] (> 0.0)
     dt: 0.02  # control period given to the law in lock-step mode [s] (> 0.0)
     # zero command when the latest odometry is older than this (by arrival) [s] (> 0.0)
     odom_timeout: 0.25
     # zero command when the reference path is older than this (by arrival); 0 = a path never goes
-    # stale [s] (>= 0.0)
+    # stale (a built-in trajectory never does) [s] (>= 0.0)
     reference_timeout: 0.0
     # publish geometry_msgs/TwistStamped (ros2_control Jazzy diff_drive_controller) instead of
     # Twist
     enable_stamped_cmd_vel: false
     publish_wheel_speeds: false  # also publish wheel_speeds [left, right] rad/s
-    odom_frame: odom  # expected frame of odometry and reference
+    # expected frame of the odometry (and of the reference when the odometry names none)
+    odom_frame: odom
     base_frame: base_link  # frame of the robot (TwistStamped header)
-    # real time: a new odometry message runs the control step at once and re-phases the timer to
-    # it; the timer runs the step from the latest odometry when none came for a period
+    # real time: phase-lock the control period to the odometry (the step is due just after a
+    # message arrives; one step per period whatever the odometry does)
     odom_trigger: true
     warn_period: 2.0  # minimum time between repeated warnings [s] (> 0.0)
+    # at exit, write every ~/tracking row of the run and the counters to this JSON file (empty =
+    # none; for finite runs: the rows are kept in memory, 120 bytes a command)
+    report_path: ''
+    max_path_poses: 200000  # reject reference paths with more poses (> 1)
+    # stamps: the poses' stamps (strictly increasing); profile: a velocity profile along the
+    # geometry; auto: the stamps when they increase, else a profile (one of 'auto', 'stamps',
+    # 'profile')
+    path_timing: auto
+    path_speed: 0.5  # cruise speed of a profiled (untimed) path [m/s] (> 0.0)
+    # speed change of a profiled path when robot.accel_v is 0 (off) [m/s^2] (> 0.0)
+    path_accel: 0.5
+    # reject: a path in another frame than the odometry is rejected; ignore: taken as is (one of
+    # 'reject', 'ignore')
+    frame_policy: reject
+    # odometry time going back by more than this resets the controller (smaller steps back are
+    # dropped) [s] (> 0.0)
+    time_jump_threshold: 1.0
+    # warn when the odometry is this far outside the span of a new path [s] (> 0.0)
+    clock_offset_warning: 3.0
+    # after the path's end, the robot is at the goal within this distance of its last pose [m] (>
+    # 0.0)
+    goal_tolerance: 0.05
+    # a core trajectory as the reference instead of reference/path (its shape: the parameters
+    # named after it), evaluated exactly at each odometry stamp; empty = reference/path (one of
+    # '', 'circle', 'ellipse', 'figure_eight', 'sine', 'line')
+    trajectory: ''
+    # time 0 of trajectory: zero (time 0, the sim time of a lock-step run) or first_odom (the
+    # stamp of the first odometry) (one of 'zero', 'first_odom')
+    trajectory_start: zero
+    # take reference/path in a helper process and read it from a pipe (the take of a large plan
+    # would stall the control loop); false: in this process
+    path_receiver: true
+    # after the path's end, stop converging onto its last pose after this long [s] (>= 0.0)
+    end_timeout: 10.0
+    # durability of the path subscription: transient_local (a latched reference published before
+    # the controller started still arrives) or volatile (a planner's plan topic, e.g. Nav2's,
+    # which a transient-local reader does not match) (one of 'transient_local', 'volatile')
+    path_durability: transient_local
     # configure and activate at start-up; false: stay unconfigured until ~/change_state (a
     # lifecycle manager)
     autostart: true
@@ -33,8 +72,7 @@ controller:
     local_plan_period: 0.2
     diagnostics:
       period: 1.0  # time between /diagnostics messages [s] (> 0.0)
-      # hardware_id of every status; empty = the node's namespace, else its name
-      hardware_id: ''
+      hardware_id: ''  # hardware_id of every status; empty = the node's namespace, else its name
       odom_rate_warn: 10.0  # WARN when odometry arrives slower than this; 0 = never [Hz] (>= 0.0)
       # WARN when the latest odometry is older than this (ERROR beyond odom_timeout, where the
       # command is zero) [s] (> 0.0)

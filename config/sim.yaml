@@ -1,5 +1,7 @@
-# kinematic_sim parameters (docs/protocol.md defaults). scenario.* override the named scenario;
-# <trajectory>.* shape the trajectory (its name also keys the random streams).
+# kinematic_sim parameters (docs/protocol.md defaults). scenario.* and plant.* override the named
+# scenario's; <trajectory>.* shape the trajectory (its name also keys the random streams).
+# Written from the params dataclasses by `python -m pkblc_ros.ros.param_files`; edit those
+# (test/ros/test_config_files.py checks this file is what it writes).
 kinematic_sim:
   ros__parameters:
     # realtime: timer at rate_hz; lockstep: wait for the command of each step (one of 'realtime',
@@ -8,7 +10,10 @@ kinematic_sim:
     # trajectory name: seed key, initial pose and length (one of 'circle', 'ellipse',
     # 'figure_eight', 'sine', 'line')
     trajectory: figure_eight
-    scenario: ideal  # disturbance scenario (one of 'ideal', 'noise', 'noise_slip')
+    # disturbance scenario, or a realistic one of config/study_realistic.yaml (its plant and rate
+    # limits the defaults of plant.* and robot.*) (one of 'ideal', 'noise', 'noise_slip',
+    # 'latency', 'actuation', 'encoder_slip', 'realistic', 'realistic_ekf')
+    scenario: ideal
     seed: 0  # base seed of the disturbance streams (>= 0)
     trial: 0  # trial index (stream key) (>= 0)
     dt: 0.02  # model step (lock-step; real time uses 1 / rate_hz) [s] (> 0.0)
@@ -16,6 +21,12 @@ kinematic_sim:
     steps: 0  # number of steps; 0 = round(trajectory length / dt) (>= 0)
     use_clock: false  # publish /clock (sim time) at every step
     wait_for_subscribers: 1  # odometry subscribers to wait for before step 0 (>= 0)
+    wait_for_truth_subscribers: 0  # ground_truth/odom subscribers to wait for before step 0 (>= 0)
+    # imu and fix subscribers (each) to wait for before step 0 (an estimator) (>= 0)
+    wait_for_sensor_subscribers: 0
+    # before step 0, also wait until these files exist (separated by ':'; a recorder's
+    # matched_file: its subscriptions have matched this node's publishers)
+    wait_for_file: ''
     # command input: Twist or TwistStamped on cmd_vel, or Float64MultiArray [left, right] rad/s on
     # wheel_speeds (one of 'twist', 'twist_stamped', 'wheel_speeds')
     cmd_input: twist
@@ -29,11 +40,12 @@ kinematic_sim:
     initial_dx: -0.1  # initial offset along the reference heading [m]
     initial_dy: 0.15  # initial offset left of the reference [m]
     initial_dtheta: 0.15  # initial heading offset [rad]
-    # real time: wait for reference/path and take step 0 at its first stamp (odometry stamps =
-    # that origin + k dt)
+    # real time: announce step 0 (odometry stamped 1 s ahead) to a reference that starts on the
+    # first odometry, wait for its path, take step 0 at its first stamp
     sync_to_reference: false
     odom_frame: odom  # frame of the odometry pose
     base_frame: base_link  # child frame of the odometry
+    fix_frame: map  # frame of the absolute fix
     exit_on_end: false  # exit when the last step is done
     report_path: ''  # JSON report written at the end (empty = none)
     robot:

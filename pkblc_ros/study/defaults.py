@@ -15,6 +15,8 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+import yaml
+
 from pkblc_ros.core.laws import LAW_NAMES, law_class
 from pkblc_ros.core.params import Params
 from pkblc_ros.errors import ConfigError
@@ -27,14 +29,21 @@ def _value_text(value: Any) -> str:
         return 'true' if value else 'false'
     if isinstance(value, float):
         return repr(value)
+    if isinstance(value, str):   # quoted when YAML would read it as something else ('' = null)
+        return str(yaml.safe_dump(value, default_flow_style=True, width=1000).splitlines()[0])
     return str(value)
 
 
 def law_section(params: Params, indent: str = '    ') -> str:
     """The YAML section of one law in ``config/controller.yaml``'s layout (a comment per gain:
     description, [unit], (rule); inline when it fits in 99 columns, else wrapped above)."""
-    lines = [f'{indent}{params.PREFIX}:']
-    inner = indent + '  '
+    return f'{indent}{params.PREFIX}:\n' + field_lines(params, indent + '  ')
+
+
+def field_lines(params: Params, inner: str) -> str:
+    """One ``name: value  # comment`` line per field of ``params`` (its current values), indented
+    by ``inner``; the comment (description, [unit], (rule)) is wrapped above when too long."""
+    lines = []
     for info in params.fields():
         note = info.description
         if info.unit:

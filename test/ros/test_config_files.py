@@ -12,6 +12,7 @@ from pkblc_ros.core.robot import RobotParams
 from pkblc_ros.ros.controller_node import ControllerNodeParams
 from pkblc_ros.ros.estimator_node import EstimatorParams
 from pkblc_ros.ros.kinematic_sim_node import SimNodeParams
+from pkblc_ros.ros.param_files import FILES
 from pkblc_ros.ros.reference_node import ReferenceNodeParams
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -44,6 +45,25 @@ def test_controller_yaml_holds_every_law_with_valid_gains() -> None:
         for f in cls.fields():   # floats written as floats (a ROS double parameter)
             assert type(p[law][f.name]) is f.kind, (law, f.name)
         assert gains == cls(), f'{law}: controller.yaml differs from the documented defaults'
+
+
+def test_controller_and_sim_yaml_are_what_the_writer_makes_of_the_dataclasses() -> None:
+    for name, text in FILES.items():
+        assert (ROOT / 'config' / name).read_text() == text(), \
+            f'config/{name} is stale: run python -m pkblc_ros.ros.param_files'
+    node = _params('controller.yaml', 'controller')
+    assert {k: v for k, v in node.items() if not isinstance(v, dict)} == \
+        ControllerNodeParams().as_dict()
+    sim = _params('sim.yaml', 'kinematic_sim')
+    assert {k: v for k, v in sim.items() if not isinstance(v, dict)} == SimNodeParams().as_dict()
+
+
+def test_param_writer_cli(tmp_path, capsys) -> None:
+    from pkblc_ros.ros.param_files import main
+    assert main([str(tmp_path)]) == 0
+    assert (tmp_path / 'sim.yaml').read_text() == FILES['sim.yaml']()
+    assert main([str(tmp_path / 'missing')]) == 2
+    assert 'is not a directory' in capsys.readouterr().err
 
 
 def test_sim_and_reference_yaml_load() -> None:
