@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The main job on a fresh machine: bootstrap the venv, then
-#   1. the paper's Monte Carlo study (docs/protocol.md: 8 laws x 5 trajectories x 3 scenarios x 8
-#      trials): prints Table 1 beside the paper's, writes results/paper/ (per-run metrics, summary,
-#      breakdowns, paired comparisons, Figures 1-3, study.rrd, the config and versions used);
+#   1. the paper's Monte Carlo study (config/study_paper.yaml: 14 laws x 5 trajectories x 3
+#      scenarios x 8 trials, mppi and nmpc 1 trial: 1470 runs): prints Table 1 beside the paper's,
+#      writes results/paper/ (per-run metrics, summary, breakdowns, paired comparisons,
+#      Figures 1-3, study.rrd, the config and versions used);
 #   2. the realistic-plant study (config/study_realistic.yaml, protocol v3: the five plant scenarios
 #      for every law): prints Table 2 beside Table 1, writes results/realistic/;
 #   3. one closed loop over ROS 2 (reference, controller, kinematic_sim and the MCAP recorder as
