@@ -35,6 +35,8 @@ LATCHED = 'reliable, transient-local, depth 1'
 RELIABLE = 'reliable, volatile, depth 10'
 DEEP = 'reliable, volatile, depth 100'
 SENSOR = 'best-effort, volatile, depth 10 (matches reliable and best-effort publishers)'
+_WITH_ODOM = ('with each odometry message, with the sensing delay (lock-step, and real time '
+              'with the plant on)')
 
 
 @dataclasses.dataclass(frozen=True)
@@ -164,10 +166,10 @@ def _nodes() -> tuple[NodeInterface, ...]:
                      'lock-step: the measurement of step k - d_s at step k'),
             Endpoint('pub', 'imu', 'sensor_msgs/msg/Imu', RELIABLE, 'the gyro: '
                      'angular_velocity.z over the step stamped, with its covariance',
-                     'lock-step, with the sensing delay'),
+                     _WITH_ODOM),
             Endpoint('pub', 'fix', 'geometry_msgs/msg/PoseWithCovarianceStamped', RELIABLE,
                      'the absolute fix, every plant.fix_period, stamped when taken',
-                     'lock-step, with the sensing delay'),
+                     _WITH_ODOM),
             Endpoint('pub', 'ground_truth/odom', odom, RELIABLE, 'the true pose',
                      'built only while it has a subscriber'),
             Endpoint('pub', '/clock', 'rosgraph_msgs/msg/Clock', RELIABLE, 'sim time',

@@ -1,4 +1,6 @@
-"""The QoS profiles of every topic the nodes use, in one place.
+"""The QoS profiles of the controller's topics (used by the controller, its path receiver and the
+bring-up's own node). The other nodes (kinematic_sim, reference, estimator, recorder, replay) build
+their own profiles; docs/ros.md's topic tables give every topic's QoS.
 
 * :data:`COMMAND`: reliable, volatile, depth 10 (``cmd_vel``, ``wheel_speeds``), like
   ros2_control's controllers expect;
