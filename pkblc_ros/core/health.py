@@ -17,8 +17,10 @@ allocation on the hot path), and once a period (1 s) it fills a :class:`HealthRe
   ``error_error``.
 
 Benign zero-command reasons (:data:`BENIGN_REASONS`: no path yet, not started, ended, paused by
-``~/enable``, inactive) are OK: the robot stands still on purpose. The ROS side
-(:mod:`pkblc_ros.ros.diagnostics`) turns the items into a diagnostic_msgs/DiagnosticArray.
+``~/enable``, inactive) are OK: the robot stands still on purpose. On the ROS side,
+:mod:`pkblc_ros.ros.supervision` runs the period and
+:func:`pkblc_ros.ros.reporting.diagnostic_array` turns the items into a
+diagnostic_msgs/DiagnosticArray.
 
 :class:`ZeroCommandLog` decides the log lines when commanding stops and resumes
 (``zero command: odometry is stale`` ... ``tracking again after 1.3 s: odometry is stale
