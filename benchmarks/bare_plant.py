@@ -53,6 +53,7 @@ def bare_plant_pkblc(n: int, steps: int, slip: bool, trajectory: str = 'figure_e
     ticks = plant.encoder_ticks
     per_tick = 2.0 * np.pi / ticks
     dv, dw = robot.accel_v * dt, robot.accel_omega * dt
+    step_v, step_w = dv if dv > 0 else np.inf, dw if dw > 0 else np.inf
     meas = [(ox, oy, oth)] * (d_s + 1)
     cmds = [(np.zeros(n), np.zeros(n))] * (d_a + 1)
     pv, pw = np.zeros(n), np.zeros(n)
@@ -86,10 +87,27 @@ def bare_plant_pkblc(n: int, steps: int, slip: bool, trajectory: str = 'figure_e
             w_l = np.minimum(np.maximum((two_v - lw) / two_r, -whmax), whmax)
             v = np.where(hit, rad * (w_r + w_l) * 0.5, v)
             w = np.where(hit, rad * (w_r - w_l) / sep, w)
+        sv, sw = v, w                                      # saturated: the rate limit's target
         if dv > 0:
             v = pv + np.minimum(np.maximum(v - pv, -dv), dv)
         if dw > 0:
             w = pw + np.minimum(np.maximum(w - pw, -dw), dw)
+        over = (np.abs(2.0 * v) + np.abs(sep * w)) / two_r > whmax
+        if over.any():   # back inside the wheel limit (core.robot.rate_limit), the few such rows
+            gap_v, gap_w = np.abs(sv - pv), np.abs(sw - pw)
+            with np.errstate(divide='ignore', invalid='ignore'):
+                mu = np.minimum(1.0, np.minimum(np.where(gap_v > 0, step_v / gap_v, np.inf),
+                                                np.where(gap_w > 0, step_w / gap_w, np.inf)))
+                qv, qw = pv + mu * (sv - pv), pw + mu * (sw - pw)
+                lam = np.ones(n)
+                for side in (1.0, -1.0):
+                    rim_q, rim_r = qv + side * 0.5 * sep * qw, v + side * 0.5 * sep * w
+                    bound = np.where(rim_r > 0, whmax * rad, -whmax * rad)
+                    lam = np.where(np.abs(rim_r) > whmax * rad,
+                                   np.minimum(lam, (bound - rim_q) / (rim_r - rim_q)), lam)
+            lam = np.minimum(np.maximum(lam, 0.0), 1.0)
+            v = np.where(over, qv + lam * (v - qv), v)
+            w = np.where(over, qw + lam * (w - qw), w)
         pv, pw = v, w
         cmds[k % (d_a + 1)] = (v, w)
         ev, ew = cmds[(k - d_a) % (d_a + 1)] if k >= d_a else (np.zeros(n), np.zeros(n))

@@ -153,6 +153,10 @@ def rate_limit(cmd: FloatArray, prev: FloatArray, robot: RobotParams,
     return out, limited
 
 
+WHEEL_TOL = 1e-9
+"""Relative excess over the wheel limit taken as rounding (a previous command on the limit)."""
+
+
 def _keep_wheels(target: FloatArray, prev: FloatArray, per_axis: FloatArray, robot: RobotParams,
                  dt: float) -> FloatArray:
     """Commands within both the rate limit and the wheel-speed limit, for rows whose
@@ -165,7 +169,8 @@ def _keep_wheels(target: FloatArray, prev: FloatArray, per_axis: FloatArray, rob
     then the point of the segment from ``q`` to ``per_axis`` (both inside the rate limit) where
     the first wheel reaches its limit: as close to the per-component result as the wheels allow,
     and never held at ``prev`` while the target moves inside the limits. When ``prev`` itself is
-    outside the wheel limit, the wheels win: ``per_axis`` with each wheel speed clipped."""
+    outside the wheel limit (by more than :data:`WHEEL_TOL`, not by rounding), the wheels win:
+    ``per_axis`` with each wheel speed clipped."""
     inf = np.inf
     steps = np.array([robot.accel_v * dt if robot.accel_v > 0.0 else inf,
                       robot.accel_omega * dt if robot.accel_omega > 0.0 else inf])
@@ -185,12 +190,14 @@ def _keep_wheels(target: FloatArray, prev: FloatArray, per_axis: FloatArray, rob
             lam_w = (bound - at_q) / (at_r - at_q)
         lam = np.where(out_r, np.minimum(lam, lam_w), lam)
     out = q + np.clip(lam, 0.0, 1.0)[:, None] * (per_axis - q)
-    prev_out = _wheel_hit(np.abs(prev), robot)
+    prev_rim = np.abs(prev[:, 0]) + half_l * np.abs(prev[:, 1])
+    prev_out = prev_rim > wmax * (1.0 + WHEEL_TOL)          # not just rounding off the limit
     if prev_out.any():
         clipped = per_axis[prev_out].copy()
         _wheel_clip(clipped, np.ones(len(clipped), dtype=bool), robot)
         out[prev_out] = clipped
-    return out
+    kept: FloatArray = out
+    return kept
 
 
 def within_limits(v: float, omega: float, robot: RobotParams, *, rel_tol: float = 1e-9) -> bool:
