@@ -12,7 +12,12 @@ taken at step i = j - d_s (d_s = round(plant.sensing_delay / dt), every plant.fi
 fix: the odometry of step j waits until both have come (the three topics are not ordered). Then,
 as the core does at step j: the motion of step j - 1 (the encoders' distance from the two
 odometry poses, the gyro's rate), and the fix of step i by re-running from the buffered state of
-step i. The first odometry starts the filter at its pose. An odometry stamp seen already is
+step i. A message that never comes does not hold the filter up for ever: a gyro sample or a fix
+is taken as lost once a later one of its topic, or the odometry of LOST_AFTER steps later, has
+come (the step then uses the last gyro rate, or goes on without the fix; logged). Fixes are
+expected at the steps the first fix shows (steps 0, n, 2n, ... of a filter started with the
+simulator; another phase, learned from the first fix that comes and logged, when it started
+later). The first odometry starts the filter at its pose. An odometry stamp seen already is
 answered again with the same estimate (lock-step re-sends), without stepping the filter. While
 the filter has seen only its first step, an odometry stamped more than one step later starts it
 again there (a real-time simulator announcing its step 0 again, later).
@@ -39,6 +44,12 @@ from pkblc_ros.ros.conversions import ns_to_time, odometry_pose, time_to_ns
 from pkblc_ros.ros.node_main import main_for, PkblcNode
 from pkblc_ros.ros.params import ParamsBinding
 from pkblc_ros.runconfig import realistic_scenarios, scenario_names
+
+
+LOST_AFTER = 3
+"""A gyro sample or fix the odometry of step j waits for is taken as lost once the odometry of
+step j + LOST_AFTER has come (or a later sample of its own topic): in real time 60 ms at 50 Hz;
+in lock-step the simulator sends step j + 1 only after step j was answered, so it waits."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -102,6 +113,8 @@ class Estimator(PkblcNode):
         self.gyro: dict[int, float] = {}
         self.fixes: dict[int, np.ndarray] = {}
         self.last: Odometry | None = None
+        self.fix_phase = 0                     # fixes come at steps fix_phase + k fix_every
+        self.last_rate = 0.0                   # the latest gyro rate used
         self.msg = Odometry()
         self.msg.header.frame_id = self.cfg.odom_frame
         self.msg.child_frame_id = self.cfg.base_frame
@@ -116,13 +129,26 @@ class Estimator(PkblcNode):
         """Steps count from ``stamp_ns`` (the first odometry's); a new start forgets the old."""
         self.origin = stamp_ns
         self.ekf, self.next, self.prev_pose, self.last = None, 0, None, None
+        self.fix_phase, self.last_rate = 0, 0.0
         self.odoms.clear()
         self.gyro.clear()
         self.fixes.clear()
         early, self.early = self.early, []
         for kind, stamp, value in early:
             if stamp >= stamp_ns:
-                (self.gyro if kind == 'imu' else self.fixes)[self._step_of(stamp)] = value
+                self._store(kind, stamp, value)
+
+    def _store(self, kind: str, stamp_ns: int, value: Any) -> None:
+        i = self._step_of(stamp_ns)
+        if kind == 'imu':
+            self.gyro[i] = value
+            return
+        self.fixes[i] = value
+        if i >= 0 and i % self.fix_every != self.fix_phase:
+            self.fix_phase = i % self.fix_every
+            self.get_logger().info(
+                f'fixes come at steps {self.fix_phase} + k x {self.fix_every} of this filter '
+                '(it started after the simulator\'s step 0): expected there from now on')
 
     def _on_odom(self, msg: Odometry) -> None:
         pose = odometry_pose(msg)
@@ -149,7 +175,7 @@ class Estimator(PkblcNode):
         if self.origin is None:
             self.early.append((kind, stamp_ns, value))
             return
-        (self.gyro if kind == 'imu' else self.fixes)[self._step_of(stamp_ns)] = value
+        self._store(kind, stamp_ns, value)
         self._drain()
 
     def _on_imu(self, msg: Imu) -> None:
@@ -164,11 +190,23 @@ class Estimator(PkblcNode):
         while self.next in self.odoms:
             j = self.next
             i = j - self.d_s
+            rate = None
+            overdue = any(k >= j + LOST_AFTER for k in self.odoms)
             if j >= 1 and j - 1 not in self.gyro:
-                return
-            fix_due = i >= 0 and i % self.fix_every == 0
+                if not overdue and not any(k > j - 1 for k in self.gyro):
+                    return                     # it may still come
+                rate = self.last_rate
+                self.get_logger().warning(
+                    f'gyro sample of step {j - 1} never came (later messages did): that step '
+                    f'uses the last rate, {rate:.4f} rad/s', throttle_duration_sec=2.0)
+            fix_due = i >= 0 and i % self.fix_every == self.fix_phase
             if fix_due and i not in self.fixes:
-                return
+                if not overdue and not any(k > i for k in self.fixes):
+                    return                     # it may still come
+                fix_due = False
+                self.get_logger().warning(
+                    f'fix of step {i} never came (later messages did): the filter goes on '
+                    'without it', throttle_duration_sec=2.0)
             pose = self.odoms.pop(j)
             if self.ekf is None:
                 self.ekf = BatchEkf(np.array([pose]), self.plant, self.dt,
@@ -177,12 +215,19 @@ class Estimator(PkblcNode):
             else:
                 assert self.prev_pose is not None
                 ds = encoder_distance(self.prev_pose, pose)
-                self.ekf.predict(j - 1, np.array([ds]), np.array([self.gyro.pop(j - 1)]))
+                if rate is None:
+                    rate = self.gyro.pop(j - 1)
+                self.last_rate = rate
+                self.ekf.predict(j - 1, np.array([ds]), np.array([rate]))
             if fix_due:
                 self.ekf.correct(i, j, self.fixes.pop(i))
             self.prev_pose = pose
             self.next = j + 1
             self._publish(j)
+        # what can no longer be used (it came after its step was answered)
+        for held, oldest in ((self.gyro, self.next - 1), (self.fixes, self.next - self.d_s)):
+            for k in [k for k in held if k < oldest]:
+                del held[k]
 
     def _publish(self, j: int) -> None:
         assert self.ekf is not None

@@ -1,11 +1,13 @@
 """The estimator node counts its steps from the first odometry's stamp (0 in lock-step, the run's
-start in real time), and a start announced again later restarts it there."""
+start in real time), a start announced again later restarts it there, a late start learns when
+the fixes come, and a lost fix or gyro sample does not hold it up for ever."""
 from __future__ import annotations
 
 import math
 from collections.abc import Iterator
 from typing import Any
 
+from geometry_msgs.msg import PoseWithCovarianceStamped
 from nav_msgs.msg import Odometry
 import pytest
 import rclpy
@@ -72,3 +74,47 @@ def test_a_start_announced_again_restarts_the_filter(estimator: Any) -> None:
     node._on_odom(_odom(again + STEP, 0.01))
     assert node.origin == again and node.next == 2
     assert [time_to_ns(m.header.stamp) for m in sent] == [first, again, again + STEP]
+
+
+def _fix(stamp: int, x: float) -> PoseWithCovarianceStamped:
+    msg = PoseWithCovarianceStamped()
+    ns_to_time(stamp, msg.header.stamp)
+    msg.pose.pose.position.x = float(x)
+    msg.pose.pose.orientation.w = 1.0
+    return msg
+
+
+def _drive(node: Estimator, base: int, first: int, last: int, lost_fix: int = -1,
+           lost_imu: int = -1) -> None:
+    """A simulator's steps first..last (its own count from 0, stamped base + k STEP) as it
+    publishes them: the gyro sample of step k - 1, the fix taken at step k - d_s when that is a
+    multiple of 50 (realistic_ekf: d_s = 2), the odometry of step k; moving at 0.5 m/s."""
+    for k in range(first, last + 1):
+        if k - 1 >= first and k - 1 != lost_imu:
+            node._on_imu(_imu(base + (k - 1) * STEP))
+        i = k - 2
+        if i >= 0 and i % 50 == 0 and i != lost_fix:
+            node._on_fix(_fix(base + i * STEP, 0.01 * i))
+        node._on_odom(_odom(base + k * STEP, 0.01 * k))
+
+
+def test_a_filter_started_after_step_0_learns_when_the_fixes_come(estimator: Any) -> None:
+    # started at the simulator's step 7: its step 43 is the simulator's 50, the first fix; it
+    # waits for a fix at its step 0 until that one comes, then answers every step
+    node, sent = estimator
+    base = 1_765_000_000_000_000_000
+    _drive(node, base, 7, 130)
+    assert node.fix_phase == 43
+    assert [time_to_ns(m.header.stamp) for m in sent] == [base + k * STEP for k in range(7, 131)]
+    assert math.isclose(sent[-1].pose.pose.position.x, 1.30, abs_tol=5e-3)
+
+
+def test_a_lost_fix_or_gyro_sample_does_not_stop_the_filter(estimator: Any) -> None:
+    node, sent = estimator
+    base = 1_765_000_000_000_000_000
+    _drive(node, base, 0, 60, lost_fix=50, lost_imu=70)
+    assert len(sent) >= 58     # the step whose fix was lost waited for LOST_AFTER steps only
+    _drive(node, base, 61, 150, lost_imu=70)
+    assert [time_to_ns(m.header.stamp) for m in sent] == [base + k * STEP for k in range(151)]
+    assert math.isclose(sent[-1].pose.pose.position.x, 1.50, abs_tol=5e-3)
+    assert not node.gyro and not node.fixes          # nothing held that can no longer be used
