@@ -169,6 +169,10 @@ class Recorder(PkblcNode):
             raise ConfigError(f'match_topics {", ".join(missing)} are not recorded (topics)')
         if bool(self._match) != bool(self.cfg.matched_file):
             raise ConfigError('matched_file and match_topics go together')
+        for name in names:   # every known type resolves before a bag is made (one line, no bag)
+            msgtype = known.get(name, known.get(self.resolve_topic_name(name)))
+            if msgtype:
+                message_class(msgtype)
         output = self.cfg.output or datetime.datetime.now().strftime(
             'rosbag2_%Y_%m_%d-%H_%M_%S')
         self.stats = RecordingStats()

@@ -109,6 +109,19 @@ def test_match_topics_not_recorded_is_one_line_and_exit_2(tmp_path: Path) -> Non
     assert not (tmp_path / 'bag').exists()
 
 
+def test_an_unknown_message_type_is_one_line_exit_2_and_leaves_no_bag(tmp_path: Path) -> None:
+    proc = subprocess.run(
+        [sys.executable, '-m', 'pkblc_ros.ros.recorder_node', *ros_args(
+            {'output': str(tmp_path / 'bag'), 'topics': ['odom'],
+             'topic_types': ['/foo:foo_msgs/msg/Bar']})],
+        capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 2, proc.stdout + proc.stderr
+    lines = [ln for ln in (proc.stdout + proc.stderr).splitlines() if ln.strip()]
+    assert len(lines) == 1 and lines[0].startswith(
+        "recorder: error: message type 'foo_msgs/msg/Bar' is not installed"), lines
+    assert not (tmp_path / 'bag').exists()   # the fixed command can record to the same path
+
+
 @pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM])
 def test_signal_leaves_a_complete_bag_with_every_message(tmp_path: Path, spun: Spun,
                                                          sig: int) -> None:
