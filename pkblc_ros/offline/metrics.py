@@ -285,8 +285,10 @@ def load_run(path: str | Path, topics: BagTopics | None = None) -> BagRun:
         by_stamp = None
         if 'stamp_ns' in cmds and np.any(cmds['stamp_ns']):
             # TwistStamped: the controller stamps each command with its odometry's stamp
-            last = {int(s_): i for i, s_ in enumerate(cmds['stamp_ns'])}
-            idx = np.array([last.get(int(s_), -1) for s_ in stamps], dtype=np.int64)
+            first_of: dict[int, int] = {}   # a stamp's first command, as the merge keeps
+            for i, s_ in enumerate(cmds['stamp_ns']):
+                first_of.setdefault(int(s_), i)
+            idx = np.array([first_of.get(int(s_), -1) for s_ in stamps], dtype=np.int64)
             if np.all(idx >= 0):
                 by_stamp = idx
         if by_stamp is not None:
