@@ -226,7 +226,8 @@ def prepare_path(raw: bytes | bytearray, rules: PathRules, *, robot: RobotParams
             prof = profile_for(msg.x, msg.y, robot, path_speed=rules.path_speed,
                                default_accel=rules.default_accel, v0=abs(v0))
             origin = None
-            path = TimedPath(prof.t, msg.x[prof.keep], msg.y[prof.keep])
+            path = TimedPath(prof.t, prof.x, prof.y)
+            notes = _limits_notes(path, robot)   # the spline between the poses may exceed them
     except ConfigError as err:
         return RejectedPath(f'it cannot be timed: {err}', received)
     path.sampler   # built here, not on the control thread

@@ -9,7 +9,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from pkblc_ros.core.profile import menger_curvature, profile_for, velocity_profile
+from pkblc_ros.core.profile import (MAX_STEP, menger_curvature, profile_for, turn_curvature,
+                                    velocity_profile)
 from pkblc_ros.core.robot import RobotParams
 from pkblc_ros.errors import ConfigError
 
@@ -50,9 +51,10 @@ def test_profile_keeps_every_limit_and_ends_at_rest(seed: int, n: int, speed: fl
         assert 'fewer than 2 distinct poses' in str(err)
         return
     a = accel_v if accel_v > 0 else accel
-    xk, yk = x[prof.keep], y[prof.keep]
+    xk, yk = prof.x, prof.y
     ds = np.hypot(np.diff(xk), np.diff(yk))
-    assert (ds > 0).all()
+    assert (ds > 0).all() and (ds <= MAX_STEP * (1 + 1e-8)).all()
+    assert xk[0] == x[prof.keep][0] and xk[-1] == x[prof.keep][-1]
     assert (np.diff(prof.t) > 0).all() and prof.t[0] == 0.0
     v = prof.v
     assert v[-1] == 0.0
@@ -106,3 +108,25 @@ def test_untimeable_paths_are_config_errors() -> None:
     with pytest.raises(ConfigError, match='finite'):
         velocity_profile([0.0, float('nan')], [0.0, 1.0], RobotParams(), path_speed=0.5,
                          accel=0.5)
+
+
+def test_a_sparse_path_is_timed_on_its_length() -> None:
+    # two poses 10 m apart: 1 s up to 0.5 m/s, 18 s at it, 1 s down (not 2 sqrt(10 / 0.5) = 8.9 s
+    # at 1.1 m/s, faster than path_speed and v_max); four poses with 10 m between the middle two
+    prof = velocity_profile([0.0, 10.0], [0.0, 0.0], RobotParams(), path_speed=0.5, accel=0.5)
+    assert prof.v.max() == pytest.approx(0.5) and prof.t[-1] == pytest.approx(21.0, rel=1e-9)
+    prof = velocity_profile([0.0, 0.01, 10.0, 10.01], [0.0] * 4, RobotParams(), path_speed=0.5,
+                            accel=0.5)
+    assert prof.t[-1] == pytest.approx(1.0 + 9.51 / 0.5 + 1.0, rel=1e-3)
+
+
+def test_a_cusp_is_slowed_for() -> None:
+    # out 2 m and back along the same line: no Menger curvature at the turn, but a turn of pi
+    x = np.concatenate((np.linspace(0.0, 2.0, 41), np.linspace(1.95, 0.0, 40)))
+    k = turn_curvature(x, np.zeros_like(x))
+    assert k[40] == pytest.approx(math.pi / 0.05) and np.abs(menger_curvature(
+        x, np.zeros_like(x))).max() == 0.0
+    robot = RobotParams()
+    prof = velocity_profile(x, np.zeros_like(x), robot, path_speed=0.5, accel=0.5)
+    turn = int(np.argmax(prof.x))
+    assert prof.x[turn] == 2.0 and prof.v[turn] <= robot.omega_max * 0.05 / math.pi * (1 + REL)
