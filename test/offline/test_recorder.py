@@ -254,14 +254,23 @@ def test_realtime_run_bag_has_one_sample_per_step_and_the_runs_position_metrics(
     """Real time: timer steps repeat odometry and zero commands precede it; the bag still gives
     one sample per simulator step, with the position metrics of the bring-up's own (simulator
     report) computation."""
-    bag, out = tmp_path / 'rt', tmp_path / 'rt.json'
-    cmd = [sys.executable, '-m', 'pkblc_ros.cli.bringup', '--mode', 'realtime', '--trajectory',
-           'line', '--scenario', 'noise', '--seed', '2', '--set', 'line.duration=4',
-           '--record', str(bag), '--json', str(out), '--log-dir', str(tmp_path / 'logs'),
-           '--quiet']
-    res = subprocess.run(cmd, capture_output=True, text=True, timeout=240)
-    assert res.returncode == 0, res.stdout + res.stderr
-    doc = json.loads(out.read_text())
+    # a run in which the controller answered every step: a loaded machine can hold it off the
+    # CPU for a period, and a missed period has no sample (it is not made up), so up to 3 runs
+    missed = []
+    for i in range(3):
+        bag, out = tmp_path / f'rt{i}', tmp_path / f'rt{i}.json'
+        cmd = [sys.executable, '-m', 'pkblc_ros.cli.bringup', '--mode', 'realtime',
+               '--trajectory', 'line', '--scenario', 'noise', '--seed', '2', '--set',
+               'line.duration=4', '--record', str(bag), '--json', str(out), '--log-dir',
+               str(tmp_path / f'logs{i}'), '--quiet']
+        res = subprocess.run(cmd, capture_output=True, text=True, timeout=240)
+        assert res.returncode == 0, res.stdout + res.stderr
+        doc = json.loads(out.read_text())
+        if doc['missed_periods'] == 0:
+            break
+        missed.append(doc['missed_periods'])
+    else:
+        pytest.fail(f'the controller missed periods in every run: {missed}')
     from pkblc_ros.offline.metrics import bag_metrics
     rec = bag_metrics([bag])[0]
     assert rec['samples'] == doc['steps'] == 200

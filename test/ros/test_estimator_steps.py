@@ -39,12 +39,17 @@ def _copy(msg: Odometry) -> Odometry:
     return out
 
 
-def _odom(stamp: int, x: float) -> Odometry:
-    msg = Odometry()
+def _posed(msg: Any, stamp: int, x: float) -> Any:
+    """An Odometry or a PoseWithCovarianceStamped at (x, 0), heading 0, stamped ``stamp``."""
     ns_to_time(stamp, msg.header.stamp)
     msg.pose.pose.position.x = float(x)
     msg.pose.pose.orientation.w = 1.0
     return msg
+
+
+def _odom(stamp: int, x: float) -> Odometry:
+    out: Odometry = _posed(Odometry(), stamp, x)
+    return out
 
 
 def _imu(stamp: int) -> Imu:
@@ -77,11 +82,8 @@ def test_a_start_announced_again_restarts_the_filter(estimator: Any) -> None:
 
 
 def _fix(stamp: int, x: float) -> PoseWithCovarianceStamped:
-    msg = PoseWithCovarianceStamped()
-    ns_to_time(stamp, msg.header.stamp)
-    msg.pose.pose.position.x = float(x)
-    msg.pose.pose.orientation.w = 1.0
-    return msg
+    out: PoseWithCovarianceStamped = _posed(PoseWithCovarianceStamped(), stamp, x)
+    return out
 
 
 def _drive(node: Estimator, base: int, first: int, last: int, lost_fix: int = -1,
