@@ -217,7 +217,11 @@ def recover(path: str | os.PathLike[str], *, keep_original: bool = True) -> list
             continue
         backup = f.with_name(f.name + '.truncated')
         shutil.copy2(f, backup)
-        rec = recover_file(backup, f)
+        try:
+            rec = recover_file(backup, f)   # writes a temporary file, then replaces f
+        except BagError:
+            backup.unlink()                 # f is as it was: the copy would only be a duplicate
+            raise
         rec.source = f
         if not keep_original:
             backup.unlink()

@@ -108,6 +108,16 @@ def test_view_writes_rrd_with_blueprint_and_png(run_bag: tuple[Path, dict, objec
     assert rrd.stat().st_size > 10_000
 
 
+def test_recover_of_a_file_without_a_header_is_one_line_and_leaves_it_as_it_was(
+        tmp_path: Path) -> None:
+    f = tmp_path / 'cut.mcap'
+    f.write_bytes(b'\x89MCAP0\r\n' + b'\x01' * 6)   # the magic, then 6 bytes of a record
+    before = f.read_bytes()
+    _one_line_error(_run('recover', str(f)), 'nothing to recover')
+    assert f.read_bytes() == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ['cut.mcap']   # no copy left behind
+
+
 def test_recover_command_on_a_cut_bag_directory(run_bag: tuple[Path, dict, object],
                                                 tmp_path: Path) -> None:
     bag = tmp_path / 'run'
