@@ -5,7 +5,9 @@
 * Messages are published as the raw CDR bytes stored in the bag (rclpy's ``Publisher.publish``
   takes ``bytes``), in log-time order, at ``start + (log_time - first) / rate``.
 * ``topics`` filters (default: every topic), ``remap`` renames (``['/odom:=/robot1/odom']``),
-  ``start_offset_s`` skips the beginning of the bag, ``loop`` starts over at the end.
+  ``start_offset_s`` skips the beginning of the bag (the latest sample of each transient-local
+  topic before it, such as the latched reference path, is published first; an offset past the
+  end is an error, exit 1), ``loop`` starts over at the end.
 * Each publisher offers the QoS the bag recorded for its topic (reliability, durability: the
   latched ``reference/path`` stays transient-local), keep-last ``queue_depth``.
 * ``clock`` publishes ``/clock`` from the playback time (the bag's log time), as
@@ -167,14 +169,25 @@ class Replay(PkblcNode):
             return
         offset = int(self.cfg.start_offset_s * NS)
         clock = Clock()
+        latched = {t for t, pub in self.pubs.items()
+                   if pub.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL}
         while not stop.is_set():
             first: int | None = None
+            played = 0
+            held: dict[str, bytes] = {}      # the latest latched sample before the offset
             start = time.monotonic()
             for topic, _, log_time, data in self.bag.raw(self.topics):
                 if first is None:
                     first = log_time + offset
                 if log_time < first:
+                    if topic in latched:
+                        held[topic] = data
                     continue
+                if not played:               # what a late subscriber would have got: the path
+                    for t, sample in held.items():
+                        self.pubs[t].publish(sample)
+                        self.published += 1
+                played += 1
                 due = start + (log_time - first) / NS / self.cfg.rate
                 while not stop.is_set():
                     wait = due - time.monotonic()
@@ -188,6 +201,11 @@ class Replay(PkblcNode):
                     self.clock_pub.publish(clock)
                 self.pubs[topic].publish(data)
                 self.published += 1
+            if not played:
+                self.get_logger().error(f'start_offset_s {self.cfg.start_offset_s:g} is past the '
+                                        'end of the bag: nothing to play')
+                self.exit_code = 1
+                break
             if not self.cfg.loop:
                 break
         # let reliable / latched samples reach late subscribers before exiting

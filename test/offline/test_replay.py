@@ -112,3 +112,36 @@ def test_replay_start_offset_and_loop(run_bag: tuple[Path, dict, object], spun: 
     assert rep.stop() == 0, rep.text()
     tail = [raw for raw, _ in odom[200:]]
     assert got[:100] == tail and got[100:200] == tail   # from the offset, then over again
+
+
+def test_replay_from_an_offset_publishes_the_latched_path_first(
+        run_bag: tuple[Path, dict, object], spun: Spun, tmp_path: Path) -> None:
+    # the reference path is latched and logged once, at the start: a replay from a later offset
+    # still gives the controller its reference (what a late subscriber would have got)
+    bag = run_bag[0]
+    with open_bag(bag) as b:
+        odom = [log for _, _, log, _ in b.raw(['/odom'])]
+        paths = [raw for _, _, _, raw in b.raw(['/reference/path'])]
+    assert len(paths) == 1
+    latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    got: list[bytes] = []
+    spun.node.create_subscription(PathMsg, '/reference/path', got.append, latched, raw=True)
+    rep = Proc('pkblc_ros.ros.replay_node',
+               {'bag': str(bag), 'topics': ['/odom', '/reference/path'],
+                'start_offset_s': (odom[200] - odom[0]) * 1e-9, 'rate': 10.0,
+                'wait_for_subscribers': 1, 'wait_topic': '/reference/path'},
+               tmp_path / 'replay.log')
+    assert wait_for(lambda: got or rep.proc.poll() is not None, 30.0), rep.text()
+    rep.stop()
+    assert got == paths, rep.text()
+
+
+def test_replay_from_an_offset_past_the_end_says_so_and_exits_1(
+        run_bag: tuple[Path, dict, object], tmp_path: Path) -> None:
+    rep = Proc('pkblc_ros.ros.replay_node',
+               {'bag': str(run_bag[0]), 'topics': ['/odom'], 'start_offset_s': 1e6,
+                'loop': True}, tmp_path / 'replay.log')
+    assert wait_for(lambda: rep.proc.poll() is not None, 30.0), rep.text()
+    assert rep.proc.returncode == 1, rep.text()
+    assert 'is past the end of the bag: nothing to play' in rep.text()
