@@ -43,7 +43,7 @@ space their poses at the costmap's resolution, typically 0.05 m)."""
 
 @dataclasses.dataclass(frozen=True)
 class Profile:
-    """A velocity profile: for the kept poses, their times, speeds and curvatures."""
+    """A velocity profile: for its poses, their times, speeds and curvatures."""
 
     keep: npt.NDArray[np.bool_]
     """Which input poses are kept (consecutive duplicates dropped)."""
@@ -53,11 +53,11 @@ class Profile:
     t: FloatArray
     """Time of each of the profile's poses, from 0 at the first (s), strictly increasing."""
     v: FloatArray
-    """Speed at each kept pose (m/s); the last is 0."""
+    """Speed at each of the profile's poses (m/s); the last is 0."""
     kappa: FloatArray
-    """Curvature used for the speed cap at each kept pose (1/m)."""
+    """Curvature used for the speed cap at each of the profile's poses (1/m)."""
     s: FloatArray
-    """Arc length of each kept pose (m)."""
+    """Arc length of each of the profile's poses (m)."""
 
 
 def menger_curvature(x: FloatArray, y: FloatArray) -> FloatArray:

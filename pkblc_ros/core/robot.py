@@ -178,26 +178,18 @@ def _keep_wheels(target: FloatArray, prev: FloatArray, per_axis: FloatArray, rob
     with np.errstate(divide='ignore', invalid='ignore'):
         mu = np.minimum(1.0, np.min(np.where(d != 0.0, steps / np.abs(d), inf), axis=1))
     q = prev + mu[:, None] * d
-    half_l = 0.5 * robot.wheel_separation
-    wmax = robot.wheel_speed_max * robot.wheel_radius      # rim speed limit
-    lam = np.ones(len(q))
-    for sign in (1.0, -1.0):                                # right, left wheel rim speeds
-        at_q = q[:, 0] + sign * half_l * q[:, 1]
-        at_r = per_axis[:, 0] + sign * half_l * per_axis[:, 1]
-        bound = np.where(at_r > 0.0, wmax, -wmax)
-        out_r = np.abs(at_r) > wmax
-        with np.errstate(divide='ignore', invalid='ignore'):
-            lam_w = (bound - at_q) / (at_r - at_q)
-        lam = np.where(out_r, np.minimum(lam, lam_w), lam)
-    out = q + np.clip(lam, 0.0, 1.0)[:, None] * (per_axis - q)
-    prev_rim = np.abs(prev[:, 0]) + half_l * np.abs(prev[:, 1])
-    prev_out = prev_rim > wmax * (1.0 + WHEEL_TOL)          # not just rounding off the limit
-    if prev_out.any():
+    wmax = robot.wheel_speed_max
+    at_q, at_r = twist_to_wheels(q, robot), twist_to_wheels(per_axis, robot)   # (left, right)
+    with np.errstate(divide='ignore', invalid='ignore'):
+        lam_w = (np.where(at_r > 0.0, wmax, -wmax) - at_q) / (at_r - at_q)
+    lam = np.min(np.where(np.abs(at_r) > wmax, lam_w, 1.0), axis=1)   # the first wheel to reach it
+    out: FloatArray = q + np.clip(lam, 0.0, 1.0)[:, None] * (per_axis - q)
+    prev_out = np.abs(twist_to_wheels(prev, robot)).max(axis=1) > wmax * (1.0 + WHEEL_TOL)
+    if prev_out.any():                                    # not just rounding off the limit
         clipped = per_axis[prev_out].copy()
         _wheel_clip(clipped, np.ones(len(clipped), dtype=bool), robot)
         out[prev_out] = clipped
-    kept: FloatArray = out
-    return kept
+    return out
 
 
 def within_limits(v: float, omega: float, robot: RobotParams, *, rel_tol: float = 1e-9) -> bool:

@@ -186,14 +186,20 @@ class Estimator(PkblcNode):
         z = np.array([[p.position.x, p.position.y, _yaw(p.orientation.z, p.orientation.w)]])
         self._keep('fix', time_to_ns(msg.header.stamp), z)
 
+    def _lost(self, held: dict[int, Any], step: int, j: int) -> bool:
+        """The sample of ``step`` that step j waits for will not come: a later one of its topic,
+        or the odometry of LOST_AFTER steps after j, has."""
+        return (any(k > step for k in held)
+                or any(k >= j + LOST_AFTER for k in self.odoms))
+
     def _drain(self) -> None:
+        first = self.next
         while self.next in self.odoms:
             j = self.next
             i = j - self.d_s
             rate = None
-            overdue = any(k >= j + LOST_AFTER for k in self.odoms)
             if j >= 1 and j - 1 not in self.gyro:
-                if not overdue and not any(k > j - 1 for k in self.gyro):
+                if not self._lost(self.gyro, j - 1, j):
                     return                     # it may still come
                 rate = self.last_rate
                 self.get_logger().warning(
@@ -201,7 +207,7 @@ class Estimator(PkblcNode):
                     f'uses the last rate, {rate:.4f} rad/s', throttle_duration_sec=2.0)
             fix_due = i >= 0 and i % self.fix_every == self.fix_phase
             if fix_due and i not in self.fixes:
-                if not overdue and not any(k > i for k in self.fixes):
+                if not self._lost(self.fixes, i, j):
                     return                     # it may still come
                 fix_due = False
                 self.get_logger().warning(
@@ -224,6 +230,8 @@ class Estimator(PkblcNode):
             self.prev_pose = pose
             self.next = j + 1
             self._publish(j)
+        if self.next == first:
+            return
         # what can no longer be used (it came after its step was answered)
         for held, oldest in ((self.gyro, self.next - 1), (self.fixes, self.next - self.d_s)):
             for k in [k for k in held if k < oldest]:

@@ -211,7 +211,6 @@ def prepare_path(raw: bytes | bytearray, rules: PathRules, *, robot: RobotParams
     timing = rules.timing
     if timing == 'auto':
         timing = 'stamps' if increasing else 'profile'
-    notes: tuple[str, ...] = ()
     try:
         if timing == 'stamps':
             if not increasing:
@@ -221,15 +220,14 @@ def prepare_path(raw: bytes | bytearray, rules: PathRules, *, robot: RobotParams
             origin: int | None = int(msg.stamp_ns[0])
             t = (msg.stamp_ns - msg.stamp_ns[0]).astype(np.float64) * 1e-9
             path = TimedPath(t, msg.x, msg.y)
-            notes = _limits_notes(path, robot)
         else:
             prof = profile_for(msg.x, msg.y, robot, path_speed=rules.path_speed,
                                default_accel=rules.default_accel, v0=abs(v0))
             origin = None
             path = TimedPath(prof.t, prof.x, prof.y)
-            notes = _limits_notes(path, robot)   # the spline between the poses may exceed them
     except ConfigError as err:
         return RejectedPath(f'it cannot be timed: {err}', received)
+    notes = _limits_notes(path, robot)   # a profile: its spline between the poses may too
     path.sampler   # built here, not on the control thread
     if law is not None:
         law.prepare(path, dt)

@@ -148,7 +148,7 @@ class Recorder(PkblcNode):
             if not item:
                 continue
             topic, sep, msgtype = item.rpartition(':')
-            if not sep or not topic:
+            if not sep or not topic or not msgtype:
                 raise ConfigError(f'topic_types entry {item!r} must be name:package/msg/Type')
             known[topic] = msgtype
             if topic not in names:
@@ -163,14 +163,15 @@ class Recorder(PkblcNode):
                 raise ConfigError('metadata_json must be a JSON object')
         description.setdefault('package_version', __version__)
         self._match = [self.resolve_topic_name(t) for t in match]
-        recorded = {self.resolve_topic_name(n) for n in names}
+        resolved_of = {name: self.resolve_topic_name(name) for name in names}
+        recorded = set(resolved_of.values())
         missing = [t for t in self._match if t not in recorded]
         if missing:
             raise ConfigError(f'match_topics {", ".join(missing)} are not recorded (topics)')
         if bool(self._match) != bool(self.cfg.matched_file):
             raise ConfigError('matched_file and match_topics go together')
-        for name in names:   # every known type resolves before a bag is made (one line, no bag)
-            msgtype = known.get(name, known.get(self.resolve_topic_name(name)))
+        type_of = {name: known.get(name, known.get(resolved_of[name], '')) for name in names}
+        for msgtype in type_of.values():   # each resolves before a bag is made (one line, no bag)
             if msgtype:
                 message_class(msgtype)
         output = self.cfg.output or datetime.datetime.now().strftime(
@@ -187,10 +188,9 @@ class Recorder(PkblcNode):
         self.progress = ProgressFile(self.bag.path)
         self._slots: dict[str, int] = {}
         for name in names:
-            resolved = self.resolve_topic_name(name)
-            self._resolved[name] = resolved
-            if name in known or resolved in known:
-                self._subscribe(resolved, known.get(name, known.get(resolved, '')))
+            resolved = self._resolved[name] = resolved_of[name]
+            if type_of[name]:
+                self._subscribe(resolved, type_of[name])
             else:
                 self._pending.append(resolved)
         self._dirty = False
