@@ -8,7 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy import stats
 
-from pkblc_ros.core.laws import make_law, Reference
+from pkblc_ros.core.laws import make_law, mppi_kernels, Reference
 from pkblc_ros.core.laws.mppi import bound_commands, NOISE_KEPT
 from pkblc_ros.core.robot import RobotParams, saturate
 from pkblc_ros.core.sim import initial_pose, LoopParams, simulate
@@ -42,14 +42,15 @@ def test_rows_running_behind_each_other_draw_each_call_number_once():
     state = law.init_state(3)
     state['count'] = np.array([7, 5, 0])
     drawn = []
-    law.noise = lambda c, draw=law.noise: drawn.append(c) or draw(c)
+    law.noise = lambda c, out=None, draw=law.noise: drawn.append(c) or draw(c, out)
     for k in range(3):
         law.step(0.02 * k, pose, Reference.of(traj, 0.02 * k), state, 0.02)
         state['count'] = state['count'] + 1
     assert sorted(drawn) == [0, 1, 2, 5, 6, 7, 8, 9]
     kept = law._noise_kept(5)
     assert not kept.flags.writeable
-    assert law._noise_kept(200, keep=False) is not law._noise_kept(200, keep=False)
+    law._noise_kept(200, keep=False)
+    assert 200 not in law._kept
     assert np.array_equal(kept, make_law('mppi', {'samples': 50, 'horizon': 5}).noise(5))
     for c in range(100, 100 + 2 * NOISE_KEPT):
         law._noise_kept(c)
@@ -71,6 +72,7 @@ def test_the_noise_is_gaussian_with_the_configured_spread():
 
 
 def test_a_step_leaves_the_callers_ufunc_buffer_size_as_it_was(monkeypatch):
+    monkeypatch.setattr(mppi_kernels, 'ENABLED', False)     # the numpy stages set it
     law = make_law('mppi', SMALL)
     traj = make_trajectory('circle')
     pose = initial_pose(traj, LoopParams(), 2)
@@ -125,3 +127,90 @@ def test_the_command_does_not_depend_on_the_branch_of_the_heading(t, dx, dy, dth
     a, _ = law.step(t, pose, ref, law.init_state(1), 0.02)
     b, _ = law.step(t, turned, ref, law.init_state(1), 0.02)
     assert np.array_equal(a, b)
+
+
+# The compiled sample loops (numba) and the numpy stages: the same values, bit for bit.
+
+ODD_ROBOT = RobotParams(wheel_radius=0.033, wheel_separation=0.287, wheel_speed_max=21.7,
+                        v_max=0.9, omega_max=3.1)
+"""Limits that are not float32 numbers (each is rounded as the numpy stages round it)."""
+
+
+def _both_paths(monkeypatch, run):
+    """``run()`` with the compiled loops, then with the numpy stages."""
+    kernels = mppi_kernels
+    if kernels.numba is None:
+        pytest.skip('numba is not installed')
+    monkeypatch.setattr(kernels, 'ENABLED', True)
+    compiled = run()
+    monkeypatch.setattr(kernels, 'ENABLED', False)
+    return compiled, run()
+
+
+@pytest.mark.parametrize('params', [
+    {'samples': 1000, 'horizon': 30},
+    {'samples': 37, 'horizon': 7, 'w_effort': 0.0},                # gamma u . U, odd H K
+    {'samples': 64, 'horizon': 9, 'w_effort': 0.0, 'gamma': 0.0, 'w_theta': 0.0,
+     'w_smooth': 0.0},                                              # position only
+])
+@pytest.mark.parametrize('robot', [RobotParams(), ODD_ROBOT], ids=['default', 'odd'])
+def test_the_compiled_loops_give_the_numpy_stages_values(monkeypatch, params, robot):
+    """A closed loop of robots at different call numbers (rows behind each other) and far from
+    the reference (samples on the wheel limit) runs the same with either path; so do the noise
+    draws of any size."""
+    traj = make_trajectory('figure_eight')
+
+    def run():
+        law = make_law('mppi', params, robot)
+        pose = initial_pose(traj, LoopParams(), 4)
+        pose[1] += [0.4, -0.3, 1.2]
+        pose[2, 2] += np.pi
+        state = law.init_state(4)
+        state['count'] = np.array([0, 0, 3, 11])
+        out = [law.noise(5)]
+        for k in range(40):
+            t = 0.02 * k
+            cmd, state = law.step(t, pose, Reference.of(traj, t), state, 0.02)
+            pose = pose + 0.02 * np.stack([cmd[:, 0] * np.cos(pose[:, 2]),
+                                           cmd[:, 0] * np.sin(pose[:, 2]), cmd[:, 1]], axis=1)
+            out += [cmd, state['sequence']]
+        return out
+
+    compiled, numpy_ = _both_paths(monkeypatch, run)
+    for a, b in zip(compiled, numpy_):
+        assert np.array_equal(a, b)
+
+
+def test_the_compiled_bound_acts_where_the_numpy_bound_acts(monkeypatch):
+    """A nominal sequence at the box corner: most samples leave the wheel limit, and both paths
+    bring them back to the same values (on the limit)."""
+    from pkblc_ros.core.laws import mppi
+    robot = RobotParams()
+    law = make_law('mppi', {'samples': 200, 'horizon': 6}, robot)
+    traj = make_trajectory('circle')
+    pose = initial_pose(traj, LoopParams(), 1)
+    state = law.init_state(1)
+    state['fresh'][:] = False
+    state['sequence'][:] = [robot.v_max, robot.omega_max]
+
+    def run():
+        seen = {}
+        update = law._update
+
+        def spy(rows, eps, dt):
+            new = update(rows, eps, dt)
+            seen['vw'] = mppi._scratch('vw', (2, 1, 6, 200)).copy()
+            return new
+        law._update = spy
+        try:
+            cmd, _ = law.step(0.0, pose, Reference.of(traj, 0.0), state, 0.02)
+        finally:
+            del law._update
+        return cmd, seen['vw']
+
+    (cmd_c, vw_c), (cmd_n, vw_n) = _both_paths(monkeypatch, run)
+    assert np.array_equal(cmd_c, cmd_n) and np.array_equal(vw_c, vw_n)
+    rim = np.abs(vw_c[0]) + np.abs(vw_c[1]) * np.float32(0.5 * robot.wheel_separation)
+    lim = robot.wheel_speed_max * robot.wheel_radius
+    assert np.mean(np.abs(rim - lim) < 1e-5) > 0.3            # on the wheel limit
+    assert np.all(rim <= lim * (1 + 1e-6))

@@ -57,6 +57,11 @@ rollout's running sums are vector adds over contiguous rows, one robot at a time
 A call may take one time per robot (``row_times``: ``t`` an ``(N,)`` array), each robot's horizon
 reference sampled at its own times; a robot's terms are the same as at its time alone.
 
+Compiled loops: with numba installed, the bounding, rollout and stage costs of step 1-3 and the
+noise's exact operations run compiled (:mod:`~pkblc_ros.core.laws.mppi_kernels`), the same IEEE
+operations in the same order as the numpy stages here, so the same bits; what numpy rounds its own
+way (log, cos, sin, exp, sums over the samples, the weighted mean) stays numpy in both.
+
 The law has no exact feedforward (a sampled optimum is not (v_d, omega_d) at zero error) and is
 model based (it predicts the timed reference).
 """
@@ -110,6 +115,11 @@ CHUNK_ROWS = 1
 """Robots whose samples are evaluated together: one robot's float32 work arrays ``(2, 1, H, K)``
 (about 0.25 MB each at the default sizes) stay in a core's L2 cache."""
 
+COMPILED_ROWS = 16
+"""Robots whose samples the compiled loops evaluate together (one numpy ``sin`` and ``cos`` of
+their headings, one weighted mean): the work arrays of at most 16 robots (about 0.5 MB a robot
+at the default sizes) at a time."""
+
 TINY_WEIGHT = 1e-30
 """Sample weights below this are taken as 0: in float32 they would be subnormal numbers, which
 multiply about a hundred times slower, and their share of the mean is below float32 resolution."""
@@ -129,6 +139,14 @@ loops over the rows in place. Buffers only copy (these operations have no casts)
 is the same."""
 
 _SCRATCH = threading.local()
+
+
+def _kernels() -> Any:
+    """:mod:`~pkblc_ros.core.laws.mppi_kernels` when its compiled loops run (numba installed and
+    not switched off), else None (the numpy stages). Imported on first use: numba's import is
+    paid only by a process that runs MPPI."""
+    from pkblc_ros.core.laws import mppi_kernels
+    return mppi_kernels if mppi_kernels.ENABLED else None
 
 
 def _scratch(name: str, shape: tuple[int, ...]) -> npt.NDArray[np.float32]:
@@ -230,8 +248,10 @@ class Mppi(Law[MppiParams]):
         return {'sequence': np.zeros((n, p.horizon, 2)), 'fresh': np.ones(n, dtype=bool),
                 'last': np.zeros((n, 2)), 'count': np.zeros(n, dtype=np.int64)}
 
-    def noise(self, count: int) -> npt.NDArray[np.float32]:
-        """The sampling noise ``(2, H, K)`` (v, omega; std applied) of call number ``count``.
+    def noise(self, count: int,
+              out: npt.NDArray[np.float32] | None = None) -> npt.NDArray[np.float32]:
+        """The sampling noise ``(2, H, K)`` (v, omega; std applied) of call number ``count``
+        (in ``out`` if given, a float32 array of that shape).
 
         Box-Muller pairs in float32: ``sqrt(-2 ln u1) (cos, sin)(2 pi u2)`` with 24-bit uniforms
         ``u1`` in (0, 1], ``u2`` in [0, 1) from the PCG64 stream seeded ``[seed, count]`` (one
@@ -240,7 +260,19 @@ class Mppi(Law[MppiParams]):
         f32 = np.float32
         h, k = p.horizon, p.samples
         n = h * k
-        bits = np.random.default_rng([p.seed, count]).bit_generator.random_raw(n).view(np.uint32)
+        raw = np.random.default_rng([p.seed, count]).bit_generator.random_raw(n)
+        kernels = _kernels()
+        eps = np.empty((2, h, k), dtype=np.float32) if out is None else out
+        if kernels is not None:                         # the same operations, compiled
+            inputs = _scratch('noise inputs', (2, n))
+            kernels.noise_inputs(raw, inputs)
+            log_u = np.log(inputs[0], out=inputs[0])
+            flat = eps.reshape(2, n)
+            np.cos(inputs[1], out=flat[0])
+            np.sin(inputs[1], out=flat[1])
+            kernels.noise_finish(flat, log_u, f32(p.std_v), f32(p.std_omega))
+            return eps
+        bits = raw.view(np.uint32)
         bits >>= np.uint32(8)                           # 24 bits: exact in float32 (and int32)
         ints = bits.view(np.int32)
         radius = _scratch('radius', (h, k))
@@ -250,7 +282,6 @@ class Mppi(Law[MppiParams]):
         np.log(radius, out=radius)
         radius *= f32(-2.0)
         np.sqrt(radius, out=radius)
-        eps = np.empty((2, h, k), dtype=np.float32)
         angle = eps[1]
         np.copyto(angle, ints[n:].reshape(h, k), casting='unsafe')
         angle *= f32(2.0 * np.pi * 2.0 ** -24)          # 2 pi u2
@@ -265,12 +296,14 @@ class Mppi(Law[MppiParams]):
         """:meth:`noise` of ``count`` (a pure function of the parameters and the count: the same
         array whoever asks), kept for the :data:`NOISE_KEPT` latest call numbers when ``keep``:
         a call whose rows are at different call numbers (rows that run behind each other) keeps
-        them; one whose rows are all at one number (one robot, a plain batch) draws afresh, as
-        holding arrays it will not read again costs it fresh memory on every call."""
+        them; one whose rows are all at one number (one robot, a plain batch) draws into a work
+        array it reuses on every such call (valid until the next one), as holding arrays it will
+        not read again costs it fresh memory on every call."""
         kept = self._kept
         eps = kept.get(count)
         if eps is None:
-            eps = self.noise(count)
+            p = self.params
+            eps = self.noise(count, None if keep else _scratch('noise', (2, p.horizon, p.samples)))
             if keep:
                 eps.flags.writeable = False
                 kept[count] = eps
@@ -305,8 +338,9 @@ class Mppi(Law[MppiParams]):
         for c in calls:                           # one noise draw per call number
             rows = np.flatnonzero(counts == c)
             eps = self._noise_kept(int(c), keep=calls.size > 1)
-            for lo in range(0, len(rows), CHUNK_ROWS):
-                r = rows[lo:lo + CHUNK_ROWS]
+            chunk = CHUNK_ROWS if _kernels() is None else COMPILED_ROWS
+            for lo in range(0, len(rows), chunk):
+                r = rows[lo:lo + chunk]
                 new[r] = self._update(rows32.take(r), eps, dt)
         cmd = stack_cmd(new[:, 0, 0].copy(), new[:, 0, 1].copy())
         shifted = np.empty_like(new)
@@ -368,14 +402,18 @@ class Mppi(Law[MppiParams]):
         u = rows.u
         m = u.shape[1]
         shape = (2, m, p.horizon, p.samples)
-        buffer = np.setbufsize(ROW_BUFFER)
-        try:
-            vw = np.add(u[..., None], eps[:, None], out=_scratch('vw', shape))   # the samples
-            bound_commands(vw[0], vw[1], self.robot, _scratch('a', shape))
-            stage = self._stage(rows, vw, dt)
-        finally:
-            np.setbufsize(buffer)
-        cost: FloatArray = stage.sum(axis=1, dtype=np.float64)
+        kernels = _kernels()
+        if kernels is not None:
+            vw, cost = self._compiled(kernels, rows, eps, dt)
+        else:
+            buffer = np.setbufsize(ROW_BUFFER)
+            try:
+                vw = np.add(u[..., None], eps[:, None], out=_scratch('vw', shape))  # samples
+                bound_commands(vw[0], vw[1], self.robot, _scratch('a', shape))
+                stage = self._stage(rows, vw, dt)
+            finally:
+                np.setbufsize(buffer)
+            cost = stage.sum(axis=1, dtype=np.float64)
         cost -= cost.min(axis=1, keepdims=True)
         cost *= -self._unit / p.temperature
         weights = np.exp(cost)
@@ -386,6 +424,36 @@ class Mppi(Law[MppiParams]):
         new[:, :, 0] = mean[0]
         new[:, :, 1] = mean[1]
         return new
+
+    def _compiled(self, kernels: Any, rows: _Rows, eps: npt.NDArray[np.float32],
+                  dt: float) -> tuple[npt.NDArray[np.float32], FloatArray]:
+        """:meth:`_update`'s bounded samples ``(2, m, H, K)`` and horizon costs ``(m, K)`` from
+        the compiled loops (:mod:`~pkblc_ros.core.laws.mppi_kernels`): the values of
+        :func:`bound_commands` and :meth:`_stage`, bit for bit (the headings' cos and sin are
+        numpy's)."""
+        p = self.params
+        f32 = np.float32
+        rb = self.robot
+        m, h, k = rows.u.shape[1], p.horizon, p.samples
+        unit = self._unit
+        vw = _scratch('vw', (2, m, h, k))
+        cs = _scratch('b', (2, m, h, k))
+        head = cs[0]
+        cost = np.empty((m, k))
+        none = np.zeros((2, m, h), dtype=f32)
+        mode = 0 if rows.head is None else 1
+        if rows.quad is not None:
+            mode |= 2 if p.w_effort > 0.0 else 4
+        kernels.samples(rows.u, eps, f32(rb.v_max), f32(rb.omega_max),
+                        f32(rb.wheel_speed_max * rb.wheel_radius), f32(0.5 * rb.wheel_separation),
+                        f32(1.0 / rb.wheel_separation), f32(0.5 * dt), vw, head)
+        np.sin(head, out=cs[1])
+        np.cos(head, out=cs[0])
+        kernels.costs(vw, cs, rows.ref[..., 0], none if rows.head is None else rows.head[..., 0],
+                      none if rows.quad is None else rows.quad[..., 0], rows.last[..., 0],
+                      f32(p.w_pos * dt * dt / unit),
+                      f32(p.w_smooth / dt / unit) if p.w_smooth > 0.0 else f32(0.0), mode, cost)
+        return vw, cost
 
     def _stage(self, rows: _Rows, vw: npt.NDArray[np.float32],
                dt: float) -> npt.NDArray[np.float32]:
