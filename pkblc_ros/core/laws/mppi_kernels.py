@@ -46,20 +46,23 @@ def noise_inputs(raw: Any, out: Any) -> None:
     ``out (2, M)`` float32 gets ``u1 = (i + 1) 2^-24`` (in (0, 1]) from the first M halves and
     ``2 pi u2 = i (2 pi 2^-24)`` from the last M."""
     m = raw.shape[0]
-    scale = np.float32(2.0 ** -24)
-    turn = np.float32(2.0 * np.pi * 2.0 ** -24)
-    one = np.float32(1.0)
+    flat = out.reshape(2 * m)
     mask = np.uint64(0xFFFFFFFF)
     shift = np.uint64(8)
-    for p in range(2 * m):
-        word = raw[p >> 1]
-        if p & 1:
-            word = word >> np.uint64(32)
-        value = np.float32(np.int32((word & mask) >> shift))
-        if p < m:
-            out[0, p] = (value + one) * scale
-        else:
-            out[1, p - m] = value * turn
+    high = np.uint64(40)
+    for i in range(m):
+        word = raw[i]
+        flat[2 * i] = np.float32(np.int32((word & mask) >> shift))
+        flat[2 * i + 1] = np.float32(np.int32(word >> high))
+    scale = np.float32(2.0 ** -24)
+    one = np.float32(1.0)
+    u1 = out[0]
+    for i in range(m):
+        u1[i] = (u1[i] + one) * scale
+    turn = np.float32(2.0 * np.pi * 2.0 ** -24)
+    angle = out[1]
+    for i in range(m):
+        angle[i] = angle[i] * turn
 
 
 @_jit
