@@ -2,6 +2,10 @@
 timed reference tracked."""
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -214,3 +218,21 @@ def test_the_compiled_bound_acts_where_the_numpy_bound_acts(monkeypatch):
     lim = robot.wheel_speed_max * robot.wheel_radius
     assert np.mean(np.abs(rim - lim) < 1e-5) > 0.3            # on the wheel limit
     assert np.all(rim <= lim * (1 + 1e-6))
+
+
+def test_prepare_loads_the_compiled_loops_before_the_first_step():
+    """A node calls prepare() when a path is installed: afterwards every kernel is ready (in a
+    fresh process, none is before)."""
+    if mppi_kernels.numba is None:
+        pytest.skip('numba is not installed')
+    code = ('from pkblc_ros.core.laws import make_law, mppi_kernels as k\n'
+            'from pkblc_ros.core.trajectories import make_trajectory\n'
+            'ks = (k.samples, k.costs, k.noise_inputs, k.noise_finish)\n'
+            'before = [bool(f.signatures) for f in ks]\n'
+            "make_law('mppi').prepare(make_trajectory('circle'), 0.02)\n"
+            'print(before, [bool(f.signatures) for f in ks])\n')
+    out = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
+                         timeout=120, env={**os.environ, 'PKBLC_NUMBA': '1'})
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ['[False,', 'False,', 'False,', 'False]', '[True,', 'True,',
+                                  'True,', 'True]']

@@ -79,6 +79,7 @@ from pkblc_ros.core.arrays import FloatArray, wrap
 from pkblc_ros.core.laws.base import Law, Reference, State, stack_cmd
 from pkblc_ros.core.params import Params, spec
 from pkblc_ros.core.robot import RobotParams
+from pkblc_ros.core.trajectories import Trajectory
 
 
 @dataclasses.dataclass(frozen=True)
@@ -242,6 +243,17 @@ class Mppi(Law[MppiParams]):
         super().__init__(params, robot)
         self._kept: dict[int, npt.NDArray[np.float32]] = {}
         """Noise draws by call number (:meth:`_noise_kept`)."""
+
+    def prepare(self, trajectory: Trajectory, dt: float) -> None:
+        """Load (or, the first time on a machine, compile) the compiled loops now, by one step of
+        a two-sample MPPI on the trajectory, so that a node's first control step does not wait
+        for them (a no-op without numba)."""
+        if _kernels() is None:
+            return
+        tiny = Mppi(dataclasses.replace(self.params, samples=2, horizon=2), self.robot)
+        t = trajectory.t_start
+        pose = np.zeros((1, 3))
+        tiny.step(t, pose, Reference.of(trajectory, t), tiny.init_state(1), dt)
 
     def init_state(self, n: int) -> State:
         p = self.params
