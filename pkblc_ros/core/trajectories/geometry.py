@@ -30,6 +30,12 @@ class Closest:
     t: FloatArray                 # reference time at the closest point (N,)
 
 
+(_A_X, _A_Y, _D_X, _D_Y, _S, _LEN, _LEN_FLOOR, _T, _DT, _HEADING, _COS, _SIN) = range(12)
+"""Columns of ``PathGeometry._table``: segment start (x, y), direction (x, y), arc length at the
+start, length, length floored at 1e-24, time at the start, time span, heading and its cosine and
+sine."""
+
+
 class PathGeometry:
     """A dense polyline of a trajectory with arc length, time and tangent at every vertex."""
 
@@ -53,10 +59,12 @@ class PathGeometry:
         # per-segment values the queries would otherwise recompute for every candidate (each is
         # the same elementwise expression, so the same bits)
         self._den = np.maximum(self.seg_len ** 2, 1e-24)
-        self._len_floor = np.maximum(self.seg_len, 1e-24)
-        self._seg_dt = self.t[1:] - self.t[:-1]
-        self._cos_heading = np.cos(self.seg_heading)
-        self._sin_heading = np.sin(self.seg_heading)
+        # one row per segment of every per-segment value a query reads (columns: _A_X .. _SIN),
+        # so a query gathers its segments' values in one indexing call
+        self._table = np.stack((self.points[:-1, 0], self.points[:-1, 1], seg[:, 0], seg[:, 1],
+                                self.s[:-1], self.seg_len, np.maximum(self.seg_len, 1e-24),
+                                self.t[:-1], self.t[1:] - self.t[:-1], self.seg_heading,
+                                np.cos(self.seg_heading), np.sin(self.seg_heading)), axis=1)
         self._windows: dict[tuple[int, int], FloatArray] = {}
 
     @classmethod
@@ -84,16 +92,16 @@ class PathGeometry:
         return u, px * px + py * py
 
     def _result(self, xy: FloatArray, idx: npt.NDArray[np.intp], u: FloatArray) -> Closest:
-        ax = self.points[idx, 0] + u * self.seg[idx, 0]
-        ay = self.points[idx, 1] + u * self.seg[idx, 1]
+        row = self._table[idx]
+        ax = row[:, _A_X] + u * row[:, _D_X]
+        ay = row[:, _A_Y] + u * row[:, _D_Y]
         point = np.empty((len(idx), 2))
         point[:, 0] = ax
         point[:, 1] = ay
-        cross = (self._cos_heading[idx] * (xy[:, 1] - ay)
-                 - self._sin_heading[idx] * (xy[:, 0] - ax))
-        return Closest(index=idx, s=self.s[idx] + u * self.seg_len[idx], point=point,
-                       heading=self.seg_heading[idx], cross_track=cross,
-                       t=self.t[idx] + u * self._seg_dt[idx])
+        cross = row[:, _COS] * (xy[:, 1] - ay) - row[:, _SIN] * (xy[:, 0] - ax)
+        return Closest(index=idx, s=row[:, _S] + u * row[:, _LEN], point=point,
+                       heading=row[:, _HEADING], cross_track=cross,
+                       t=row[:, _T] + u * row[:, _DT])
 
     def _window_table(self, nb: int, na: int) -> FloatArray:
         """(5, M, W) view: for hint segment h, row h holds (a_x, a_y, d_x, d_y, den) of segments
@@ -142,10 +150,26 @@ class PathGeometry:
         h = clip(np.asarray(hint), 0, nseg - 1)
         a_x, a_y, d_x, d_y, den = self._window_table(nb, na)[:, h]
         px, py = xy[:, 0:1], xy[:, 1:2]
-        u = clip(((px - a_x) * d_x + (py - a_y) * d_y) / den, 0.0, 1.0)
-        ex = a_x + u * d_x - px
-        ey = a_y + u * d_y - py
-        d2 = ex * ex + ey * ey
+        # the expressions of the docstring, evaluated in place on the (N, W) window:
+        # u = clip(((px - a_x) d_x + (py - a_y) d_y) / den, 0, 1), d2 = ex^2 + ey^2 with
+        # ex = a_x + u d_x - px, ey = a_y + u d_y - py (the same operations, so the same bits)
+        u = px - a_x
+        u *= d_x
+        dot_y = py - a_y
+        dot_y *= d_y
+        u += dot_y
+        u /= den
+        np.maximum(u, 0.0, out=u)
+        np.minimum(u, 1.0, out=u)
+        d2 = u * d_x
+        d2 += a_x
+        d2 -= px
+        d2 *= d2
+        ey = u * d_y
+        ey += a_y
+        ey -= py
+        ey *= ey
+        d2 += ey
         j = np.argmax(d2 <= d2.min(axis=1, keepdims=True) + 1e-18, axis=1)
         idx = clip(h + (j - nb), 0, nseg - 1)
         return self._result(xy, idx, u[rows, j])
@@ -176,9 +200,10 @@ class PathGeometry:
         """Point (N, 2), tangent heading (N,) and reference time (N,) at arc length s (clamped)."""
         sc = clip(s, 0.0, self.length)
         idx = clip(np.searchsorted(self.s, sc, side='right') - 1, 0, len(self.seg) - 1)
-        u = (sc - self.s[idx]) / self._len_floor[idx]
+        row = self._table[idx]
+        u = (sc - row[:, _S]) / row[:, _LEN_FLOOR]
         point = np.empty((len(idx), 2))
-        point[:, 0] = self.points[idx, 0] + u * self.seg[idx, 0]
-        point[:, 1] = self.points[idx, 1] + u * self.seg[idx, 1]
-        t = self.t[idx] + u * self._seg_dt[idx]
-        return point, self.seg_heading[idx], t
+        point[:, 0] = row[:, _A_X] + u * row[:, _D_X]
+        point[:, 1] = row[:, _A_Y] + u * row[:, _D_Y]
+        t = row[:, _T] + u * row[:, _DT]
+        return point, row[:, _HEADING], t
