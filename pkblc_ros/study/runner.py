@@ -6,7 +6,9 @@ as it fits in ``study.batch_rows`` robots; larger studies are split into consecu
 about equal size. The rows of a batch may belong to different scenarios: each scenario's rows get
 the core :class:`~pkblc_ros.core.disturbances.Disturbances` of that scenario (streams keyed by
 ``(seed, trajectory, trial)``), so a robot's result does not depend on the batch it ran in, the
-batch size, the number of workers or the scheduler. The units are assembled in canonical order
+batch size, the number of workers or the scheduler. The trials of a scenario that draws no random
+number (no noise, no slip, the v2 plant) are one run: a unit simulates it once and gives each of
+them its metrics (:func:`deterministic`). The units are assembled in canonical order
 ``(law, trajectory, scenario, trial)`` whatever order they finish in.
 
 Executors: in-process (``workers=1``), a local process pool (``forkserver`` start method, so no
@@ -246,8 +248,19 @@ def _trajectory(kind: str, params: dict[str, Any]) -> Trajectory:
     return traj
 
 
+def deterministic(scenario: ScenarioParams, plant: PlantParams) -> bool:
+    """True when a scenario's rows draw no random number: no noise, no slip and the v2 plant.
+    Every trial of such a scenario is then the same run (one initial pose, no stream keyed by
+    the trial), and a batch row equals the robot run alone bit for bit (the law contract), so
+    :func:`run_unit` simulates one row for all of them and gives each trial its metrics."""
+    return not (scenario.noise or scenario.slip or plant.active)
+
+
 def run_unit(unit: WorkUnit) -> UnitResult:
-    """Simulate one work unit and compute the metrics of every row (runs in a worker)."""
+    """Simulate one work unit and compute the metrics of every row (runs in a worker).
+
+    The rows of a :func:`deterministic` scenario are simulated once (the first of them); the
+    metrics and traces of the others are that row's."""
     start = time.perf_counter()
     robot = RobotParams.from_mapping(unit.robot)
     loop = LoopParams.from_mapping(unit.loop)
@@ -256,46 +269,55 @@ def run_unit(unit: WorkUnit) -> UnitResult:
     law = make_law(unit.law, unit.gains, robot)
     parts: list[tuple[slice, Disturbances]] = []
     blocks: list[PlantBlock] = []
+    sim_row: list[int] = []          # unit row -> simulated row
     first = 0
+    n = 0                            # simulated rows
     for i in range(1, len(unit.rows) + 1):
         if i == len(unit.rows) or unit.rows[i][0] != unit.rows[first][0]:
             si = unit.rows[first][0]
             _, sc_params, plant_keys, robot_keys = unit.scenarios[si]
             scenario = ScenarioParams.from_mapping(sc_params)
-            trials = [j for _, j in unit.rows[first:i]]
-            parts.append((slice(first, i), Disturbances(
-                scenario, trajectory=unit.trajectory, trials=trials, base_seed=unit.seed)))
             plant = PlantParams.from_mapping(plant_keys)
+            trials = [j for _, j in unit.rows[first:i]]
+            if deterministic(scenario, plant):
+                trials = trials[:1]
+            size = len(trials)
+            sim_row.extend(n + min(r, size - 1) for r in range(i - first))
+            rows = slice(n, n + size)
+            parts.append((rows, Disturbances(
+                scenario, trajectory=unit.trajectory, trials=trials, base_seed=unit.seed)))
             sensors = (SensorStreams(plant, trajectory=unit.trajectory, trials=trials,
                                      base_seed=unit.seed) if plant.estimator == 'ekf' else None)
-            blocks.append(PlantBlock(slice(first, i), plant,
+            blocks.append(PlantBlock(rows, plant,
                                      robot.replace(**robot_keys) if robot_keys else robot,
                                      sensors))
+            n += size
             first = i
     dist: Disturbances | ScenarioBatch = parts[0][1] if len(parts) == 1 else ScenarioBatch(parts)
     keep = [i for i, (_, j) in enumerate(unit.rows) if j == unit.keep_trial]
-    n = len(unit.rows)
+    traced = sorted({sim_row[i] for i in keep})
     res = simulate(law, traj, initial_pose(traj, loop, n),
                    disturbances=dist,
                    robot=robot, dt=loop.dt, steps=unit.steps,
-                   record='full' if keep else 'metrics', trace_rows=keep or None,
+                   record='full' if keep else 'metrics', trace_rows=traced or None,
                    plant=blocks)
     metrics = sim_metrics(res, traj, mparams)
     values = np.column_stack([np.asarray(metrics[name], dtype=np.float64)
-                              for name in ALL_METRIC_NAMES])
+                              for name in ALL_METRIC_NAMES])[sim_row]
     traces: dict[int, dict[str, np.ndarray]] = {}
     if keep:
         rows_of = {'pose': None, 'cmd': None, 'error': None, 'saturated': None}
         arrays = {'pose': res.pose, 'pose_meas': res.pose_meas, 'cmd': res.cmd,
                   'cmd_raw': res.cmd_raw, 'errors': res.errors, 'V': res.V,
                   'error': res.position_error(), 'saturated': res.saturated}
-        for pos, i in enumerate(keep):     # the per-step extras hold the kept rows only
-            traces[i] = {name: np.array(arr[i if name in rows_of else pos])
+        for i in keep:                     # the per-step extras hold the traced rows only
+            r = sim_row[i]
+            traces[i] = {name: np.array(arr[r if name in rows_of else traced.index(r)])
                          for name, arr in arrays.items() if arr is not None}
     return UnitResult(index=unit.index, metrics=values, traces=traces,
                       t=res.t if keep else None, ref=res.ref if keep else None,
                       law_seconds=res.law_seconds, wall_seconds=time.perf_counter() - start,
-                      rows=n, steps=unit.steps)
+                      rows=len(unit.rows), steps=unit.steps)
 
 
 def single_threaded_blas() -> None:

@@ -10,8 +10,10 @@ from pkblc_ros.core.disturbances import Disturbances
 from pkblc_ros.core.laws import make_law
 from pkblc_ros.core.metrics import ALL_METRIC_NAMES, sim_metrics
 from pkblc_ros.core.sim import initial_pose, simulate
+from pkblc_ros.study import runner
 from pkblc_ros.study.config import load_config
 from pkblc_ros.study.runner import Early, plan, run_study
+from study_helpers import write_config
 
 
 def _same(a, b):
@@ -59,6 +61,40 @@ def test_sub_batching_does_not_change_results(small_config):
         units = plan(small, keep=False)
         assert max(len(u.rows) for u in units) <= rows
         _same(whole, run_study(small, workers=1, progress=False, keep=False))
+
+
+def test_deterministic_rows_simulated_once_equal_single_core_runs(small_data, tmp_path):
+    """The trials of a scenario that draws no random number are one run, simulated once: every
+    row's metrics and the kept trial's traces equal the core simulate() of that trial alone, also
+    when the kept trial is not the first of its block and blocks are split over sub-batches."""
+    data = dict(small_data, laws={'pid': {}, 'stanley': {}})
+    data['study'] = dict(data['study'], trials=3, keep_trial=1, batch_rows=2)
+    cfg = load_config(write_config(tmp_path, data))
+    assert [runner.deterministic(s.params, s.plant) for s in cfg.scenarios] == [
+        True, False, False]
+    res = run_study(cfg, workers=1, progress=False)
+    for law_name in ('pid', 'stanley'):
+        law = make_law(law_name, cfg.law(law_name).params, cfg.robot)
+        for spec in cfg.trajectories:
+            traj = spec.params
+            for scen in cfg.scenarios:
+                for trial in range(3):
+                    dist = Disturbances(scen.params, trajectory=spec.name, trials=[trial],
+                                        base_seed=cfg.study.seed)
+                    sim = simulate(law, traj, initial_pose(traj, cfg.loop, 1),
+                                   disturbances=dist, robot=cfg.robot, dt=cfg.loop.dt,
+                                   record='full')
+                    m = sim_metrics(sim, traj, cfg.metrics)
+                    row = res.table.select(law=law_name, trajectory=spec.name,
+                                           scenario=scen.name)
+                    row &= np.asarray(res.table.trial) == trial
+                    want = np.array([m[name][0] for name in ALL_METRIC_NAMES])
+                    assert np.array_equal(res.table.values[row][0], want, equal_nan=True)
+                    if trial == 1:
+                        kept = res.traces[(law_name, spec.name, scen.name)]
+                        for name, arr in (('pose', sim.pose), ('cmd_raw', sim.cmd_raw),
+                                          ('V', sim.V)):
+                            assert np.array_equal(kept[name], arr[0], equal_nan=True), name
 
 
 def test_two_workers_equal_one(small_config):
