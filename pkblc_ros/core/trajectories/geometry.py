@@ -5,7 +5,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
-from typing import TYPE_CHECKING
+from typing import Any, TYPE_CHECKING
 
 import numpy as np
 import numpy.typing as npt
@@ -34,6 +34,14 @@ class Closest:
 """Columns of ``PathGeometry._table``: segment start (x, y), direction (x, y), arc length at the
 start, length, length floored at 1e-24, time at the start, time span, heading and its cosine and
 sine."""
+
+
+def _window_kernel() -> Any:
+    """:mod:`.window_kernel` when its compiled loop runs (numba installed and not switched off),
+    else None (the numpy path). Imported on first use: numba's import is paid only by a process
+    that searches a window."""
+    from pkblc_ros.core.trajectories import window_kernel
+    return window_kernel if window_kernel.ENABLED else None
 
 
 class PathGeometry:
@@ -65,7 +73,7 @@ class PathGeometry:
                                 self.s[:-1], self.seg_len, np.maximum(self.seg_len, 1e-24),
                                 self.t[:-1], self.t[1:] - self.t[:-1], self.seg_heading,
                                 np.cos(self.seg_heading), np.sin(self.seg_heading)), axis=1)
-        self._windows: dict[tuple[int, int], FloatArray] = {}
+        self._windows: dict[tuple[int, int], tuple[FloatArray, FloatArray]] = {}
 
     @classmethod
     def from_trajectory(cls, traj: Trajectory, spacing: float = 0.005) -> PathGeometry:
@@ -103,54 +111,45 @@ class PathGeometry:
                        heading=row[:, _HEADING], cross_track=cross,
                        t=row[:, _T] + u * row[:, _DT])
 
-    def _window_table(self, nb: int, na: int) -> FloatArray:
-        """(5, M, W) view: for hint segment h, row h holds (a_x, a_y, d_x, d_y, den) of segments
-        clip(h - nb .. h + na, 0, nseg - 1), W = nb + na + 1 (edge-padded, so one gather reads a
-        robot's whole window; the same candidates, in the same order, as clipping the indices)."""
+    def _window_table(self, nb: int, na: int) -> tuple[FloatArray, FloatArray]:
+        """The edge-padded columns ``(5, nseg + nb + na)`` (a_x, a_y, d_x, d_y, den) of segments
+        clip(-nb .. nseg - 1 + na, 0, nseg - 1), and their (5, M, W) view: for hint segment h,
+        row h holds the columns h .. h + W - 1, i.e. segments clip(h - nb .. h + na, 0,
+        nseg - 1), W = nb + na + 1 (so one gather reads a robot's whole window; the same
+        candidates, in the same order, as clipping the indices)."""
         key = (nb, na)
-        table = self._windows.get(key)
-        if table is None:
+        tables = self._windows.get(key)
+        if tables is None:
             nseg = len(self.seg)
             cols = np.stack((self.points[:-1, 0], self.points[:-1, 1], self.seg[:, 0],
                              self.seg[:, 1], self._den))
-            padded = cols[:, np.clip(np.arange(-nb, nseg + na), 0, nseg - 1)]
-            table = sliding_window_view(padded, nb + na + 1, axis=1)
-            self._windows[key] = table
-        return table
+            padded = np.ascontiguousarray(cols[:, np.clip(np.arange(-nb, nseg + na), 0,
+                                                          nseg - 1)])
+            tables = (padded, sliding_window_view(padded, nb + na + 1, axis=1))
+            self._windows[key] = tables
+        return tables
 
-    def closest(self, xy: FloatArray, hint: npt.NDArray[np.intp] | None = None, *,
-                back: float = 0.1, ahead: float = 0.25) -> Closest:
-        """Closest point for each robot ``xy (N, 2)``.
+    def window_search(self, xy: FloatArray, h: npt.NDArray[np.intp], nb: int, na: int, *,
+                      compiled: bool | None = None
+                      ) -> tuple[npt.NDArray[np.intp], FloatArray]:
+        """The hinted search of :meth:`closest`: for robots ``xy (N, 2)`` and hint segments
+        ``h (N,)`` (in range), the window position j (0 .. nb + na) of the closest candidate
+        (segment ``clip(h + j - nb, 0, nseg - 1)``) and its projection u.
 
-        With ``hint`` (segment indices from the previous step) the search is limited to the
-        segments ``hint - ceil(back / spacing) .. hint + ceil(ahead / spacing)`` (about
-        ``[s_hint - back, s_hint + ahead]`` metres; ``spacing`` is the mean segment length), which
-        keeps progress along a self-crossing path (the figure-eight) on the right branch; without
-        it the search is global. Per candidate segment (start a, direction d):
-        ``u = clip((p - a) . d / max(|d|^2, 1e-24), 0, 1)`` and the squared distance
-        ``|a + u d - p|^2``; the first candidate within 1e-18 of the minimum wins (ties go to the
-        earliest segment). Hints are clipped to the path's segments.
-        """
-        nseg = len(self.seg)
-        rows = np.arange(len(xy))
-        if hint is None:
-            # global: the segments around the 8 nearest vertices; ties (a closed path's start and
-            # end) go to the earliest point along the path
-            kq = min(8, len(self.points))
-            _, vert = self._tree.query(xy, k=kq)
-            vert = np.asarray(vert).reshape(len(xy), kq)
-            cand = np.concatenate((np.clip(vert - 1, 0, nseg - 1), np.clip(vert, 0, nseg - 1)),
-                                  axis=1)
-            cand.sort(axis=1)
-            u, d2 = self._project(xy[:, None, :], cand)
-            j = np.argmax(d2 <= d2.min(axis=1, keepdims=True) + 1e-18, axis=1)
-            return self._result(xy, cand[rows, j], u[rows, j])
-        nb = int(math.ceil(back / max(self.spacing, 1e-9)))
-        na = int(math.ceil(ahead / max(self.spacing, 1e-9)))
-        h = clip(np.asarray(hint), 0, nseg - 1)
-        a_x, a_y, d_x, d_y, den = self._window_table(nb, na)[:, h]
+        ``compiled`` chooses the compiled loop (:mod:`.window_kernel`) or the numpy path (None:
+        the loop when it runs); both give the same values."""
+        padded, table = self._window_table(nb, na)
+        kernel = _window_kernel() if compiled is None or compiled else None
+        if compiled and kernel is None:
+            raise RuntimeError('the compiled window search needs numba')
+        if kernel is not None:
+            j = np.empty(len(h), dtype=np.intp)
+            u_j = np.empty(len(h))
+            kernel.window_search(padded, h, xy, nb + na + 1, j, u_j)
+            return j, u_j
+        a_x, a_y, d_x, d_y, den = table[:, h]
         px, py = xy[:, 0:1], xy[:, 1:2]
-        # the expressions of the docstring, evaluated in place on the (N, W) window:
+        # the expressions of closest's docstring, evaluated in place on the (N, W) window:
         # u = clip(((px - a_x) d_x + (py - a_y) d_y) / den, 0, 1), d2 = ex^2 + ey^2 with
         # ex = a_x + u d_x - px, ey = a_y + u d_y - py (the same operations, so the same bits)
         u = px - a_x
@@ -171,8 +170,41 @@ class PathGeometry:
         ey *= ey
         d2 += ey
         j = np.argmax(d2 <= d2.min(axis=1, keepdims=True) + 1e-18, axis=1)
+        return j, u[np.arange(len(h)), j]
+
+    def closest(self, xy: FloatArray, hint: npt.NDArray[np.intp] | None = None, *,
+                back: float = 0.1, ahead: float = 0.25) -> Closest:
+        """Closest point for each robot ``xy (N, 2)``.
+
+        With ``hint`` (segment indices from the previous step) the search is limited to the
+        segments ``hint - ceil(back / spacing) .. hint + ceil(ahead / spacing)`` (about
+        ``[s_hint - back, s_hint + ahead]`` metres; ``spacing`` is the mean segment length), which
+        keeps progress along a self-crossing path (the figure-eight) on the right branch; without
+        it the search is global. Per candidate segment (start a, direction d):
+        ``u = clip((p - a) . d / max(|d|^2, 1e-24), 0, 1)`` and the squared distance
+        ``|a + u d - p|^2``; the first candidate within 1e-18 of the minimum wins (ties go to the
+        earliest segment). Hints are clipped to the path's segments.
+        """
+        nseg = len(self.seg)
+        if hint is None:
+            # global: the segments around the 8 nearest vertices; ties (a closed path's start and
+            # end) go to the earliest point along the path
+            kq = min(8, len(self.points))
+            _, vert = self._tree.query(xy, k=kq)
+            vert = np.asarray(vert).reshape(len(xy), kq)
+            cand = np.concatenate((np.clip(vert - 1, 0, nseg - 1), np.clip(vert, 0, nseg - 1)),
+                                  axis=1)
+            cand.sort(axis=1)
+            u, d2 = self._project(xy[:, None, :], cand)
+            j = np.argmax(d2 <= d2.min(axis=1, keepdims=True) + 1e-18, axis=1)
+            rows = np.arange(len(xy))
+            return self._result(xy, cand[rows, j], u[rows, j])
+        nb = int(math.ceil(back / max(self.spacing, 1e-9)))
+        na = int(math.ceil(ahead / max(self.spacing, 1e-9)))
+        h = clip(np.asarray(hint), 0, nseg - 1)
+        j, u_j = self.window_search(xy, h, nb, na)
         idx = clip(h + (j - nb), 0, nseg - 1)
-        return self._result(xy, idx, u[rows, j])
+        return self._result(xy, idx, u_j)
 
     def distance(self, xy: FloatArray) -> FloatArray:
         """Unsigned distance from points ``(..., 2)`` to the path as a set (the contour error).
