@@ -1,6 +1,10 @@
 """Pure pursuit, and what the geometric laws share: progress, speed, the clock, path end."""
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 
@@ -9,7 +13,7 @@ from pkblc_ros.core.laws import make_law, Reference
 from pkblc_ros.core.metrics import sim_metrics
 from pkblc_ros.core.robot import integrate_arc
 from pkblc_ros.core.sim import initial_pose, LoopParams, n_steps, simulate
-from pkblc_ros.core.trajectories import make_trajectory
+from pkblc_ros.core.trajectories import make_trajectory, window_kernel
 
 DT = 0.02
 TIMED = ['pure_pursuit', 'adaptive_pure_pursuit', 'stanley']
@@ -238,3 +242,20 @@ def test_near_the_path_end_the_command_stays_bounded(name):
     assert np.isfinite(cmd).all()
     assert (np.abs(cmd[:, 1]) < 10.0).all()
     assert (new['segment'] >= len(geom.seg) - 10).all()
+
+
+def test_prepare_loads_the_compiled_path_queries_before_the_first_step():
+    """A node calls prepare() when a path is installed: afterwards the path queries a step runs
+    are compiled for the node's arrays (in a fresh process, none is before)."""
+    if window_kernel.numba is None:
+        pytest.skip('numba is not installed')
+    code = ('from pkblc_ros.core.laws import make_law\n'
+            'from pkblc_ros.core.trajectories import make_trajectory, window_kernel as k\n'
+            'ks = (k.window_closest, k.at_arclength)\n'
+            'before = [bool(f.signatures) for f in ks]\n'
+            "make_law('pure_pursuit').prepare(make_trajectory('circle'), 0.02)\n"
+            'print(before, [bool(f.signatures) for f in ks])\n')
+    out = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
+                         timeout=120, env={**os.environ, 'PKBLC_NUMBA': '1'})
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ['[False,', 'False]', '[True,', 'True]']

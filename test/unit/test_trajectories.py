@@ -1,5 +1,6 @@
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -120,38 +121,49 @@ def test_windowed_search_keeps_the_branch_at_the_figure_eight_crossing():
     assert at.t[0] == pytest.approx(20.0, abs=0.05)
 
 
+def _same_bits(a, b):
+    a, b = np.asarray(a), np.asarray(b)
+    return np.array_equal(a, b, equal_nan=True) and np.array_equal(np.signbit(a), np.signbit(b))
+
+
 @pytest.mark.skipif(not window_kernel.ENABLED, reason='numba not installed or switched off')
 @pytest.mark.parametrize('name', ['circle', 'figure_eight', 'line'])
-def test_compiled_window_search_equals_the_numpy_path_bit_for_bit(name):
-    """Noisy robots along the path, hints at both ends (edge-padded windows: tied candidates),
-    robots exactly on vertices (a projection of -0.0), far away and non-finite, contiguous and
-    strided positions: the same window position and the same u, sign of zero included."""
+def test_compiled_path_queries_equal_the_numpy_paths_bit_for_bit(name):
+    """Noisy robots along the path, hints at both ends and out of range (edge-padded windows:
+    tied candidates), robots exactly on vertices, far away and non-finite, contiguous and strided
+    positions; arc lengths before, at and past the ends, on vertices, -0.0 and non-finite: the
+    same values, sign of zero included."""
     geo = make_trajectory(name).geometry
     nseg = len(geo.seg)
-    nb, na = 30, 73
     rng = np.random.default_rng(4)
-    h = np.concatenate((np.array([0, 1, nseg - 1, nseg - 2, 0, nseg - 1]),
+    h = np.concatenate((np.array([0, 1, nseg - 1, nseg - 2, 0, nseg - 1, -3, nseg + 5]),
                         rng.integers(0, nseg, 60))).astype(np.intp)
-    xy = geo.points[h] + rng.normal(0.0, 0.05, (len(h), 2))
-    xy[:8] = geo.points[h[:8]]
+    xy = geo.points[np.clip(h, 0, nseg)] + rng.normal(0.0, 0.05, (len(h), 2))
+    xy[:8] = geo.points[np.clip(h[:8], 0, nseg)]
     xy[8:12] = [[np.nan, 0.0], [np.inf, 1.0], [1e6, -1e6], [-np.inf, np.inf]]
     strided = np.column_stack((xy, np.ones(len(xy))))[:, :2]
     for pts in (xy, strided):
         with np.errstate(invalid='ignore'):
-            j0, u0 = geo.window_search(pts, h, nb, na, compiled=False)
-        j1, u1 = geo.window_search(pts, h, nb, na, compiled=True)
-        assert np.array_equal(j0, j1)
-        assert np.array_equal(u0, u1, equal_nan=True)
-        assert np.array_equal(np.signbit(u0), np.signbit(u1))
+            want = geo.closest(pts, h, compiled=False)
+        got = geo.closest(pts, h, compiled=True)
+        for f in dataclasses.fields(want):
+            assert _same_bits(getattr(got, f.name), getattr(want, f.name)), f.name
+    s = np.concatenate((geo.s[::97], geo.s[-3:], [-1.0, -0.0, 0.0, geo.length, 1e9, np.nan,
+                                                  np.inf, -np.inf], rng.uniform(0.0, geo.length,
+                                                                                50)))
+    with np.errstate(invalid='ignore'):
+        want_s = geo.at_arclength(s, compiled=False)
+    for got_a, want_a in zip(geo.at_arclength(s, compiled=True), want_s):
+        assert _same_bits(got_a, want_a)
     # a path heading down-left: a robot on its first vertex projects to u = -0.0 before the clip
     s = np.linspace(0.0, 1.0, 200)
     geo = PathGeometry(s, -np.column_stack((s, 0.5 * s)))
-    for h, xy in ((0, geo.points[0]), (5, geo.points[5]), (198, [-2.0, -1.0])):
-        hint, pts = np.array([h], dtype=np.intp), np.array([xy], dtype=np.float64)
-        j0, u0 = geo.window_search(pts, hint, 3, 4, compiled=False)
-        j1, u1 = geo.window_search(pts, hint, 3, 4, compiled=True)
-        assert np.array_equal(j0, j1) and np.array_equal(u0, u1)
-        assert np.array_equal(np.signbit(u0), np.signbit(u1))
+    pts = np.array([geo.points[0], geo.points[5], [-2.0, -1.0]])
+    hint = np.array([0, 5, 198], dtype=np.intp)
+    want = geo.closest(pts, hint, compiled=False)
+    got = geo.closest(pts, hint, compiled=True)
+    for f in dataclasses.fields(want):
+        assert _same_bits(getattr(got, f.name), getattr(want, f.name)), f.name
 
 
 def test_geometry_arclength_lookup_is_consistent():

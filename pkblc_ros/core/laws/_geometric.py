@@ -140,8 +140,14 @@ class PathFollower(Law[PF]):
         return {'segment': np.full(n, -1, dtype=np.intp)}
 
     def prepare(self, trajectory: Trajectory, dt: float) -> None:
-        """The path's arc-length table, built now rather than on the first step."""
-        trajectory.geometry
+        """The path's arc-length table built and its compiled queries loaded (or, the first time
+        on a machine, compiled: :mod:`~pkblc_ros.core.trajectories.window_kernel`) now, by one
+        step of one robot at the path's start, so that a node's first control step waits for
+        neither."""
+        t = trajectory.t_start
+        ref = Reference.of(trajectory, t)
+        pose = np.array([[ref.sample.x, ref.sample.y, ref.sample.theta]])
+        self.step(t, pose, ref, self.init_state(1), dt)
 
     def closest(self, t: float, pose: FloatArray, geometry: PathGeometry,
                 segment: npt.NDArray[np.intp]) -> Closest:

@@ -36,12 +36,16 @@ start, length, length floored at 1e-24, time at the start, time span, heading an
 sine."""
 
 
-def _window_kernel() -> Any:
-    """:mod:`.window_kernel` when its compiled loop runs (numba installed and not switched off),
-    else None (the numpy path). Imported on first use: numba's import is paid only by a process
-    that searches a window."""
+def _window_kernel(compiled: bool | None) -> Any:
+    """:mod:`.window_kernel` for ``compiled`` True (an error without numba) or None when its
+    loops run (numba installed and not switched off); else None (the numpy path). Imported on
+    first use: numba's import is paid only by a process that queries a path per step."""
+    if compiled is False:
+        return None
     from pkblc_ros.core.trajectories import window_kernel
-    return window_kernel if window_kernel.ENABLED else None
+    if compiled and window_kernel.numba is None:
+        raise RuntimeError('the compiled path queries need numba')
+    return window_kernel if (compiled or window_kernel.ENABLED) else None
 
 
 class PathGeometry:
@@ -129,24 +133,12 @@ class PathGeometry:
             self._windows[key] = tables
         return tables
 
-    def window_search(self, xy: FloatArray, h: npt.NDArray[np.intp], nb: int, na: int, *,
-                      compiled: bool | None = None
-                      ) -> tuple[npt.NDArray[np.intp], FloatArray]:
-        """The hinted search of :meth:`closest`: for robots ``xy (N, 2)`` and hint segments
-        ``h (N,)`` (in range), the window position j (0 .. nb + na) of the closest candidate
-        (segment ``clip(h + j - nb, 0, nseg - 1)``) and its projection u.
-
-        ``compiled`` chooses the compiled loop (:mod:`.window_kernel`) or the numpy path (None:
-        the loop when it runs); both give the same values."""
-        padded, table = self._window_table(nb, na)
-        kernel = _window_kernel() if compiled is None or compiled else None
-        if compiled and kernel is None:
-            raise RuntimeError('the compiled window search needs numba')
-        if kernel is not None:
-            j = np.empty(len(h), dtype=np.intp)
-            u_j = np.empty(len(h))
-            kernel.window_search(padded, h, xy, nb + na + 1, j, u_j)
-            return j, u_j
+    def _window_numpy(self, xy: FloatArray, h: npt.NDArray[np.intp], nb: int,
+                      na: int) -> tuple[npt.NDArray[np.intp], FloatArray]:
+        """The hinted search of :meth:`closest` in numpy: for robots ``xy (N, 2)`` and hint
+        segments ``h (N,)`` (in range), the window position j (0 .. nb + na) of the closest
+        candidate (segment ``clip(h + j - nb, 0, nseg - 1)``) and its projection u."""
+        table = self._window_table(nb, na)[1]
         a_x, a_y, d_x, d_y, den = table[:, h]
         px, py = xy[:, 0:1], xy[:, 1:2]
         # the expressions of closest's docstring, evaluated in place on the (N, W) window:
@@ -173,7 +165,7 @@ class PathGeometry:
         return j, u[np.arange(len(h)), j]
 
     def closest(self, xy: FloatArray, hint: npt.NDArray[np.intp] | None = None, *,
-                back: float = 0.1, ahead: float = 0.25) -> Closest:
+                back: float = 0.1, ahead: float = 0.25, compiled: bool | None = None) -> Closest:
         """Closest point for each robot ``xy (N, 2)``.
 
         With ``hint`` (segment indices from the previous step) the search is limited to the
@@ -184,6 +176,10 @@ class PathGeometry:
         ``u = clip((p - a) . d / max(|d|^2, 1e-24), 0, 1)`` and the squared distance
         ``|a + u d - p|^2``; the first candidate within 1e-18 of the minimum wins (ties go to the
         earliest segment). Hints are clipped to the path's segments.
+
+        ``compiled`` chooses how a hinted search runs: the compiled loop of
+        :mod:`.window_kernel` (True), numpy (False) or the loop when it runs (None); both give
+        the same values.
         """
         nseg = len(self.seg)
         if hint is None:
@@ -202,9 +198,17 @@ class PathGeometry:
         nb = int(math.ceil(back / max(self.spacing, 1e-9)))
         na = int(math.ceil(ahead / max(self.spacing, 1e-9)))
         h = clip(np.asarray(hint), 0, nseg - 1)
-        j, u_j = self.window_search(xy, h, nb, na)
-        idx = clip(h + (j - nb), 0, nseg - 1)
-        return self._result(xy, idx, u_j)
+        kernel = _window_kernel(compiled)
+        if kernel is None:
+            j, u_j = self._window_numpy(xy, h, nb, na)
+            return self._result(xy, clip(h + (j - nb), 0, nseg - 1), u_j)
+        n = len(h)
+        out = Closest(index=np.empty(n, dtype=np.intp), s=np.empty(n), point=np.empty((n, 2)),
+                      heading=np.empty(n), cross_track=np.empty(n), t=np.empty(n))
+        kernel.window_closest(self._window_table(nb, na)[0], h, xy, nb + na + 1, nb,
+                              self._table, out.index, out.s, out.point, out.heading,
+                              out.cross_track, out.t)
+        return out
 
     def distance(self, xy: FloatArray) -> FloatArray:
         """Unsigned distance from points ``(..., 2)`` to the path as a set (the contour error).
@@ -228,8 +232,19 @@ class PathGeometry:
         ey = ay + u * dy - y
         return ex * ex + ey * ey
 
-    def at_arclength(self, s: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """Point (N, 2), tangent heading (N,) and reference time (N,) at arc length s (clamped)."""
+    def at_arclength(self, s: FloatArray, *, compiled: bool | None = None
+                     ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Point (N, 2), tangent heading (N,) and reference time (N,) at arc length s (clamped).
+
+        ``compiled``: the compiled loop of :mod:`.window_kernel` (True), numpy (False) or the
+        loop when it runs and ``s`` is a float64 vector (None); both give the same values."""
+        kernel = _window_kernel(compiled)
+        if kernel is not None and (compiled or (isinstance(s, np.ndarray) and s.ndim == 1
+                                                and s.dtype == np.float64)):
+            n = len(s)
+            point, heading, t = np.empty((n, 2)), np.empty(n), np.empty(n)
+            kernel.at_arclength(self.s, self._table, self.length, s, point, heading, t)
+            return point, heading, t
         sc = clip(s, 0.0, self.length)
         idx = clip(np.searchsorted(self.s, sc, side='right') - 1, 0, len(self.seg) - 1)
         row = self._table[idx]

@@ -1,57 +1,35 @@
-"""Compiled loop (numba) of :meth:`PathGeometry.closest`'s window search, the same values as its
-numpy path.
-
-Per robot and candidate segment of its window the loop does the numpy path's IEEE operations on
-the same float64 operands in the same order (compiled without fast-math: no reordering, no fused
-multiply-add), and it follows numpy's rules where a rule decides a bit: ``np.maximum(u, 0.0)`` and
-``np.minimum(u, 1.0)`` return their second operand on a tie (``-0.0`` clips to ``+0.0``) and
-propagate NaN, as does the row minimum; no candidate within 1e-18 of a NaN minimum gives the
-first one (``argmax`` of an all-False row). The search's results therefore do not depend on
-whether numba is installed; :data:`ENABLED` says which path runs (the environment variable
-``PKBLC_NUMBA=0`` selects the numpy path, e.g. to compare them).
-
-The loop is compiled on first use and cached on disk by numba (``cache=True``), so later
-processes load it.
-"""
+"""Compiled loops (numba) of :class:`~pkblc_ros.core.trajectories.PathGeometry`'s per-step
+queries: the hinted closest-point search and the point at an arc length, the same values as the
+numpy paths (the rules they keep: :mod:`pkblc_ros.core.compiled`)."""
 from __future__ import annotations
 
-import os
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 
-try:
-    import numba
-except ImportError:
-    numba = None  # type: ignore[assignment]
+from pkblc_ros.core.compiled import ENABLED, jit, numba
+from pkblc_ros.core.trajectories.geometry import (_A_X, _A_Y, _COS, _D_X, _D_Y, _DT, _HEADING,
+                                                  _LEN, _LEN_FLOOR, _S, _SIN, _T)
 
-ENABLED = numba is not None and os.environ.get('PKBLC_NUMBA', '1') != '0'
-"""True when the compiled loop runs (numba importable and ``PKBLC_NUMBA`` is not ``0``)."""
-
-F = Callable[..., Any]
+__all__ = ['ENABLED', 'at_arclength', 'numba', 'window_closest']
 
 
-def _jit(fn: F) -> F:
-    """``numba.njit`` without fast-math (IEEE semantics), cached on disk; no-op without numba."""
-    if numba is None:
-        return fn
-    compiled: F = numba.njit(cache=True, nogil=True, fastmath=False, error_model='numpy')(fn)
-    return compiled
-
-
-@_jit
-def window_search(cols: Any, start: Any, xy: Any, width: int, j_out: Any, u_out: Any) -> None:
-    """Closest candidate of each robot's window.
+@jit
+def window_closest(cols: Any, start: Any, xy: Any, width: int, nb: int, table: Any,
+                   index: Any, s: Any, point: Any, heading: Any, cross: Any, t: Any) -> None:
+    """Closest point of each robot on its window of segments, and its fields.
 
     ``cols (5, P)`` holds the edge-padded (a_x, a_y, d_x, d_y, den) of the path's segments;
-    robot i's window is columns ``start[i] .. start[i] + width - 1`` and its position
+    robot i's window is columns ``start[i] .. start[i] + width - 1`` (segments
+    ``clip(start[i] - nb .. start[i] - nb + width - 1, 0, nseg - 1)``) and its position
     ``xy[i]``. Per candidate ``u = clip(((px - a_x) d_x + (py - a_y) d_y) / den, 0, 1)`` and
-    ``d2 = (a_x + u d_x - px)^2 + (a_y + u d_y - py)^2``; ``j_out[i]`` gets the first candidate
-    with ``d2 <= min d2 + 1e-18`` (0 when the minimum is NaN) and ``u_out[i]`` its u."""
+    ``d2 = (a_x + u d_x - px)^2 + (a_y + u d_y - py)^2``; the first candidate with
+    ``d2 <= min d2 + 1e-18`` wins (the first one when the minimum is NaN). Its segment goes to
+    ``index[i]`` and, from the segment's row of ``table`` (the columns of ``PathGeometry``),
+    arc length, point, heading, signed cross-track offset and time to the other outputs."""
+    nseg = table.shape[0]
     d2 = np.empty(width)
     u = np.empty(width)
-    zero = 0.0
-    one = 1.0
     for i in range(start.shape[0]):
         px = xy[i, 0]
         py = xy[i, 1]
@@ -64,10 +42,10 @@ def window_search(cols: Any, start: Any, xy: Any, width: int, j_out: Any, u_out:
             d_x = cols[2, c]
             d_y = cols[3, c]
             uk = ((px - a_x) * d_x + (py - a_y) * d_y) / cols[4, c]
-            if uk <= zero:
-                uk = zero
-            if uk >= one:
-                uk = one
+            if uk <= 0.0:
+                uk = 0.0
+            if uk >= 1.0:
+                uk = 1.0
             ex = (a_x + uk * d_x) - px
             ey = (a_y + uk * d_y) - py
             dk = ex * ex + ey * ey
@@ -81,5 +59,48 @@ def window_search(cols: Any, start: Any, xy: Any, width: int, j_out: Any, u_out:
             if d2[k] <= limit:
                 j = k
                 break
-        j_out[i] = j
-        u_out[i] = u[j]
+        uj = u[j]
+        seg = min(max(c0 + j - nb, 0), nseg - 1)
+        index[i] = seg
+        ax = table[seg, _A_X] + uj * table[seg, _D_X]
+        ay = table[seg, _A_Y] + uj * table[seg, _D_Y]
+        point[i, 0] = ax
+        point[i, 1] = ay
+        cross[i] = table[seg, _COS] * (py - ay) - table[seg, _SIN] * (px - ax)
+        s[i] = table[seg, _S] + uj * table[seg, _LEN]
+        heading[i] = table[seg, _HEADING]
+        t[i] = table[seg, _T] + uj * table[seg, _DT]
+
+
+@jit
+def at_arclength(vertex_s: Any, table: Any, length: float, s: Any, point: Any, heading: Any,
+                 t: Any) -> None:
+    """Point, tangent heading and time at each arc length ``s[i]``: ``s`` clipped to
+    ``[0, length]``, the segment ``clip(searchsorted(vertex_s, s, 'right') - 1, 0, nseg - 1)``
+    (a NaN sorts after every arc length, as in numpy), ``u = (s - s_seg) / max(len, 1e-24)``."""
+    nseg = table.shape[0]
+    m = vertex_s.shape[0]
+    for i in range(s.shape[0]):
+        v = s[i]
+        if v <= 0.0:
+            v = 0.0
+        if v >= length:
+            v = length
+        if v != v:
+            pos = m
+        else:
+            lo = 0
+            hi = m
+            while lo < hi:
+                mid = (lo + hi) >> 1
+                if vertex_s[mid] <= v:
+                    lo = mid + 1
+                else:
+                    hi = mid
+            pos = lo
+        seg = min(max(pos - 1, 0), nseg - 1)
+        u = (v - table[seg, _S]) / table[seg, _LEN_FLOOR]
+        point[i, 0] = table[seg, _A_X] + u * table[seg, _D_X]
+        point[i, 1] = table[seg, _A_Y] + u * table[seg, _D_Y]
+        heading[i] = table[seg, _HEADING]
+        t[i] = table[seg, _T] + u * table[seg, _DT]
