@@ -12,7 +12,9 @@ JointGroupVelocityController. Saturation (protocol step 6) is applied here, the 
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
+from collections.abc import Callable
 
 import numpy as np
 
@@ -91,6 +93,37 @@ def saturate(cmd: FloatArray, robot: RobotParams) -> tuple[FloatArray, BoolArray
     if finite is not None:
         saturated |= ~finite
     return out, saturated
+
+
+Saturator = Callable[[FloatArray], tuple[FloatArray, BoolArray]]
+"""``cmd (N, 2) -> (command, saturated)`` of one robot model (:func:`saturator`)."""
+
+
+def saturator(robot: RobotParams, *, compiled: bool | None = None) -> Saturator:
+    """:func:`saturate` for ``robot`` as a function of the command alone, for a loop that
+    saturates every step: the compiled loop of :mod:`.robot_kernel` (``compiled`` True, or None
+    when numba is installed and not switched off) for float64 ``(N, 2)`` commands, else
+    :func:`saturate` itself. Both give the same values."""
+    numpy_path: Saturator = functools.partial(saturate, robot=robot)
+    if compiled is False:
+        return numpy_path
+    from pkblc_ros.core import robot_kernel
+    if compiled and robot_kernel.numba is None:
+        raise RuntimeError('the compiled saturation needs numba')
+    if not (compiled or robot_kernel.ENABLED):
+        return numpy_path
+    kernel = robot_kernel.saturate
+    limits = (robot.v_max, robot.omega_max, robot.wheel_separation, robot.wheel_radius,
+              2.0 * robot.wheel_radius, robot.wheel_speed_max)
+
+    def run(cmd: FloatArray) -> tuple[FloatArray, BoolArray]:
+        if cmd.ndim != 2 or cmd.shape[1] != 2 or cmd.dtype != np.float64:
+            return saturate(cmd, robot)
+        out = np.empty(cmd.shape)
+        hit = np.empty(cmd.shape[0], dtype=bool)
+        kernel(cmd, *limits, out, hit)
+        return out, hit
+    return run
 
 
 def _wheel_hit(mag: FloatArray, robot: RobotParams) -> BoolArray:

@@ -28,7 +28,7 @@ from pkblc_ros.core.disturbances import DisturbanceSource
 from pkblc_ros.core.laws.base import Law, Reference
 from pkblc_ros.core.params import Params, spec
 from pkblc_ros.core.plant import PlantBlock, PlantParams, SensorStreams, simulate_plant
-from pkblc_ros.core.robot import integrate_arc, rate_limit, RobotParams, saturate
+from pkblc_ros.core.robot import integrate_arc, rate_limit, RobotParams, saturator
 from pkblc_ros.core.tracking import body_errors
 from pkblc_ros.core.trajectories import RefSample, Trajectory
 from pkblc_ros.errors import ShapeError
@@ -221,6 +221,7 @@ def simulate(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
     hist_v = np.full((nf, k_total), np.nan) if full else None
     state = law.init_state(n)
     limited = robot.rate_limited
+    saturate = saturator(robot)
     prev = np.zeros((n, 2))
     told = type(law).commanded is not Law.commanded
     law_time = 0.0
@@ -234,7 +235,7 @@ def simulate(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
         t0 = clock()
         raw, state = law.step(sample.t, meas, ref, state, dt)
         law_time += clock() - t0
-        cmd, sat = saturate(raw, robot)
+        cmd, sat = saturate(raw)
         if limited:
             cmd, _ = rate_limit(cmd, prev, robot, dt)
             prev = cmd

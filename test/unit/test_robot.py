@@ -9,7 +9,8 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 from scipy.integrate import solve_ivp
 
-from pkblc_ros.core.robot import (integrate_arc, rate_limit, RobotParams, saturate,
+from pkblc_ros.core import robot_kernel
+from pkblc_ros.core.robot import (integrate_arc, rate_limit, RobotParams, saturate, saturator,
                                   twist_to_wheels, wheels_to_twist, within_limits)
 from pkblc_ros.errors import ConfigError
 
@@ -72,6 +73,24 @@ def test_saturation_equals_its_definition_bit_for_bit(cmd):
     out, sat = saturate(cmd, ROBOT)
     ref_out, ref_sat = _saturate_by_definition(cmd, ROBOT)
     assert np.array_equal(out, ref_out) and np.array_equal(sat, ref_sat)
+
+
+EDGES = st.sampled_from([0.0, -0.0, 1.0, -1.0, 2.5, -2.5, 0.6, -0.6, 1.25, np.nan, np.inf,
+                         -np.inf, 1e300, 5e-324])
+
+
+@pytest.mark.skipif(robot_kernel.numba is None, reason='numba is not installed')
+@settings(max_examples=200)
+@given(arrays(np.float64, (12, 2), elements=st.floats(-4.0, 4.0) | EDGES))
+def test_compiled_saturator_equals_saturate_bit_for_bit(cmd):
+    """Commands inside and outside the box, on its edges, at and over the wheel limit (a low
+    one too), zeros of either sign and non-finite: the same command, sign of zero included, and
+    the same flags."""
+    for robot in (ROBOT, RobotParams(wheel_speed_max=12.0)):
+        want, want_sat = saturate(cmd, robot)
+        got, sat = saturator(robot, compiled=True)(cmd)
+        assert np.array_equal(got, want) and np.array_equal(np.signbit(got), np.signbit(want))
+        assert np.array_equal(sat, want_sat)
 
 
 def test_saturation_flags_each_limit_and_non_finite_input():
