@@ -12,7 +12,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy import stats
 
-from pkblc_ros.core.laws import make_law, mppi_kernels, Reference
+from pkblc_ros.core import compiled
+from pkblc_ros.core.laws import make_law, Reference
 from pkblc_ros.core.laws.mppi import bound_commands, NOISE_KEPT
 from pkblc_ros.core.robot import RobotParams, saturate
 from pkblc_ros.core.sim import initial_pose, LoopParams, simulate
@@ -76,7 +77,7 @@ def test_the_noise_is_gaussian_with_the_configured_spread():
 
 
 def test_a_step_leaves_the_callers_ufunc_buffer_size_as_it_was(monkeypatch):
-    monkeypatch.setattr(mppi_kernels, 'ENABLED', False)     # the numpy stages set it
+    monkeypatch.setattr(compiled, 'ENABLED', False)     # the numpy stages set it
     law = make_law('mppi', SMALL)
     traj = make_trajectory('circle')
     pose = initial_pose(traj, LoopParams(), 2)
@@ -142,13 +143,12 @@ ODD_ROBOT = RobotParams(wheel_radius=0.033, wheel_separation=0.287, wheel_speed_
 
 def _both_paths(monkeypatch, run):
     """``run()`` with the compiled loops, then with the numpy stages."""
-    kernels = mppi_kernels
-    if kernels.numba is None:
+    if compiled.numba is None:
         pytest.skip('numba is not installed')
-    monkeypatch.setattr(kernels, 'ENABLED', True)
-    compiled = run()
-    monkeypatch.setattr(kernels, 'ENABLED', False)
-    return compiled, run()
+    monkeypatch.setattr(compiled, 'ENABLED', True)
+    fast = run()
+    monkeypatch.setattr(compiled, 'ENABLED', False)
+    return fast, run()
 
 
 @pytest.mark.parametrize('params', [
@@ -223,7 +223,7 @@ def test_the_compiled_bound_acts_where_the_numpy_bound_acts(monkeypatch):
 def test_prepare_loads_the_compiled_loops_before_the_first_step():
     """A node calls prepare() when a path is installed: afterwards every kernel is ready (in a
     fresh process, none is before)."""
-    if mppi_kernels.numba is None:
+    if compiled.numba is None:
         pytest.skip('numba is not installed')
     code = ('from pkblc_ros.core.laws import make_law, mppi_kernels as k\n'
             'from pkblc_ros.core.trajectories import make_trajectory\n'

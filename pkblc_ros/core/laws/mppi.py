@@ -146,8 +146,11 @@ def _kernels() -> Any:
     """:mod:`~pkblc_ros.core.laws.mppi_kernels` when its compiled loops run (numba installed and
     not switched off), else None (the numpy stages). Imported on first use: numba's import is
     paid only by a process that runs MPPI."""
+    from pkblc_ros.core import compiled
+    if not compiled.ENABLED:
+        return None
     from pkblc_ros.core.laws import mppi_kernels
-    return mppi_kernels if mppi_kernels.ENABLED else None
+    return mppi_kernels
 
 
 def _scratch(name: str, shape: tuple[int, ...]) -> npt.NDArray[np.float32]:

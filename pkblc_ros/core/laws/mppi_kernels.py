@@ -7,39 +7,22 @@ no fused multiply-add). What the kernels leave to numpy are the operations whose
 numpy's own (``log``, ``cos``, ``sin``, ``exp``, the pairwise sums over the samples, the weighted
 mean's ``einsum``); only exactly rounded operations (``+ - * /``, ``sqrt``, comparisons, integer
 to float conversions of 24-bit integers) run compiled. The law's results therefore do not depend
-on whether numba is installed; :data:`ENABLED` says which path runs (set the environment variable
-``PKBLC_NUMBA=0`` to run the numpy stages, e.g. to compare them).
+on whether numba is installed; :data:`pkblc_ros.core.compiled.ENABLED`, the switch of every
+compiled loop of the core, says which path runs (``PKBLC_NUMBA=0`` runs the numpy stages).
 
 The kernels are compiled on first use and cached on disk by numba (``cache=True``: next to this
 module, or in numba's user cache directory where that is read-only), so later processes load them.
 """
 from __future__ import annotations
 
-import os
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 
-try:
-    import numba
-except ImportError:
-    numba = None  # type: ignore[assignment]
-
-ENABLED = numba is not None and os.environ.get('PKBLC_NUMBA', '1') != '0'
-"""True when the compiled kernels run (numba importable and ``PKBLC_NUMBA`` is not ``0``)."""
-
-F = Callable[..., Any]
+from pkblc_ros.core.compiled import jit
 
 
-def _jit(fn: F) -> F:
-    """``numba.njit`` without fast-math (IEEE semantics), cached on disk; no-op without numba."""
-    if numba is None:
-        return fn
-    compiled: F = numba.njit(cache=True, nogil=True, fastmath=False, error_model='numpy')(fn)
-    return compiled
-
-
-@_jit
+@jit
 def noise_inputs(raw: Any, out: Any) -> None:
     """Box-Muller inputs from the 64-bit words ``raw (M,)``: their 2 M 32-bit halves (in the
     order of ``raw.view(uint32)`` on a little-endian machine) shifted to 24-bit integers i;
@@ -65,7 +48,7 @@ def noise_inputs(raw: Any, out: Any) -> None:
         angle[i] = angle[i] * turn
 
 
-@_jit
+@jit
 def noise_finish(eps: Any, log_u: Any, std_v: Any, std_w: Any) -> None:
     """``eps (2, M)`` holding (cos, sin)(2 pi u2) becomes ``sqrt(-2 log u1) (cos, sin) std``,
     in place (``log_u (M,)`` = log u1, float32)."""
@@ -77,7 +60,7 @@ def noise_finish(eps: Any, log_u: Any, std_v: Any, std_w: Any) -> None:
         eps[1, i] = (eps[1, i] * r) * std_w
 
 
-@_jit
+@jit
 def samples(u: Any, eps: Any, v_max: Any, w_max: Any, lim: Any, half: Any, inv_l: Any,
             half_dt: Any, vw: Any, head: Any) -> None:
     """Bounded samples ``vw (2, m, H, K) = bound(u (2, m, H) + eps (2, H, K))`` of m robots (box,
@@ -109,7 +92,7 @@ def samples(u: Any, eps: Any, v_max: Any, w_max: Any, lim: Any, half: Any, inv_l
                     q[i] = q_prev[i] + (w_prev[i] * half_dt + q[i])
 
 
-@_jit
+@jit
 def costs(vw: Any, cs: Any, ref: Any, heading: Any, centre: Any, last: Any, c_pos: Any,
           c_smooth: Any, mode: int, cost: Any) -> None:
     """``cost (m, K)`` float64: the horizon sum (in order j = 0..H-1) of the float32 stage terms
