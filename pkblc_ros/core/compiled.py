@@ -34,8 +34,14 @@ F = Callable[..., Any]
 
 
 def jit(fn: F) -> F:
-    """``numba.njit`` without fast-math (IEEE semantics), cached on disk; no-op without numba."""
+    """``numba.njit`` without fast-math (IEEE semantics), cached on disk where numba finds a
+    writable cache directory (beside the module, or its user cache directory; else compiled in
+    memory by every process that calls it, e.g. a read-only install with a read-only home, unless
+    ``NUMBA_CACHE_DIR`` names a writable one); no-op without numba."""
     if numba is None:
         return fn
-    compiled: F = numba.njit(cache=True, nogil=True, fastmath=False, error_model='numpy')(fn)
+    try:
+        compiled: F = numba.njit(cache=True, nogil=True, fastmath=False, error_model='numpy')(fn)
+    except RuntimeError:                # "cannot cache function ...: no locator available"
+        compiled = numba.njit(cache=False, nogil=True, fastmath=False, error_model='numpy')(fn)
     return compiled

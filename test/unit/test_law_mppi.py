@@ -62,6 +62,14 @@ def test_rows_running_behind_each_other_draw_each_call_number_once():
     assert len(law._kept) == NOISE_KEPT
 
 
+def test_noise_into_an_array_that_cannot_hold_it_is_an_error():
+    law = make_law('mppi', {'samples': 5, 'horizon': 3})
+    with pytest.raises(ValueError, match='C-contiguous float32'):
+        law.noise(0, np.empty((2, 5, 3), dtype=np.float32).transpose(0, 2, 1))
+    out = np.empty((2, 3, 5), dtype=np.float32)
+    assert law.noise(0, out) is out and np.array_equal(out, law.noise(0))
+
+
 def test_the_noise_is_gaussian_with_the_configured_spread():
     law = make_law('mppi')
     p = law.params
@@ -140,6 +148,10 @@ ODD_ROBOT = RobotParams(wheel_radius=0.033, wheel_separation=0.287, wheel_speed_
                         v_max=0.9, omega_max=3.1)
 """Limits that are not float32 numbers (each is rounded as the numpy stages round it)."""
 
+CORNER_ROBOT = RobotParams(wheel_radius=0.05, wheel_separation=0.3, v_max=0.1, omega_max=0.5,
+                           wheel_speed_max=3.5)
+"""The box's corner on the wheel limit in float64 (no wheel test), a float32 rounding over it."""
+
 
 def _both_paths(monkeypatch, run):
     """``run()`` with the compiled loops, then with the numpy stages."""
@@ -157,7 +169,8 @@ def _both_paths(monkeypatch, run):
     {'samples': 64, 'horizon': 9, 'w_effort': 0.0, 'gamma': 0.0, 'w_theta': 0.0,
      'w_smooth': 0.0},                                              # position only
 ])
-@pytest.mark.parametrize('robot', [RobotParams(), ODD_ROBOT], ids=['default', 'odd'])
+@pytest.mark.parametrize('robot', [RobotParams(), ODD_ROBOT, CORNER_ROBOT],
+                         ids=['default', 'odd', 'corner'])
 def test_the_compiled_loops_give_the_numpy_stages_values(monkeypatch, params, robot):
     """A closed loop of robots at different call numbers (rows behind each other) and far from
     the reference (samples on the wheel limit) runs the same with either path; so do the noise

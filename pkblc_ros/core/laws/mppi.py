@@ -165,6 +165,14 @@ def _scratch(name: str, shape: tuple[int, ...]) -> npt.NDArray[np.float32]:
     return arr
 
 
+def wheels_may_exceed(robot: RobotParams) -> bool:
+    """Whether a command inside the box can exceed a wheel's rim limit (``v_max + omega_max L /
+    2 > r wheel_speed_max``, in float64): where it cannot, :func:`bound_commands` skips the wheel
+    test."""
+    return bool(robot.v_max + 0.5 * robot.wheel_separation * robot.omega_max
+                > robot.wheel_speed_max * robot.wheel_radius)
+
+
 def bound_commands(v: npt.NDArray[Any], omega: npt.NDArray[Any], robot: RobotParams,
                    work: npt.NDArray[Any] | None = None
                    ) -> tuple[npt.NDArray[Any], npt.NDArray[Any]]:
@@ -180,7 +188,7 @@ def bound_commands(v: npt.NDArray[Any], omega: npt.NDArray[Any], robot: RobotPar
     np.clip(omega, -robot.omega_max, robot.omega_max, out=omega)
     lim = robot.wheel_speed_max * robot.wheel_radius       # wheel rim speed limit
     half = 0.5 * robot.wheel_separation
-    if robot.v_max + half * robot.omega_max <= lim:
+    if not wheels_may_exceed(robot):
         return v, omega                                     # the box keeps the wheels inside
     wheels = np.empty((2,) + v.shape, dtype=v.dtype) if work is None else work
     fast, turn = wheels[0], wheels[1]
@@ -266,7 +274,7 @@ class Mppi(Law[MppiParams]):
     def noise(self, count: int,
               out: npt.NDArray[np.float32] | None = None) -> npt.NDArray[np.float32]:
         """The sampling noise ``(2, H, K)`` (v, omega; std applied) of call number ``count``
-        (in ``out`` if given, a float32 array of that shape).
+        (in ``out`` if given, a C-contiguous float32 array of that shape).
 
         Box-Muller pairs in float32: ``sqrt(-2 ln u1) (cos, sin)(2 pi u2)`` with 24-bit uniforms
         ``u1`` in (0, 1], ``u2`` in [0, 1) from the PCG64 stream seeded ``[seed, count]`` (one
@@ -277,7 +285,13 @@ class Mppi(Law[MppiParams]):
         n = h * k
         raw = np.random.default_rng([p.seed, count]).bit_generator.random_raw(n)
         kernels = _kernels()
-        eps = np.empty((2, h, k), dtype=np.float32) if out is None else out
+        if out is None:
+            eps = np.empty((2, h, k), dtype=np.float32)
+        elif out.shape != (2, h, k) or out.dtype != np.float32 or not out.flags.c_contiguous:
+            raise ValueError(f'noise out must be a C-contiguous float32 array of shape '
+                             f'{(2, h, k)}')
+        else:
+            eps = out
         if kernels is not None:                         # the same operations, compiled
             inputs = _scratch('noise inputs', (2, n))
             kernels.noise_inputs(raw, inputs)
@@ -461,7 +475,8 @@ class Mppi(Law[MppiParams]):
             mode |= 2 if p.w_effort > 0.0 else 4
         kernels.samples(rows.u, eps, f32(rb.v_max), f32(rb.omega_max),
                         f32(rb.wheel_speed_max * rb.wheel_radius), f32(0.5 * rb.wheel_separation),
-                        f32(1.0 / rb.wheel_separation), f32(0.5 * dt), vw, head)
+                        f32(1.0 / rb.wheel_separation), f32(0.5 * dt), wheels_may_exceed(rb),
+                        vw, head)
         np.sin(head, out=cs[1])
         np.cos(head, out=cs[0])
         kernels.costs(vw, cs, rows.ref[..., 0], none if rows.head is None else rows.head[..., 0],

@@ -62,9 +62,11 @@ def noise_finish(eps: Any, log_u: Any, std_v: Any, std_w: Any) -> None:
 
 @jit
 def samples(u: Any, eps: Any, v_max: Any, w_max: Any, lim: Any, half: Any, inv_l: Any,
-            half_dt: Any, vw: Any, head: Any) -> None:
+            half_dt: Any, wheels: bool, vw: Any, head: Any) -> None:
     """Bounded samples ``vw (2, m, H, K) = bound(u (2, m, H) + eps (2, H, K))`` of m robots (box,
-    then the wheel round trip where ``|v| + |omega| L / 2 > lim``) and their mid-step headings
+    then, if ``wheels`` (the box does not keep the wheels inside, as
+    :func:`~pkblc_ros.core.laws.mppi.bound_commands` decides it), the wheel round trip where
+    ``|v| + |omega| L / 2 > lim``) and their mid-step headings
     ``head (m, H, K)``: ``q_0 = w_0 dt / 2``, ``q_j = w_{j-1} dt / 2 + w_j dt / 2``, running sums
     of q (the float32 scalars rounded as the numpy stage rounds them)."""
     m, h, k = u.shape[1], eps.shape[1], eps.shape[2]
@@ -81,7 +83,7 @@ def samples(u: Any, eps: Any, v_max: Any, w_max: Any, lim: Any, half: Any, inv_l
                 left = w * half
                 right = min(max(v + left, -lim), lim)
                 left = min(max(v - left, -lim), lim)
-                hit = fast > lim
+                hit = wheels and fast > lim
                 v_out[i] = (right + left) * point_five if hit else v
                 w = (right - left) * inv_l if hit else w
                 w_out[i] = w
