@@ -11,8 +11,8 @@ therefore do not depend on whether numba is installed; :data:`ENABLED` says whic
 environment variable ``PKBLC_NUMBA=0`` selects the numpy paths, e.g. to compare them).
 
 Each module of loops (:mod:`pkblc_ros.core.trajectories.window_kernel`,
-:mod:`pkblc_ros.core.robot_kernel`) is imported on first use, so a process that never runs one
-never imports numba; the loops are compiled on first call and cached on disk by numba
+:mod:`pkblc_ros.core.robot_kernel`, :mod:`pkblc_ros.core.laws.mpc_grid_kernel`) is imported on
+first use, so a process that never runs one never imports numba; the loops are compiled on first call and cached on disk by numba
 (``cache=True``), so later processes load them.
 """
 from __future__ import annotations

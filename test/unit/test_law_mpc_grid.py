@@ -1,11 +1,15 @@
 """Grid-search MPC: the grid, the closed-form cost against a step-by-step rollout, argmin."""
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 
 from pkblc_ros.core.arrays import wrap
-from pkblc_ros.core.laws import make_law, Reference
+from pkblc_ros.core.laws import make_law, mpc_grid_kernel, Reference
 from pkblc_ros.core.laws.mpc_grid import grid_offsets, MpcGridParams
 from pkblc_ros.core.robot import integrate_arc
 from pkblc_ros.core.trajectories import make_trajectory
@@ -77,3 +81,60 @@ def test_it_steers_towards_a_lateral_offset_reference():
     assert law.step(5.0, right_of_ref, r, {}, DT)[0][0, 1] > 0.5
     behind = np.array([[s.x - 0.2 * c, s.y - 0.2 * sn, s.theta]])
     assert law.step(5.0, behind, r, {}, DT)[0][0, 0] > s.v + 0.2
+
+
+@pytest.mark.skipif(mpc_grid_kernel.numba is None, reason='numba is not installed')
+def test_compiled_choice_equals_argmin_of_the_cost_bit_for_bit(monkeypatch):
+    """Robots near and far from the reference and non-finite ones, a grid of one candidate per
+    axis, and synthetic horizon sums with exact ties and NaN at chosen places (candidates per
+    robot and shared): the compiled choice is ``argmin`` of :meth:`cost` (first minimum, first
+    NaN)."""
+    traj = make_trajectory('figure_eight')
+    rng = np.random.default_rng(2)
+    for gains in ({}, {'n_v': 1, 'n_omega': 1}, {'w_theta': 0.0, 'w_v': 0.0}):
+        law = make_law('mpc_grid', gains)
+        for t in (0.0, 7.3, 21.9):
+            r = Reference.of(traj, t)
+            s = r.sample
+            pose = np.array([s.x, s.y, s.theta]) + rng.normal(0.0, 0.3, (9, 3))
+            pose[0] = [s.x, s.y, s.theta]
+            pose[1:4] = [[np.nan, 0.0, 0.0], [np.inf, 0.0, 1.0], [0.0, -np.inf, np.inf]]
+            with np.errstate(invalid='ignore'):
+                want = law.choose(t, pose, r, DT, compiled=False)
+                got = law.choose(t, pose, r, DT, compiled=True)
+            for a, b in zip(got, want):
+                assert np.array_equal(a, b, equal_nan=True)
+    law = make_law('mpc_grid')
+    v_n, w_n = law.params.n_v, law.params.n_omega
+    n = 6
+    cross = np.zeros((n, w_n))
+    head = np.zeros((n, w_n))
+    cross[1, 3] = np.nan                      # a NaN after the minimum
+    cross[2, 0] = np.nan                      # a NaN first
+    head[3] = -1.0                            # ties along a whole row of candidates
+    head[4, 7:] = -5.0
+    head[4, 9] = np.nan                       # a NaN after a tie
+    terms = (rng.normal(size=(n, v_n)), np.zeros((1, w_n)), np.ones((1, w_n)), cross,
+             np.zeros(n), head)
+    for v_c in (terms[0], terms[0][:1]):
+        monkeypatch.setattr(law, '_terms', lambda *a, v_c=v_c: (v_c,) + terms[1:])
+        law._effort = np.zeros((v_n, w_n))
+        want = law.choose(0.0, np.zeros((n, 3)), Reference.of(traj, 0.0), DT, compiled=False)
+        got = law.choose(0.0, np.zeros((n, 3)), Reference.of(traj, 0.0), DT, compiled=True)
+        assert np.array_equal(got[0], want[0])
+
+
+def test_prepare_loads_the_compiled_choice_before_the_first_step():
+    """A node calls prepare() when a path is installed: afterwards the compiled choice is ready
+    (in a fresh process, it is not before)."""
+    if mpc_grid_kernel.numba is None:
+        pytest.skip('numba is not installed')
+    code = ('from pkblc_ros.core.laws import make_law, mpc_grid_kernel as k\n'
+            'from pkblc_ros.core.trajectories import make_trajectory\n'
+            'before = bool(k.best_candidate.signatures)\n'
+            "make_law('mpc_grid').prepare(make_trajectory('circle'), 0.02)\n"
+            'print(before, bool(k.best_candidate.signatures))\n')
+    out = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
+                         timeout=120, env={**os.environ, 'PKBLC_NUMBA': '1'})
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ['False', 'True']

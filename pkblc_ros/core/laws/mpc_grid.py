@@ -45,11 +45,13 @@ from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 from pkblc_ros.core.arrays import FloatArray, sinc
 from pkblc_ros.core.laws.base import Law, Reference, State, stack_cmd
 from pkblc_ros.core.params import Params, spec
 from pkblc_ros.core.robot import RobotParams
+from pkblc_ros.core.trajectories import Trajectory
 
 
 @dataclasses.dataclass(frozen=True)
@@ -102,6 +104,18 @@ def grid_offsets(n: int, span: float, power: float) -> FloatArray:
     return span * np.sign(u) * np.abs(u) ** power
 
 
+def _kernel(compiled: bool | None) -> Any:
+    """:mod:`.mpc_grid_kernel` for ``compiled`` True (an error without numba) or None when its
+    loop runs (numba installed and not switched off); else None (numpy). Imported on first use:
+    numba's import is paid only by a process that runs this law."""
+    if compiled is False:
+        return None
+    from pkblc_ros.core.laws import mpc_grid_kernel
+    if compiled and mpc_grid_kernel.numba is None:
+        raise RuntimeError('the compiled grid search needs numba')
+    return mpc_grid_kernel if (compiled or mpc_grid_kernel.ENABLED) else None
+
+
 class MpcGrid(Law[MpcGridParams]):
     """Grid-search MPC over constant (v, omega) candidates, vectorised over candidates, robots."""
 
@@ -127,6 +141,18 @@ class MpcGrid(Law[MpcGridParams]):
     def cost(self, t: float, pose: FloatArray, ref: Reference,
              dt: float) -> tuple[FloatArray, FloatArray, FloatArray]:
         """J (N, n_v, n_omega) and the candidates v (N or 1, n_v), omega (N or 1, n_omega)."""
+        p = self.params
+        v_c, w_c, sq, cross, dist, head = self._terms(t, pose, ref, dt)
+        vv = v_c[:, :, None]                                 # (1|N, V, 1)
+        j_pos = (vv * vv) * sq[:, None, :] - 2.0 * vv * cross[:, None, :] + dist[:, None, None]
+        total = p.w_pos * j_pos + (p.w_theta * head)[:, None, :] + self._effort[None, :, :]
+        return total, v_c, w_c
+
+    def _terms(self, t: float, pose: FloatArray, ref: Reference, dt: float
+               ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray,
+                          FloatArray]:
+        """The candidates v (1|N, V), omega (1|N, W) and the horizon sums J is made of:
+        ``sq`` (1|N, W), ``cross`` (N, W), ``dist`` (N,), ``head`` (N, W)."""
         p = self.params
         r = ref.sample
         v_d = np.atleast_1d(np.asarray(r.v, dtype=np.float64))
@@ -154,17 +180,42 @@ class MpcGrid(Law[MpcGridParams]):
         dist = (d_x * d_x + d_y * d_y).sum(axis=0)          # (N,)
         align = (np.cos(b)[:, :, None] * cos_a + np.sin(b)[:, :, None] * sin_a).sum(axis=0)
         head = 2.0 * (p.horizon - align)                    # sum_j 2 (1 - cos(e_theta,j))
-        vv = v_c[:, :, None]                                 # (1|N, V, 1)
-        j_pos = (vv * vv) * sq[:, None, :] - 2.0 * vv * cross[:, None, :] + dist[:, None, None]
-        total = p.w_pos * j_pos + (p.w_theta * head)[:, None, :] + self._effort[None, :, :]
-        return total, v_c, w_c
+        return v_c, w_c, sq, cross, dist, head
+
+    def prepare(self, trajectory: Trajectory, dt: float) -> None:
+        """Load (or, the first time on a machine, compile) the compiled choice now, by one step
+        of one robot at the trajectory's start, so that a node's first control step does not
+        wait for it (a no-op without numba)."""
+        if _kernel(None) is None:
+            return
+        t = trajectory.t_start
+        ref = Reference.of(trajectory, t)
+        pose = np.array([[ref.sample.x, ref.sample.y, ref.sample.theta]])
+        self.step(t, pose, ref, self.init_state(1), dt)
+
+    def choose(self, t: float, pose: FloatArray, ref: Reference, dt: float, *,
+               compiled: bool | None = None
+               ) -> tuple[npt.NDArray[np.intp], FloatArray, FloatArray]:
+        """The flat index ``a n_omega + b`` of the first smallest J (the first NaN, as
+        ``argmin``) per robot, and the candidates v (1|N, V), omega (1|N, W). ``compiled``:
+        the compiled loop of :mod:`.mpc_grid_kernel` (True), ``argmin`` of :meth:`cost`
+        (False) or the loop when it runs (None); both give the same values."""
+        p = self.params
+        kernel = _kernel(compiled)
+        if kernel is None:
+            total, v_c, w_c = self.cost(t, pose, ref, dt)
+            n = pose.shape[0]
+            return np.argmin(total.reshape(n, p.n_v * p.n_omega), axis=1), v_c, w_c
+        v_c, w_c, sq, cross, dist, head = self._terms(t, pose, ref, dt)
+        best = np.empty(pose.shape[0], dtype=np.intp)
+        kernel.best_candidate(v_c, sq, cross, dist, head, self._effort, p.w_pos, p.w_theta, best)
+        return best, v_c, w_c
 
     def step(self, t: float, pose: FloatArray, ref: Reference, state: State,
              dt: float) -> tuple[FloatArray, State]:
         p = self.params
-        total, v_c, w_c = self.cost(t, pose, ref, dt)
+        best, v_c, w_c = self.choose(t, pose, ref, dt)
         n = pose.shape[0]
-        best = np.argmin(total.reshape(n, p.n_v * p.n_omega), axis=1)
         i_v, i_w = np.divmod(best, p.n_omega)
         rows = np.arange(n) if v_c.shape[0] == n else np.zeros(n, dtype=np.intp)
         return stack_cmd(v_c[rows, i_v], w_c[rows, i_w]), state
