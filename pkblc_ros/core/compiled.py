@@ -12,8 +12,8 @@ environment variable ``PKBLC_NUMBA=0`` selects the numpy paths, e.g. to compare 
 
 Each module of loops (:mod:`pkblc_ros.core.trajectories.window_kernel`,
 :mod:`pkblc_ros.core.robot_kernel`, :mod:`pkblc_ros.core.laws.mpc_grid_kernel`) is imported on
-first use, so a process that never runs one never imports numba; the loops are compiled on first call and cached on disk by numba
-(``cache=True``), so later processes load them.
+first use, so a process that never runs one never imports numba; the loops are compiled on first
+call and cached on disk by numba (``cache=True``), so later processes load them.
 """
 from __future__ import annotations
 

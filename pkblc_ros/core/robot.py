@@ -99,11 +99,24 @@ Saturator = Callable[[FloatArray], tuple[FloatArray, BoolArray]]
 """``cmd (N, 2) -> (command, saturated)`` of one robot model (:func:`saturator`)."""
 
 
+_SATURATORS: dict[tuple[RobotParams, bool | None], Saturator] = {}
+
+
 def saturator(robot: RobotParams, *, compiled: bool | None = None) -> Saturator:
     """:func:`saturate` for ``robot`` as a function of the command alone, for a loop that
     saturates every step: the compiled loop of :mod:`.robot_kernel` (``compiled`` True, or None
     when numba is installed and not switched off) for float64 ``(N, 2)`` commands, else
-    :func:`saturate` itself. Both give the same values."""
+    :func:`saturate` itself. Both give the same values. Made once per robot model (cached:
+    params are frozen)."""
+    key = (robot, compiled)
+    made = _SATURATORS.get(key)
+    if made is None:
+        made = _SATURATORS.setdefault(key, _make_saturator(robot, compiled))
+    return made
+
+
+def _make_saturator(robot: RobotParams, compiled: bool | None) -> Saturator:
+    """The function :func:`saturator` hands out."""
     numpy_path: Saturator = functools.partial(saturate, robot=robot)
     if compiled is False:
         return numpy_path

@@ -34,8 +34,9 @@ import numpy as np
 from pkblc_ros.core.arrays import clip, FloatArray
 from pkblc_ros.core.laws.base import Law, Reference, State, stack_cmd
 from pkblc_ros.core.params import Params, spec
-from pkblc_ros.core.robot import saturate
+from pkblc_ros.core.robot import saturator
 from pkblc_ros.core.tracking import body_errors
+from pkblc_ros.core.trajectories import Trajectory
 
 
 @dataclasses.dataclass(frozen=True)
@@ -83,6 +84,11 @@ class Pid(Law[PidParams]):
     has_feedforward = True
     model_based = False
 
+    def prepare(self, trajectory: Trajectory, dt: float) -> None:
+        """Load (or, the first time on a machine, compile) the compiled saturation now, so that
+        a node's first control step does not wait for it."""
+        saturator(self.robot)(np.zeros((1, 2)))
+
     def init_state(self, n: int) -> State:
         return {'integral': np.zeros((n, 2)), 'prev_error': np.zeros((n, 3)),
                 'deriv': np.zeros((n, 2)), 'has_prev': np.zeros(n, dtype=bool),
@@ -114,7 +120,7 @@ class Pid(Law[PidParams]):
         i_x_new = clip(i_old[:, 0] + e_x * dt, -p.i_max, p.i_max)
         i_y_new = clip(i_old[:, 1] + e_y * dt, -p.i_max, p.i_max)
         trial = self._command(r.v, r.omega, e, i_x_new, i_y_new, d_x, d_th)
-        saturated = saturate(trial, self.robot)[1]
+        saturated = saturator(self.robot)(trial)[1]
         # conditional integration: freeze where saturated, unless the error unwinds it
         keep_x = saturated & (e_x * i_old[:, 0] >= 0.0)
         keep_y = saturated & (e_y * i_old[:, 1] >= 0.0)
@@ -134,7 +140,7 @@ class Pid(Law[PidParams]):
         step's update unless its error unwinds it (the rule of :meth:`step`, per channel: v for
         I_x, omega for I_y). Where nothing differs the state is returned as it is."""
         out = state['out']
-        differs = cmd != saturate(out, self.robot)[0]
+        differs = cmd != saturator(self.robot)(out)[0]
         if not differs.any():
             return state
         i_old = state['integral_before']

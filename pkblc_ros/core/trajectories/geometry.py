@@ -36,16 +36,23 @@ start, length, length floored at 1e-24, time at the start, time span, heading an
 sine."""
 
 
+_KERNEL: list[Any] = []
+"""The imported :mod:`.window_kernel` (empty until first use)."""
+
+
 def _window_kernel(compiled: bool | None) -> Any:
     """:mod:`.window_kernel` for ``compiled`` True (an error without numba) or None when its
     loops run (numba installed and not switched off); else None (the numpy path). Imported on
     first use: numba's import is paid only by a process that queries a path per step."""
     if compiled is False:
         return None
-    from pkblc_ros.core.trajectories import window_kernel
-    if compiled and window_kernel.numba is None:
+    if not _KERNEL:
+        from pkblc_ros.core.trajectories import window_kernel
+        _KERNEL.append(window_kernel)
+    kernel = _KERNEL[0]
+    if compiled and kernel.numba is None:
         raise RuntimeError('the compiled path queries need numba')
-    return window_kernel if (compiled or window_kernel.ENABLED) else None
+    return kernel if (compiled or kernel.ENABLED) else None
 
 
 class PathGeometry:
@@ -78,6 +85,7 @@ class PathGeometry:
                                 self.t[:-1], self.t[1:] - self.t[:-1], self.seg_heading,
                                 np.cos(self.seg_heading), np.sin(self.seg_heading)), axis=1)
         self._windows: dict[tuple[int, int], tuple[FloatArray, FloatArray]] = {}
+        self._reach: dict[tuple[float, float], tuple[int, int]] = {}
 
     @classmethod
     def from_trajectory(cls, traj: Trajectory, spacing: float = 0.005) -> PathGeometry:
@@ -195,8 +203,11 @@ class PathGeometry:
             j = np.argmax(d2 <= d2.min(axis=1, keepdims=True) + 1e-18, axis=1)
             rows = np.arange(len(xy))
             return self._result(xy, cand[rows, j], u[rows, j])
-        nb = int(math.ceil(back / max(self.spacing, 1e-9)))
-        na = int(math.ceil(ahead / max(self.spacing, 1e-9)))
+        reach = self._reach.get((back, ahead))
+        if reach is None:
+            reach = self._reach[(back, ahead)] = (int(math.ceil(back / max(self.spacing, 1e-9))),
+                                                  int(math.ceil(ahead / max(self.spacing, 1e-9))))
+        nb, na = reach
         h = clip(np.asarray(hint), 0, nseg - 1)
         kernel = _window_kernel(compiled)
         if kernel is None:
