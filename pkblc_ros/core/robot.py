@@ -264,6 +264,41 @@ def _limits(robot: RobotParams) -> tuple[FloatArray, FloatArray]:
     return lim
 
 
+Integrator = Callable[[FloatArray, FloatArray], FloatArray]
+"""``(pose (N, 3), cmd (N, 2)) -> pose after dt`` (:func:`arc_integrator`)."""
+
+
+def arc_integrator(dt: float, *, compiled: bool | None = None) -> Integrator:
+    """:func:`integrate_arc` over ``dt`` as a function of pose and command, for a loop that
+    integrates every step: its arithmetic in the compiled loops of :mod:`.robot_kernel` around
+    numpy's sines and cosines (``compiled`` True, or None when numba is installed and not
+    switched off) for float64 ``(N, 3)`` poses and ``(N, 2)`` commands, else
+    :func:`integrate_arc` itself. Both give the same values."""
+    numpy_path: Integrator = functools.partial(integrate_arc, dt=dt)
+    if compiled is False:
+        return numpy_path
+    from pkblc_ros.core import robot_kernel
+    if compiled and robot_kernel.numba is None:
+        raise RuntimeError('the compiled integration needs numba')
+    if not (compiled or robot_kernel.ENABLED):
+        return numpy_path
+    start, finish = robot_kernel.arc_start, robot_kernel.arc_finish
+    half_dt = 0.5 * dt
+    eps = float(np.finfo(np.float64).eps)
+
+    def run(pose: FloatArray, cmd: FloatArray) -> FloatArray:
+        if (pose.ndim != 2 or pose.shape[1] != 3 or cmd.shape != (pose.shape[0], 2)
+                or pose.dtype != np.float64 or cmd.dtype != np.float64):
+            return integrate_arc(pose, cmd, dt)
+        n = pose.shape[0]
+        h, y, mid = np.empty(n), np.empty(n), np.empty(n)
+        start(pose, cmd, half_dt, eps, h, y, mid)
+        out = np.empty((n, 3))
+        finish(pose, cmd, dt, h, y, np.sin(y), np.cos(mid), np.sin(mid), out)
+        return out
+    return run
+
+
 def integrate_arc(pose: FloatArray, cmd: FloatArray, dt: float) -> FloatArray:
     """Protocol step 9: exact integration of a constant (v, omega) over dt (zero-order hold).
 

@@ -1,5 +1,8 @@
-"""Compiled loop (numba) of :func:`~pkblc_ros.core.robot.saturate`, the same values (the rules it
-keeps: :mod:`pkblc_ros.core.compiled`); :func:`~pkblc_ros.core.robot.saturator` hands it out."""
+"""Compiled loops (numba) of :func:`~pkblc_ros.core.robot.saturate` and of the arithmetic of
+:func:`~pkblc_ros.core.robot.integrate_arc` around its sines and cosines (which stay numpy's), the
+same values (the rules they keep: :mod:`pkblc_ros.core.compiled`);
+:func:`~pkblc_ros.core.robot.saturator` and :func:`~pkblc_ros.core.robot.arc_integrator` hand them
+out."""
 from __future__ import annotations
 
 from typing import Any
@@ -8,7 +11,7 @@ import numpy as np
 
 from pkblc_ros.core.compiled import ENABLED, jit, numba
 
-__all__ = ['ENABLED', 'numba', 'saturate']
+__all__ = ['arc_finish', 'arc_start', 'ENABLED', 'numba', 'saturate']
 
 
 @jit
@@ -59,3 +62,32 @@ def saturate(cmd: Any, v_max: float, omega_max: float, separation: float, radius
         out[i, 0] = v
         out[i, 1] = w
         saturated[i] = hit
+
+
+@jit
+def arc_start(pose: Any, cmd: Any, half_dt: float, eps: float, h: Any, y: Any,
+              mid: Any) -> None:
+    """The exact arc's terms before its sines and cosines, per robot: ``h = (dt / 2) omega``,
+    sinc's argument ``y = pi (h / pi)`` (``eps`` where it is zero) and the mid-step heading
+    ``mid = theta + h``."""
+    for i in range(cmd.shape[0]):
+        hi = half_dt * cmd[i, 1]
+        yi = np.pi * (hi / np.pi)
+        if yi == 0.0:
+            yi = eps
+        h[i] = hi
+        y[i] = yi
+        mid[i] = pose[i, 2] + hi
+
+
+@jit
+def arc_finish(pose: Any, cmd: Any, dt: float, h: Any, y: Any, sin_y: Any, cos_mid: Any,
+               sin_mid: Any, out: Any) -> None:
+    """The pose after the arc from the terms of :func:`arc_start` and their sines and cosines:
+    ``c = (dt v) (sin y / y)``, ``x += c cos(mid)``, ``y += c sin(mid)``,
+    ``theta += 2 h``."""
+    for i in range(cmd.shape[0]):
+        c = (dt * cmd[i, 0]) * (sin_y[i] / y[i])
+        out[i, 0] = pose[i, 0] + c * cos_mid[i]
+        out[i, 1] = pose[i, 1] + c * sin_mid[i]
+        out[i, 2] = pose[i, 2] + 2.0 * h[i]

@@ -28,7 +28,7 @@ from pkblc_ros.core.disturbances import DisturbanceSource
 from pkblc_ros.core.laws.base import Law, Reference
 from pkblc_ros.core.params import Params, spec
 from pkblc_ros.core.plant import PlantBlock, PlantParams, SensorStreams, simulate_plant
-from pkblc_ros.core.robot import integrate_arc, rate_limit, RobotParams, saturator
+from pkblc_ros.core.robot import arc_integrator, rate_limit, RobotParams, saturator
 from pkblc_ros.core.tracking import body_errors
 from pkblc_ros.core.trajectories import RefSample, Trajectory
 from pkblc_ros.errors import ShapeError
@@ -222,6 +222,7 @@ def simulate(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
     state = law.init_state(n)
     limited = robot.rate_limited
     saturate = saturator(robot)
+    integrate = arc_integrator(dt)
     prev = np.zeros((n, 2))
     told = type(law).commanded is not Law.commanded
     law_time = 0.0
@@ -248,7 +249,7 @@ def simulate(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
             hist_meas[:, k] = meas if sel is None else meas[sel]
             hist_raw[:, k] = raw if sel is None else raw[sel]
         exe = disturbances.actuate(k, cmd) if disturbances is not None else cmd
-        pose = integrate_arc(pose, exe, dt)
+        pose = integrate(pose, exe)
     if hist_meas is not None and hist_err is not None and hist_v is not None:
         _errors_and_v(law, table, hist_meas, hist_err, hist_v)
     ref_arr = np.stack([np.asarray(table.x), np.asarray(table.y), np.asarray(table.theta),

@@ -10,8 +10,9 @@ from hypothesis.extra.numpy import arrays
 from scipy.integrate import solve_ivp
 
 from pkblc_ros.core import robot_kernel
-from pkblc_ros.core.robot import (integrate_arc, rate_limit, RobotParams, saturate, saturator,
-                                  twist_to_wheels, wheels_to_twist, within_limits)
+from pkblc_ros.core.robot import (arc_integrator, integrate_arc, rate_limit, RobotParams,
+                                  saturate, saturator, twist_to_wheels, wheels_to_twist,
+                                  within_limits)
 from pkblc_ros.errors import ConfigError
 
 ROBOT = RobotParams()
@@ -91,6 +92,24 @@ def test_compiled_saturator_equals_saturate_bit_for_bit(cmd):
         got, sat = saturator(robot, compiled=True)(cmd)
         assert np.array_equal(got, want) and np.array_equal(np.signbit(got), np.signbit(want))
         assert np.array_equal(sat, want_sat)
+
+
+@pytest.mark.skipif(robot_kernel.numba is None, reason='numba is not installed')
+@settings(max_examples=100)
+@given(arrays(np.float64, (10, 3), elements=st.floats(-40.0, 40.0) | EDGES),
+       arrays(np.float64, (10, 2), elements=st.floats(-4.0, 4.0) | EDGES))
+def test_compiled_arc_integrator_equals_integrate_arc_bit_for_bit(pose, cmd):
+    """Straight and turning arcs, zero turn rates of either sign, on-the-spot turns, large and
+    non-finite values, contiguous and strided arrays: the same pose, sign of zero included."""
+    for dt in (0.02, 0.1):
+        with np.errstate(invalid='ignore', over='ignore'):
+            want = integrate_arc(pose, cmd, dt)
+            got = arc_integrator(dt, compiled=True)(pose, cmd)
+            strided = arc_integrator(dt, compiled=True)(
+                np.repeat(pose, 2, axis=1)[:, ::2], np.repeat(cmd, 2, axis=1)[:, ::2])
+        for out in (got, strided):
+            assert np.array_equal(out, want, equal_nan=True)
+            assert np.array_equal(np.signbit(out), np.signbit(want))
 
 
 def test_saturation_flags_each_limit_and_non_finite_input():
