@@ -5,10 +5,11 @@ operands, in the same order (compiled without fast-math: no reordering, no fused
 and follows numpy's rules where a rule decides a bit: ``np.maximum(a, b)`` / ``np.minimum(a, b)``
 return their second operand on a tie (so ``-0.0`` clipped at ``0.0`` becomes ``+0.0``) and
 propagate NaN, a minimum propagates NaN, ``argmin`` gives the first minimum (the first NaN if
-there is one). Only exactly rounded operations (``+ - * /``, comparisons) run compiled; what
-numpy rounds its own way (``sin``, ``cos``, ``arctan2``, ...) stays in numpy. The results
-therefore do not depend on whether numba is installed; :data:`ENABLED` says which path runs (the
-environment variable ``PKBLC_NUMBA=0`` selects the numpy paths, e.g. to compare them).
+there is one); a NaN stays a NaN (its sign and payload are no part of a result). Only exactly
+rounded operations (``+ - * /``, comparisons) run compiled; what numpy rounds its own way
+(``sin``, ``cos``, ``arctan2``, ...) stays in numpy. The results therefore do not depend on
+whether numba is installed; :data:`ENABLED` says which path runs (the environment variable
+``PKBLC_NUMBA=0`` selects the numpy paths, e.g. to compare them).
 
 Each module of loops (:mod:`pkblc_ros.core.trajectories.window_kernel`,
 :mod:`pkblc_ros.core.robot_kernel`, :mod:`pkblc_ros.core.laws.mpc_grid_kernel`) is imported on

@@ -100,16 +100,18 @@ def test_compiled_saturator_equals_saturate_bit_for_bit(cmd):
        arrays(np.float64, (10, 2), elements=st.floats(-4.0, 4.0) | EDGES))
 def test_compiled_arc_integrator_equals_integrate_arc_bit_for_bit(pose, cmd):
     """Straight and turning arcs, zero turn rates of either sign, on-the-spot turns, large and
-    non-finite values, contiguous and strided arrays: the same pose, sign of zero included."""
+    non-finite values, contiguous and strided arrays: the same pose, sign of zero included (NaN
+    where numpy gives NaN)."""
     for dt in (0.02, 0.1):
         with np.errstate(invalid='ignore', over='ignore'):
             want = integrate_arc(pose, cmd, dt)
             got = arc_integrator(dt, compiled=True)(pose, cmd)
             strided = arc_integrator(dt, compiled=True)(
                 np.repeat(pose, 2, axis=1)[:, ::2], np.repeat(cmd, 2, axis=1)[:, ::2])
+        number = ~np.isnan(want)        # a NaN's sign is no bit of the result
         for out in (got, strided):
             assert np.array_equal(out, want, equal_nan=True)
-            assert np.array_equal(np.signbit(out), np.signbit(want))
+            assert np.array_equal(np.signbit(out[number]), np.signbit(want[number]))
 
 
 def test_saturation_flags_each_limit_and_non_finite_input():

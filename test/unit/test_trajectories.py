@@ -122,8 +122,12 @@ def test_windowed_search_keeps_the_branch_at_the_figure_eight_crossing():
 
 
 def _same_bits(a, b):
+    """Equal values, NaN where NaN and the same sign of every number (zeros included; a NaN's
+    sign is no bit of a result)."""
     a, b = np.asarray(a), np.asarray(b)
-    return np.array_equal(a, b, equal_nan=True) and np.array_equal(np.signbit(a), np.signbit(b))
+    number = ~np.isnan(b) if b.dtype.kind == 'f' else np.ones(b.shape, dtype=bool)
+    return (np.array_equal(a, b, equal_nan=True)
+            and np.array_equal(np.signbit(a[number]), np.signbit(b[number])))
 
 
 @pytest.mark.skipif(not window_kernel.ENABLED, reason='numba not installed or switched off')
