@@ -1,20 +1,21 @@
-"""Compiled loops (numba) of the core's hot paths that are not MPPI's, and the switch they share.
+"""The switch and the jit of the core's compiled loops (numba), and the rules they keep.
 
-A compiled loop here does the IEEE operations of the numpy code it stands for, on the same float64
-operands, in the same order (compiled without fast-math: no reordering, no fused multiply-add),
-and follows numpy's rules where a rule decides a bit: ``np.maximum(a, b)`` / ``np.minimum(a, b)``
-return their second operand on a tie (so ``-0.0`` clipped at ``0.0`` becomes ``+0.0``) and
-propagate NaN, a minimum propagates NaN, ``argmin`` gives the first minimum (the first NaN if
-there is one); a NaN stays a NaN (its sign and payload are no part of a result). Only exactly
-rounded operations (``+ - * /``, comparisons) run compiled; what numpy rounds its own way
-(``sin``, ``cos``, ``arctan2``, ...) stays in numpy. The results therefore do not depend on
-whether numba is installed; :data:`ENABLED` says which path runs (the environment variable
-``PKBLC_NUMBA=0`` selects the numpy paths, e.g. to compare them).
+A compiled loop here does the IEEE operations of the numpy code it stands for, on the same operands
+(float64; float32 in MPPI's), in the same order (compiled without fast-math: no reordering, no
+fused multiply-add), and follows numpy's rules where a rule decides a bit: ``np.maximum(a, b)`` /
+``np.minimum(a, b)`` return their second operand on a tie (so ``-0.0`` clipped at ``0.0`` becomes
+``+0.0``) and propagate NaN, a minimum propagates NaN, ``argmin`` gives the first minimum (the
+first NaN if there is one); a NaN stays a NaN (its sign and payload are no part of a result).
+Only exactly rounded operations (``+ - * /``, ``sqrt``, comparisons) run compiled; what numpy
+rounds its own way (``sin``, ``cos``, ``log``, ``exp``, ...) stays in numpy. The results
+therefore do not depend on whether numba is installed; :data:`ENABLED` says which path runs (the
+environment variable ``PKBLC_NUMBA=0`` selects the numpy paths, e.g. to compare them).
 
 Each module of loops (:mod:`pkblc_ros.core.trajectories.window_kernel`,
-:mod:`pkblc_ros.core.robot_kernel`, :mod:`pkblc_ros.core.laws.mpc_grid_kernel`) is imported on
-first use, so a process that never runs one never imports numba; the loops are compiled on first
-call and cached on disk by numba (``cache=True``), so later processes load them.
+:mod:`pkblc_ros.core.robot_kernel`, :mod:`pkblc_ros.core.laws.mpc_grid_kernel`,
+:mod:`pkblc_ros.core.laws.mppi_kernels`) is imported on first use, so a process that never runs
+one never imports numba; the loops are compiled on first call and cached on disk by numba
+(``cache=True``), so later processes load them.
 """
 from __future__ import annotations
 
