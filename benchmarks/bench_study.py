@@ -8,11 +8,14 @@ Measures, on this machine, in one run:
 
 each as the real command (``pkblc-study run ... --workers W``, figures and Rerun included), with
 the peak memory of the whole process tree (psutil, sampled every 50 ms) and the study's own
-robot-step throughput. Beside it, in the same run and on the same number of worker processes, the
-bare numpy ceilings (:data:`benchmarks.bare.BARE`, one hand-written loop per law) run the SAME
-batches: every work unit's (law, trajectory, rows, steps) from the study's ``timing.csv``. A unit
-holds the rows of all three scenarios, so the loops draw noise and slip for every row (the same
-numpy calls per step as for the disturbed rows only). The ceiling's time is the sum of the loops'
+robot-step throughput (simulated robots: the study simulates the runs of a scenario that draws
+no random number, the ideal one, once per unit). Beside it, in the same run and on the same number
+of worker processes, the bare numpy ceilings (:data:`benchmarks.bare.BARE`, one hand-written loop
+per law) run the SAME batches: every work unit's (law, trajectory, simulated rows, steps) from the
+study's ``timing.csv``. A unit holds the rows of all three scenarios, so the loops draw noise and
+slip for every row (the same numpy calls per step as for the disturbed rows only). The study's
+loop runs its hot paths compiled (numba) where the bare loops are numpy, so a ratio below 1 is
+possible. The ceiling's time is the sum of the loops'
 own timed seconds over the workers (no pool, no set-up: the most favourable figure for the
 ceiling). Two ceilings:
 
@@ -114,20 +117,21 @@ def run_study(config: Path, out: Path, workers: int, extra: list[str]) -> dict:
         raise SystemExit(f'the study printed no run count: {stdout[-500:]}')
     runs, study_s = int(m.group(1)), float(m.group(2))
     timing = list(csv.DictReader((out / 'timing.csv').open()))
-    robot_steps = sum(int(t['rows']) * int(t['steps']) for t in timing)
+    # simulated robots: the runs of a scenario that draws no random number are simulated once
+    robot_steps = sum(int(t['simulated_rows']) * int(t['steps']) for t in timing)
     per_law: dict[str, dict[str, float]] = {}
     for t in timing:
         d = per_law.setdefault(t['law'], {'law_seconds': 0.0, 'wall_seconds': 0.0,
                                           'robot_steps': 0})
         d['law_seconds'] += float(t['law_seconds'])
         d['wall_seconds'] += float(t['wall_seconds'])
-        d['robot_steps'] += int(t['rows']) * int(t['steps'])
+        d['robot_steps'] += int(t['simulated_rows']) * int(t['steps'])
     return {'runs': runs, 'command_seconds': wall, 'study_seconds': study_s,
             'peak_rss_bytes': peak, 'robot_steps': robot_steps,
             'throughput': robot_steps / study_s,
             'per_law': per_law,
-            'batches': [(t['law'], t['trajectory'], int(t['rows']), int(t['steps']))
-                        for t in timing]}
+            'batches': [(t['law'], t['trajectory'], int(t['simulated_rows']),
+                         int(t['steps'])) for t in timing]}
 
 
 def bare(batches: list[tuple[str, str, int, int]], workers: int,
@@ -290,11 +294,14 @@ def main(argv: list[str] | None = None) -> int:
         args.docs, 'study', 'Monte Carlo study against the bare numpy loops',
         'benchmarks.bench_study', host, rows,
         f'{args.workers} worker processes. Study: the runs alone; whole command: `pkblc-study '
-        'run` with start-up, pool, report, figures and Rerun. The ceiling runs the study\'s own '
-        'batches (law, trajectory, rows x steps from `timing.csv`) on the same number of '
-        'processes; its time is the loops\' own seconds summed over the workers. Every study '
-        'batch holds the rows of all three scenarios, so the bare loop draws noise and slip for '
-        'every row. Batch wall: the whole work unit (disturbances, histories, metrics). '
+        'run` with start-up, pool, report, figures and Rerun. Robot-steps count simulated robots '
+        '(the ideal scenario\'s trials are one run, simulated once per unit). The ceiling runs '
+        'the study\'s own batches (law, trajectory, simulated rows x steps from `timing.csv`) on '
+        'the same number of processes; its time is the loops\' own seconds summed over the '
+        'workers. Every study batch holds the rows of all three scenarios, so the bare loop '
+        'draws noise and slip for every row. The bare loops are numpy; the study runs its hot '
+        'paths compiled (numba, the same bits), so a ratio below 1 is possible. Batch wall: the '
+        'whole work unit (disturbances, histories, metrics). '
         'Targets: paper study < 10 s, 12 000 runs < 2 min, peak < 4 GiB, ratio <= 2 against '
         'the same-law-mix ceiling. The rows run the laws that have a bare loop (the paper\'s '
         f'eight with the classic geometric laws); {", ".join(uncapped)} have none, so the whole '

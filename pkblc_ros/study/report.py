@@ -361,15 +361,17 @@ def runs_csv(table: RunTable, names: Sequence[str] = METRIC_NAMES) -> str:
 
 
 def timing_csv(result: StudyResult) -> str:
-    """Wall-clock figures (NOT reproducible, hence apart from the metric tables)."""
-    header = ['law', 'trajectory', 'scenarios', 'rows', 'steps', 'law_seconds', 'wall_seconds',
-              'law_us_per_robot_step', 'law_ms_per_control_step']
+    """Wall-clock figures (NOT reproducible, hence apart from the metric tables). ``rows`` are a
+    unit's runs, ``simulated_rows`` the robots it simulated (the runs of a scenario that draws no
+    random number are one); the per-robot-step figure counts simulated robots."""
+    header = ['law', 'trajectory', 'scenarios', 'rows', 'simulated_rows', 'steps', 'law_seconds',
+              'wall_seconds', 'law_us_per_robot_step', 'law_ms_per_control_step']
     body = []
     for t in result.timing:
-        rs = t['rows'] * t['steps']
-        body.append([t['law'], t['trajectory'], t['scenarios'], t['rows'], t['steps'],
-                     f'{t["law_seconds"]:.6f}', f'{t["wall_seconds"]:.6f}',
-                     f'{1e6 * t["law_seconds"] / rs:.3f}',
+        rs = t['simulated_rows'] * t['steps']
+        body.append([t['law'], t['trajectory'], t['scenarios'], t['rows'], t['simulated_rows'],
+                     t['steps'], f'{t["law_seconds"]:.6f}', f'{t["wall_seconds"]:.6f}',
+                     f'{1e6 * t["law_seconds"] / max(rs, 1):.3f}',
                      f'{1e3 * t["law_seconds"] / t["steps"]:.4f}'])
     return _csv(header, body)
 
@@ -380,7 +382,7 @@ def timing_by_law(result: StudyResult) -> list[dict[str, Any]]:
         ts = [t for t in result.timing if t['law'] == spec.label]
         law_s = sum(t['law_seconds'] for t in ts)
         wall = sum(t['wall_seconds'] for t in ts)
-        rs = sum(t['rows'] * t['steps'] for t in ts)
+        rs = sum(t['simulated_rows'] * t['steps'] for t in ts)
         out.append({'law': spec.label, 'law_seconds': law_s, 'wall_seconds': wall,
                     'robot_steps': rs, 'law_us_per_robot_step': 1e6 * law_s / max(rs, 1)})
     return out

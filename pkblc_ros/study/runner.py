@@ -96,6 +96,9 @@ class UnitResult:
     law_seconds: float
     wall_seconds: float
     rows: int
+    """Runs of the unit (its rows)."""
+    simulated: int
+    """Rows simulated: the runs of a :func:`deterministic` scenario are one."""
     steps: int
 
 
@@ -317,7 +320,7 @@ def run_unit(unit: WorkUnit) -> UnitResult:
     return UnitResult(index=unit.index, metrics=values, traces=traces,
                       t=res.t if keep else None, ref=res.ref if keep else None,
                       law_seconds=res.law_seconds, wall_seconds=time.perf_counter() - start,
-                      rows=len(unit.rows), steps=unit.steps)
+                      rows=len(unit.rows), simulated=n, steps=unit.steps)
 
 
 def single_threaded_blas() -> None:
@@ -529,7 +532,8 @@ def _assemble(config: StudyConfig, units: Sequence[WorkUnit], results: Sequence[
         timing.append({
             'law': unit.law_label, 'trajectory': unit.trajectory,
             'scenarios': ','.join(sorted({scen[si] for si, _ in unit.rows}, key=scen.index)),
-            'rows': res.rows, 'steps': res.steps, 'law_seconds': res.law_seconds,
+            'rows': res.rows, 'simulated_rows': res.simulated, 'steps': res.steps,
+            'law_seconds': res.law_seconds,
             'wall_seconds': res.wall_seconds})
     values = np.vstack(blocks) if blocks else np.empty((0, len(ALL_METRIC_NAMES)))
     table = RunTable(law=law, trajectory=traj, scenario=scenario, trial=trial, values=values)
