@@ -37,8 +37,9 @@
   <exec_depend>python3-rerun-sdk-pip</exec_depend>
   <exec_depend>python3-casadi-pip</exec_depend>
   <exec_depend>python3-cma-pip</exec_depend>
-  <!-- optional, from PyPI (requirements.txt): numba compiles MPPI's sample loops; without it
-       MPPI gives the same results from numpy, about twice as slow -->
+  <!-- optional, from PyPI (requirements.txt): numba compiles the core's hot loops (saturation,
+       arc integration, path queries, mpc_grid, MPPI); without it the same results from numpy,
+       slower -->
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>python3-mypy</test_depend>
