@@ -191,8 +191,8 @@ def test_lockstep_run_records_one_odometry_per_step_and_bag_metrics_equal_core(
     bag, doc = lockstep_run
     steps = doc['steps']
     assert steps == 300
-    assert abs(doc['bag']['rmse'] - doc['core']['rmse']) < 1e-6
-    assert abs(doc['bag']['mae'] - doc['core']['mae']) < 1e-6
+    assert abs(doc['bag']['rmse'] - doc['core']['rmse']) < 1e-6, doc   # the bag's notes in doc
+    assert abs(doc['bag']['mae'] - doc['core']['mae']) < 1e-6, doc
     with open_bag(bag) as b:
         stamps = [b.deserialize(raw, 'nav_msgs/msg/Odometry').header.stamp
                   for _, _, _, raw in b.raw(['/odom'])]
