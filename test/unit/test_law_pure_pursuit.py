@@ -244,16 +244,19 @@ def test_near_the_path_end_the_command_stays_bounded(name):
     assert (new['segment'] >= len(geom.seg) - 10).all()
 
 
-def test_prepare_loads_the_compiled_path_queries_before_the_first_step():
+@pytest.mark.parametrize('initial_search', ['clock', 'global'])
+def test_prepare_loads_the_compiled_path_queries_before_the_first_step(initial_search):
     """A node calls prepare() when a path is installed: afterwards the path queries a step runs
-    are compiled for the node's arrays (in a fresh process, none is before)."""
+    (the first step's and the hinted search of the next ones) are compiled for the node's arrays
+    (in a fresh process, none is before), whatever the first step's search."""
     if window_kernel.numba is None:
         pytest.skip('numba is not installed')
     code = ('from pkblc_ros.core.laws import make_law\n'
             'from pkblc_ros.core.trajectories import make_trajectory, window_kernel as k\n'
             'ks = (k.window_closest, k.at_arclength)\n'
             'before = [bool(f.signatures) for f in ks]\n'
-            "make_law('pure_pursuit').prepare(make_trajectory('circle'), 0.02)\n"
+            f"law = make_law('pure_pursuit', {{'initial_search': {initial_search!r}}})\n"
+            "law.prepare(make_trajectory('circle'), 0.02)\n"
             'print(before, [bool(f.signatures) for f in ks])\n')
     out = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
                          timeout=120, env={**os.environ, 'PKBLC_NUMBA': '1'})

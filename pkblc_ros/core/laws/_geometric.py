@@ -141,13 +141,15 @@ class PathFollower(Law[PF]):
 
     def prepare(self, trajectory: Trajectory, dt: float) -> None:
         """The path's arc-length table built and its compiled queries loaded (or, the first time
-        on a machine, compiled: :mod:`~pkblc_ros.core.trajectories.window_kernel`) now, by one
-        step of one robot at the path's start, so that a node's first control step waits for
-        neither."""
+        on a machine, compiled: :mod:`~pkblc_ros.core.trajectories.window_kernel`) now, by two
+        steps of one robot at the path's start (the first step's search, clock or global, then
+        the hinted search of every later step), so that none of a node's control steps waits
+        for them."""
         t = trajectory.t_start
         ref = Reference.of(trajectory, t)
         pose = np.array([[ref.sample.x, ref.sample.y, ref.sample.theta]])
-        self.step(t, pose, ref, self.init_state(1), dt)
+        state = self.step(t, pose, ref, self.init_state(1), dt)[1]
+        self.step(t, pose, ref, state, dt)
 
     def closest(self, t: float, pose: FloatArray, geometry: PathGeometry,
                 segment: npt.NDArray[np.intp]) -> Closest:
