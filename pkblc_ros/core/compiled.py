@@ -11,28 +11,51 @@ rounds its own way (``sin``, ``cos``, ``log``, ``exp``, ...) stays in numpy. The
 therefore do not depend on whether numba is installed; :data:`ENABLED` says which path runs (the
 environment variable ``PKBLC_NUMBA=0`` selects the numpy paths, e.g. to compare them).
 
-Each module of loops (:mod:`pkblc_ros.core.trajectories.window_kernel`,
-:mod:`pkblc_ros.core.robot_kernel`, :mod:`pkblc_ros.core.laws.mpc_grid_kernel`,
-:mod:`pkblc_ros.core.laws.mppi_kernels`) is imported on first use, so a process that never runs
-one never imports numba; the loops are compiled on first call and cached on disk by numba
-(``cache=True``), so later processes load them.
+Every path reads :data:`ENABLED` when it chooses (so setting it at run time switches them all;
+set it True only where numba is importable). Each module of loops
+(:mod:`pkblc_ros.core.trajectories.window_kernel`, :mod:`pkblc_ros.core.robot_kernel`,
+:mod:`pkblc_ros.core.laws.mpc_grid_kernel`, :mod:`pkblc_ros.core.laws.mppi_kernels`) is imported
+on the first use of its loops while :data:`ENABLED` is True, and this module imports numba only
+when one asks for it (:data:`numba`, :func:`jit`), so a process that never runs a loop (one with
+``PKBLC_NUMBA=0`` among them) never imports numba; the loops are compiled on first call and cached
+on disk by numba (``cache=True``), so later processes load them. A loop reads no global of another
+module (numba freezes globals into its cached code and checks only its own module's source):
+what it needs from elsewhere is an argument.
 """
 from __future__ import annotations
 
+import importlib
+import importlib.util
 import os
 from typing import Any, Callable
 
-try:
-    import numba
-except ImportError:
-    numba = None  # type: ignore[assignment]
+ENABLED = (os.environ.get('PKBLC_NUMBA', '1') != '0'
+           and importlib.util.find_spec('numba') is not None)
+"""True when the compiled loops run (numba installed and ``PKBLC_NUMBA`` is not ``0``)."""
 
-ENABLED = numba is not None and os.environ.get('PKBLC_NUMBA', '1') != '0'
-"""True when the compiled loops run (numba importable and ``PKBLC_NUMBA`` is not ``0``)."""
-
-__all__ = ['ENABLED', 'jit', 'numba']
+__all__ = ['ENABLED', 'jit']
 
 F = Callable[..., Any]
+
+_NUMBA: list[Any] = []
+"""numba's module, or None when it cannot be imported (empty until first asked for)."""
+
+
+def _numba() -> Any:
+    """numba's module (imported on first use), or None when it cannot be imported."""
+    if not _NUMBA:
+        try:
+            _NUMBA.append(importlib.import_module('numba'))
+        except ImportError:
+            _NUMBA.append(None)
+    return _NUMBA[0]
+
+
+def __getattr__(name: str) -> Any:
+    """:data:`numba`: numba's module, imported on first access, or None without numba."""
+    if name == 'numba':
+        return _numba()
+    raise AttributeError(f'module {__name__!r} has no attribute {name!r}')
 
 
 def jit(fn: F) -> F:
@@ -40,6 +63,7 @@ def jit(fn: F) -> F:
     writable cache directory (beside the module, or its user cache directory; else compiled in
     memory by every process that calls it, e.g. a read-only install with a read-only home, unless
     ``NUMBA_CACHE_DIR`` names a writable one); no-op without numba."""
+    numba = _numba()
     if numba is None:
         return fn
     try:

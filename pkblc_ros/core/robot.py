@@ -18,6 +18,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from pkblc_ros.core import compiled as _compiled
 from pkblc_ros.core.arrays import BoolArray, clip, FloatArray, sinc
 from pkblc_ros.core.params import Params, spec
 
@@ -99,32 +100,30 @@ Saturator = Callable[[FloatArray], tuple[FloatArray, BoolArray]]
 """``cmd (N, 2) -> (command, saturated)`` of one robot model (:func:`saturator`)."""
 
 
-_SATURATORS: dict[tuple[RobotParams, bool | None], Saturator] = {}
+_SATURATORS: dict[tuple[RobotParams, bool], Saturator] = {}
 
 
 def saturator(robot: RobotParams, *, compiled: bool | None = None) -> Saturator:
     """:func:`saturate` for ``robot`` as a function of the command alone, for a loop that
     saturates every step: the compiled loop of :mod:`.robot_kernel` (``compiled`` True, or None
-    when numba is installed and not switched off) for float64 ``(N, 2)`` commands, else
-    :func:`saturate` itself. Both give the same values. Made once per robot model (cached:
-    params are frozen)."""
-    key = (robot, compiled)
+    when the loops run: :data:`pkblc_ros.core.compiled.ENABLED`, read now) for float64
+    ``(N, 2)`` commands, else :func:`saturate` itself. Both give the same values. Made once per
+    robot model and path (cached: params are frozen)."""
+    use = _compiled.ENABLED if compiled is None else compiled
+    key = (robot, use)
     made = _SATURATORS.get(key)
     if made is None:
-        made = _SATURATORS.setdefault(key, _make_saturator(robot, compiled))
+        made = _SATURATORS.setdefault(key, _make_saturator(robot, use))
     return made
 
 
-def _make_saturator(robot: RobotParams, compiled: bool | None) -> Saturator:
+def _make_saturator(robot: RobotParams, compiled: bool) -> Saturator:
     """The function :func:`saturator` hands out."""
-    numpy_path: Saturator = functools.partial(saturate, robot=robot)
-    if compiled is False:
-        return numpy_path
+    if not compiled:
+        return functools.partial(saturate, robot=robot)
     from pkblc_ros.core import robot_kernel
-    if compiled and robot_kernel.numba is None:
+    if robot_kernel.numba is None:
         raise RuntimeError('the compiled saturation needs numba')
-    if not (compiled or robot_kernel.ENABLED):
-        return numpy_path
     kernel = robot_kernel.saturate
     limits = (robot.v_max, robot.omega_max, robot.wheel_separation, robot.wheel_radius,
               2.0 * robot.wheel_radius, robot.wheel_speed_max)
@@ -271,17 +270,15 @@ Integrator = Callable[[FloatArray, FloatArray], FloatArray]
 def arc_integrator(dt: float, *, compiled: bool | None = None) -> Integrator:
     """:func:`integrate_arc` over ``dt`` as a function of pose and command, for a loop that
     integrates every step: its arithmetic in the compiled loops of :mod:`.robot_kernel` around
-    numpy's sines and cosines (``compiled`` True, or None when numba is installed and not
-    switched off) for float64 ``(N, 3)`` poses and ``(N, 2)`` commands, else
-    :func:`integrate_arc` itself. Both give the same values."""
-    numpy_path: Integrator = functools.partial(integrate_arc, dt=dt)
-    if compiled is False:
+    numpy's sines and cosines (``compiled`` True, or None when the loops run:
+    :data:`pkblc_ros.core.compiled.ENABLED`, read now) for float64 ``(N, 3)`` poses and
+    ``(N, 2)`` commands, else :func:`integrate_arc` itself. Both give the same values."""
+    if not (_compiled.ENABLED if compiled is None else compiled):
+        numpy_path: Integrator = functools.partial(integrate_arc, dt=dt)
         return numpy_path
     from pkblc_ros.core import robot_kernel
-    if compiled and robot_kernel.numba is None:
+    if robot_kernel.numba is None:
         raise RuntimeError('the compiled integration needs numba')
-    if not (compiled or robot_kernel.ENABLED):
-        return numpy_path
     start, finish = robot_kernel.arc_start, robot_kernel.arc_finish
     half_dt = 0.5 * dt
     eps = float(np.finfo(np.float64).eps)

@@ -9,9 +9,9 @@ from typing import Any
 
 import numpy as np
 
-from pkblc_ros.core.compiled import ENABLED, jit, numba
+from pkblc_ros.core.compiled import jit, numba
 
-__all__ = ['arc_finish', 'arc_start', 'ENABLED', 'numba', 'saturate']
+__all__ = ['arc_finish', 'arc_start', 'numba', 'saturate']
 
 
 @jit

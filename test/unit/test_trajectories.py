@@ -6,9 +6,9 @@ import math
 import numpy as np
 import pytest
 
+from pkblc_ros.core import compiled
 from pkblc_ros.core.trajectories import (make_trajectory, OMEGA_EPS, PathGeometry, TimedPath,
                                          TRAJECTORIES)
-from pkblc_ros.core.trajectories import window_kernel
 from pkblc_ros.errors import ConfigError, ShapeError
 
 NAMES = sorted(TRAJECTORIES)
@@ -130,9 +130,9 @@ def _same_bits(a, b):
             and np.array_equal(np.signbit(a[number]), np.signbit(b[number])))
 
 
-@pytest.mark.skipif(not window_kernel.ENABLED, reason='numba not installed or switched off')
+@pytest.mark.skipif(not compiled.ENABLED, reason='numba not installed or switched off')
 @pytest.mark.parametrize('name', ['circle', 'figure_eight', 'line'])
-def test_compiled_path_queries_equal_the_numpy_paths_bit_for_bit(name):
+def test_compiled_path_queries_equal_the_numpy_paths_bit_for_bit(name, monkeypatch):
     """Noisy robots along the path, hints at both ends and out of range (edge-padded windows:
     tied candidates), robots exactly on vertices, far away and non-finite, contiguous and strided
     positions; arc lengths before, at and past the ends, on vertices, -0.0 and non-finite: the
@@ -155,9 +155,11 @@ def test_compiled_path_queries_equal_the_numpy_paths_bit_for_bit(name):
     s = np.concatenate((geo.s[::97], geo.s[-3:], [-1.0, -0.0, 0.0, geo.length, 1e9, np.nan,
                                                   np.inf, -np.inf], rng.uniform(0.0, geo.length,
                                                                                 50)))
+    monkeypatch.setattr(compiled, 'ENABLED', False)
     with np.errstate(invalid='ignore'):
-        want_s = geo.at_arclength(s, compiled=False)
-    for got_a, want_a in zip(geo.at_arclength(s, compiled=True), want_s):
+        want_s = geo.at_arclength(s)
+    monkeypatch.setattr(compiled, 'ENABLED', True)
+    for got_a, want_a in zip(geo.at_arclength(s), want_s):
         assert _same_bits(got_a, want_a)
     # a path heading down-left: a robot on its first vertex projects to u = -0.0 before the clip
     s = np.linspace(0.0, 1.0, 200)

@@ -47,6 +47,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from pkblc_ros.core import compiled as _compiled
 from pkblc_ros.core.arrays import FloatArray, sinc
 from pkblc_ros.core.laws.base import Law, Reference, State, stack_cmd
 from pkblc_ros.core.params import Params, spec
@@ -106,14 +107,15 @@ def grid_offsets(n: int, span: float, power: float) -> FloatArray:
 
 def _kernel(compiled: bool | None) -> Any:
     """:mod:`.mpc_grid_kernel` for ``compiled`` True (an error without numba) or None when its
-    loop runs (numba installed and not switched off); else None (numpy). Imported on first use:
-    numba's import is paid only by a process that runs this law."""
-    if compiled is False:
+    loop runs (:data:`pkblc_ros.core.compiled.ENABLED`, read now); else None (numpy). Imported
+    on first use: numba's import is paid only by a process that runs this law with the loops
+    switched on."""
+    if compiled is False or (compiled is None and not _compiled.ENABLED):
         return None
     from pkblc_ros.core.laws import mpc_grid_kernel
-    if compiled and mpc_grid_kernel.numba is None:
+    if mpc_grid_kernel.numba is None:
         raise RuntimeError('the compiled grid search needs numba')
-    return mpc_grid_kernel if (compiled or mpc_grid_kernel.ENABLED) else None
+    return mpc_grid_kernel
 
 
 class MpcGrid(Law[MpcGridParams]):

@@ -5,9 +5,9 @@ from __future__ import annotations
 
 from typing import Any
 
-from pkblc_ros.core.compiled import ENABLED, jit, numba
+from pkblc_ros.core.compiled import jit, numba
 
-__all__ = ['ENABLED', 'best_candidate', 'numba']
+__all__ = ['best_candidate', 'numba']
 
 
 @jit

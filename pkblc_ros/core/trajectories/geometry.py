@@ -12,6 +12,7 @@ import numpy.typing as npt
 from numpy.lib.stride_tricks import sliding_window_view
 from scipy.spatial import cKDTree
 
+from pkblc_ros.core import compiled as _compiled
 from pkblc_ros.core.arrays import clip, FloatArray
 
 if TYPE_CHECKING:
@@ -35,6 +36,9 @@ class Closest:
 start, length, length floored at 1e-24, time at the start, time span, heading and its cosine and
 sine."""
 
+_COLUMNS = (_A_X, _A_Y, _D_X, _D_Y, _S, _LEN, _LEN_FLOOR, _T, _DT, _HEADING, _COS, _SIN)
+"""The column indices in the order :mod:`.window_kernel`'s loops take them."""
+
 
 _KERNEL: list[Any] = []
 """The imported :mod:`.window_kernel` (empty until first use)."""
@@ -42,9 +46,10 @@ _KERNEL: list[Any] = []
 
 def _window_kernel(compiled: bool | None) -> Any:
     """:mod:`.window_kernel` for ``compiled`` True (an error without numba) or None when its
-    loops run (numba installed and not switched off); else None (the numpy path). Imported on
-    first use: numba's import is paid only by a process that queries a path per step."""
-    if compiled is False:
+    loops run (:data:`pkblc_ros.core.compiled.ENABLED`, read now); else None (the numpy path).
+    Imported on first use: numba's import is paid only by a process that queries a path per
+    step with the loops switched on."""
+    if compiled is False or (compiled is None and not _compiled.ENABLED):
         return None
     if not _KERNEL:
         from pkblc_ros.core.trajectories import window_kernel
@@ -52,7 +57,7 @@ def _window_kernel(compiled: bool | None) -> Any:
     kernel = _KERNEL[0]
     if compiled and kernel.numba is None:
         raise RuntimeError('the compiled path queries need numba')
-    return kernel if (compiled or kernel.ENABLED) else None
+    return kernel
 
 
 class PathGeometry:
@@ -217,7 +222,7 @@ class PathGeometry:
         out = Closest(index=np.empty(n, dtype=np.intp), s=np.empty(n), point=np.empty((n, 2)),
                       heading=np.empty(n), cross_track=np.empty(n), t=np.empty(n))
         kernel.window_closest(self._window_table(nb, na)[0], h, xy, nb + na + 1, nb,
-                              self._table, out.index, out.s, out.point, out.heading,
+                              self._table, _COLUMNS, out.index, out.s, out.point, out.heading,
                               out.cross_track, out.t)
         return out
 
@@ -243,19 +248,18 @@ class PathGeometry:
         ey = ay + u * dy - y
         return ex * ex + ey * ey
 
-    def at_arclength(self, s: FloatArray, *, compiled: bool | None = None
-                     ) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """Point (N, 2), tangent heading (N,) and reference time (N,) at arc length s (clamped).
-
-        ``compiled``: the compiled loop of :mod:`.window_kernel` (True), numpy (False) or the
-        loop when it runs and ``s`` is a float64 vector (None); both give the same values."""
-        kernel = _window_kernel(compiled)
-        if kernel is not None and (compiled or (isinstance(s, np.ndarray) and s.ndim == 1
-                                                and s.dtype == np.float64)):
-            n = len(s)
-            point, heading, t = np.empty((n, 2)), np.empty(n), np.empty(n)
-            kernel.at_arclength(self.s, self._table, self.length, s, point, heading, t)
-            return point, heading, t
+    def at_arclength(self, s: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Point (N, 2), tangent heading (N,) and reference time (N,) at arc length s (N,)
+        (clamped): for a float64 vector, by the compiled loop of :mod:`.window_kernel` when the
+        loops run, the same values as numpy's."""
+        if isinstance(s, np.ndarray) and s.ndim == 1 and s.dtype == np.float64:
+            kernel = _window_kernel(None)
+            if kernel is not None:
+                n = len(s)
+                point, heading, t = np.empty((n, 2)), np.empty(n), np.empty(n)
+                kernel.at_arclength(self.s, self._table, _COLUMNS, self.length, s, point,
+                                    heading, t)
+                return point, heading, t
         sc = clip(s, 0.0, self.length)
         idx = clip(np.searchsorted(self.s, sc, side='right') - 1, 0, len(self.seg) - 1)
         row = self._table[idx]

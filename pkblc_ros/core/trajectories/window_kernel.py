@@ -7,16 +7,15 @@ from typing import Any
 
 import numpy as np
 
-from pkblc_ros.core.compiled import ENABLED, jit, numba
-from pkblc_ros.core.trajectories.geometry import (_A_X, _A_Y, _COS, _D_X, _D_Y, _DT, _HEADING,
-                                                  _LEN, _LEN_FLOOR, _S, _SIN, _T)
+from pkblc_ros.core.compiled import jit, numba
 
-__all__ = ['ENABLED', 'at_arclength', 'numba', 'window_closest']
+__all__ = ['at_arclength', 'numba', 'window_closest']
 
 
 @jit
 def window_closest(cols: Any, start: Any, xy: Any, width: int, nb: int, table: Any,
-                   index: Any, s: Any, point: Any, heading: Any, cross: Any, t: Any) -> None:
+                   columns: Any, index: Any, s: Any, point: Any, heading: Any, cross: Any,
+                   t: Any) -> None:
     """Closest point of each robot on its window of segments, and its fields.
 
     ``cols (5, P)`` holds the edge-padded (a_x, a_y, d_x, d_y, den) of the path's segments;
@@ -26,7 +25,10 @@ def window_closest(cols: Any, start: Any, xy: Any, width: int, nb: int, table: A
     ``d2 = (a_x + u d_x - px)^2 + (a_y + u d_y - py)^2``; the first candidate with
     ``d2 <= min d2 + 1e-18`` wins (the first one when the minimum is NaN). Its segment goes to
     ``index[i]`` and, from the segment's row of ``table`` (the columns of ``PathGeometry``),
-    arc length, point, heading, signed cross-track offset and time to the other outputs."""
+    arc length, point, heading, signed cross-track offset and time to the other outputs.
+    ``columns``: the indices of ``table``'s columns (``PathGeometry``'s ``_COLUMNS``; an
+    argument, not a global of another module, which numba would freeze into its cached code)."""
+    _A_X, _A_Y, _D_X, _D_Y, _S, _LEN, _LEN_FLOOR, _T, _DT, _HEADING, _COS, _SIN = columns
     nseg = table.shape[0]
     d2 = np.empty(width)
     u = np.empty(width)
@@ -73,11 +75,13 @@ def window_closest(cols: Any, start: Any, xy: Any, width: int, nb: int, table: A
 
 
 @jit
-def at_arclength(vertex_s: Any, table: Any, length: float, s: Any, point: Any, heading: Any,
-                 t: Any) -> None:
+def at_arclength(vertex_s: Any, table: Any, columns: Any, length: float, s: Any, point: Any,
+                 heading: Any, t: Any) -> None:
     """Point, tangent heading and time at each arc length ``s[i]``: ``s`` clipped to
     ``[0, length]``, the segment ``clip(searchsorted(vertex_s, s, 'right') - 1, 0, nseg - 1)``
-    (a NaN sorts after every arc length, as in numpy), ``u = (s - s_seg) / max(len, 1e-24)``."""
+    (a NaN sorts after every arc length, as in numpy), ``u = (s - s_seg) / max(len, 1e-24)``;
+    ``columns`` as in :func:`window_closest`."""
+    _A_X, _A_Y, _D_X, _D_Y, _S, _LEN, _LEN_FLOOR, _T, _DT, _HEADING, _COS, _SIN = columns
     nseg = table.shape[0]
     m = vertex_s.shape[0]
     for i in range(s.shape[0]):
