@@ -27,13 +27,14 @@ from __future__ import annotations
 import importlib
 import importlib.util
 import os
+import sys
 from typing import Any, Callable
 
 ENABLED = (os.environ.get('PKBLC_NUMBA', '1') != '0'
            and importlib.util.find_spec('numba') is not None)
 """True when the compiled loops run (numba installed and ``PKBLC_NUMBA`` is not ``0``)."""
 
-__all__ = ['ENABLED', 'jit']
+__all__ = ['ENABLED', 'for_run', 'IMPORT_STEPS', 'jit']
 
 F = Callable[..., Any]
 
@@ -56,6 +57,21 @@ def __getattr__(name: str) -> Any:
     if name == 'numba':
         return _numba()
     raise AttributeError(f'module {__name__!r} has no attribute {name!r}')
+
+
+IMPORT_STEPS = 30_000
+"""Steps from which a run's cheap per-step loops (saturation, arc integration) save more than
+numba's import costs, in a process that has not imported it yet."""
+
+
+def for_run(steps: int | None) -> bool | None:
+    """The ``compiled`` argument of a cheap per-step loop (saturation, arc integration) in a run
+    of ``steps`` steps (None: not known, e.g. inside a law's step): None, i.e. compiled when the
+    loops run (:data:`ENABLED`), where numba is imported already or the run has at least
+    :data:`IMPORT_STEPS` steps; else False (numpy: the same values, without numba's import)."""
+    if 'numba' in sys.modules or (steps is not None and steps >= IMPORT_STEPS):
+        return None
+    return False
 
 
 def jit(fn: F) -> F:

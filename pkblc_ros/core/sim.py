@@ -23,6 +23,7 @@ from typing import Any, Literal, NamedTuple
 import numpy as np
 import numpy.typing as npt
 
+from pkblc_ros.core import compiled
 from pkblc_ros.core.arrays import BoolArray, FloatArray, as_batch
 from pkblc_ros.core.disturbances import DisturbanceSource
 from pkblc_ros.core.laws.base import Law, Reference
@@ -221,8 +222,9 @@ def simulate(law: Law[Any], trajectory: Trajectory, pose0: FloatArray, *,
     hist_v = np.full((nf, k_total), np.nan) if full else None
     state = law.init_state(n)
     limited = robot.rate_limited
-    saturate = saturator(robot)
-    integrate = arc_integrator(dt)
+    use = compiled.for_run(k_total)     # compiled when numba is loaded or the run pays its import
+    saturate = saturator(robot, compiled=use)
+    integrate = arc_integrator(dt, compiled=use)
     prev = np.zeros((n, 2))
     told = type(law).commanded is not Law.commanded
     law_time = 0.0

@@ -135,3 +135,33 @@ def test_switched_off_no_loop_module_and_no_numba_is_imported():
                          timeout=120, env={**os.environ, 'PKBLC_NUMBA': '0'})
     assert out.returncode == 0, out.stderr
     assert out.stdout.split() == ['[]']
+
+
+def test_a_short_run_without_loops_does_not_import_numba():
+    """A run shorter than :data:`compiled.IMPORT_STEPS` of a law without loops of its own
+    saturates and integrates in numpy where numba is not imported yet (the same values); a run
+    of that many steps imports it and runs compiled."""
+    if compiled.numba is None:
+        pytest.skip('numba is not installed')
+    code = ('import sys\n'
+            'import numpy as np\n'
+            'from pkblc_ros.core import compiled\n'
+            'from pkblc_ros.core.laws import make_law\n'
+            'from pkblc_ros.core.sim import simulate\n'
+            'from pkblc_ros.core.trajectories import make_trajectory\n'
+            'compiled.IMPORT_STEPS = 40\n'
+            "traj = make_trajectory('circle')\n"
+            's = traj.sample(np.array([0.0]))\n'
+            'pose = np.array([[s.x[0], s.y[0], s.theta[0]]])\n'
+            "law = make_law('pid')\n"
+            'short = simulate(law, traj, pose, steps=39)\n'
+            "print('numba' in sys.modules)\n"
+            'long = simulate(law, traj, pose, steps=40)\n'
+            "print('numba' in sys.modules)\n"
+            'again = simulate(law, traj, pose, steps=39)\n'
+            'print(np.array_equal(short.pose, long.pose[:, :39]),'
+            ' np.array_equal(short.pose, again.pose))\n')
+    out = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
+                         timeout=120, env={**os.environ, 'PKBLC_NUMBA': '1'})
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ['False', 'True', 'True', 'True']

@@ -31,6 +31,7 @@ import dataclasses
 
 import numpy as np
 
+from pkblc_ros.core import compiled
 from pkblc_ros.core.arrays import clip, FloatArray
 from pkblc_ros.core.laws.base import Law, Reference, State, stack_cmd
 from pkblc_ros.core.params import Params, spec
@@ -120,7 +121,7 @@ class Pid(Law[PidParams]):
         i_x_new = clip(i_old[:, 0] + e_x * dt, -p.i_max, p.i_max)
         i_y_new = clip(i_old[:, 1] + e_y * dt, -p.i_max, p.i_max)
         trial = self._command(r.v, r.omega, e, i_x_new, i_y_new, d_x, d_th)
-        saturated = saturator(self.robot)(trial)[1]
+        saturated = saturator(self.robot, compiled=compiled.for_run(None))(trial)[1]
         # conditional integration: freeze where saturated, unless the error unwinds it
         keep_x = saturated & (e_x * i_old[:, 0] >= 0.0)
         keep_y = saturated & (e_y * i_old[:, 1] >= 0.0)
@@ -140,7 +141,7 @@ class Pid(Law[PidParams]):
         step's update unless its error unwinds it (the rule of :meth:`step`, per channel: v for
         I_x, omega for I_y). Where nothing differs the state is returned as it is."""
         out = state['out']
-        differs = cmd != saturator(self.robot)(out)[0]
+        differs = cmd != saturator(self.robot, compiled=compiled.for_run(None))(out)[0]
         if not differs.any():
             return state
         i_old = state['integral_before']
