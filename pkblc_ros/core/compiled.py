@@ -60,16 +60,22 @@ def __getattr__(name: str) -> Any:
 
 
 IMPORT_STEPS = 30_000
-"""Steps from which a run's cheap per-step loops (saturation, arc integration) save more than
+"""Steps from which a process's cheap per-step loops (saturation, arc integration) save more than
 numba's import costs, in a process that has not imported it yet."""
+
+_RUN_STEPS = [0]
+"""Steps of the runs :func:`for_run` was asked about so far in this process."""
 
 
 def for_run(steps: int | None) -> bool | None:
     """The ``compiled`` argument of a cheap per-step loop (saturation, arc integration) in a run
     of ``steps`` steps (None: not known, e.g. inside a law's step): None, i.e. compiled when the
-    loops run (:data:`ENABLED`), where numba is imported already or the run has at least
-    :data:`IMPORT_STEPS` steps; else False (numpy: the same values, without numba's import)."""
-    if 'numba' in sys.modules or (steps is not None and steps >= IMPORT_STEPS):
+    loops run (:data:`ENABLED`), where numba is imported already or the process's runs so far
+    (this one included) have at least :data:`IMPORT_STEPS` steps; else False (numpy: the same
+    values, without numba's import)."""
+    if steps is not None:
+        _RUN_STEPS[0] += steps
+    if 'numba' in sys.modules or _RUN_STEPS[0] >= IMPORT_STEPS:
         return None
     return False
 

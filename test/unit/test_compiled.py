@@ -138,9 +138,9 @@ def test_switched_off_no_loop_module_and_no_numba_is_imported():
 
 
 def test_a_short_run_without_loops_does_not_import_numba():
-    """A run shorter than :data:`compiled.IMPORT_STEPS` of a law without loops of its own
-    saturates and integrates in numpy where numba is not imported yet (the same values); a run
-    of that many steps imports it and runs compiled."""
+    """Runs of a law without loops of its own saturate and integrate in numpy where numba is not
+    imported yet, until the process's runs reach :data:`compiled.IMPORT_STEPS` steps: then they
+    import it and run compiled, the same values."""
     if compiled.numba is None:
         pytest.skip('numba is not installed')
     code = ('import sys\n'
@@ -154,13 +154,12 @@ def test_a_short_run_without_loops_does_not_import_numba():
             's = traj.sample(np.array([0.0]))\n'
             'pose = np.array([[s.x[0], s.y[0], s.theta[0]]])\n'
             "law = make_law('pid')\n"
-            'short = simulate(law, traj, pose, steps=39)\n'
+            "short = simulate(law, traj, pose, steps=39, record='full')\n"
             "print('numba' in sys.modules)\n"
-            'long = simulate(law, traj, pose, steps=40)\n'
+            "again = simulate(law, traj, pose, steps=39, record='full')\n"
             "print('numba' in sys.modules)\n"
-            'again = simulate(law, traj, pose, steps=39)\n'
-            'print(np.array_equal(short.pose, long.pose[:, :39]),'
-            ' np.array_equal(short.pose, again.pose))\n')
+            'print(np.array_equal(short.pose, again.pose),'
+            ' np.array_equal(short.final_pose, again.final_pose))\n')
     out = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
                          timeout=120, env={**os.environ, 'PKBLC_NUMBA': '1'})
     assert out.returncode == 0, out.stderr
