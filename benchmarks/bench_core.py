@@ -112,7 +112,9 @@ def main(argv: list[str] | None = None) -> int:
         host, rows,
         'Simulator: `core.sim.simulate` on the figure-eight, no records. Ceiling: the same law '
         'hand-written as one numpy loop with the unicycle (`benchmarks/bare.py`), the same N, '
-        'steps and disturbances, measured in the same run. Target: ratio <= 2.')
+        'steps and disturbances, measured in the same run. The simulator saturates and '
+        'integrates through compiled loops (numba, the same bits) where the ceiling is numpy, so '
+        'a ratio below 1 is possible. Target: ratio <= 2.')
     return 0
 
 

@@ -3,14 +3,12 @@ from __future__ import annotations
 
 import importlib
 import inspect
-import os
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 
 from pkblc_ros.core import compiled
+from fresh_process import fresh_python  # noqa: I100 (test-local module)
 
 
 def test_a_loop_compiles_in_memory_where_numba_cannot_cache(monkeypatch):
@@ -131,10 +129,7 @@ def test_switched_off_no_loop_module_and_no_numba_is_imported():
             '    simulate(law, traj, pose, steps=3)\n'
             "print(sorted(m for m in sys.modules if m == 'numba' or m.endswith(\n"
             "    ('_kernel', '_kernels'))))\n")
-    out = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
-                         timeout=120, env={**os.environ, 'PKBLC_NUMBA': '0'})
-    assert out.returncode == 0, out.stderr
-    assert out.stdout.split() == ['[]']
+    assert fresh_python(code, numba=False) == ['[]']
 
 
 def test_a_short_run_without_loops_does_not_import_numba():
@@ -160,7 +155,4 @@ def test_a_short_run_without_loops_does_not_import_numba():
             "print('numba' in sys.modules)\n"
             'print(np.array_equal(short.pose, again.pose),'
             ' np.array_equal(short.final_pose, again.final_pose))\n')
-    out = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
-                         timeout=120, env={**os.environ, 'PKBLC_NUMBA': '1'})
-    assert out.returncode == 0, out.stderr
-    assert out.stdout.split() == ['False', 'True', 'True', 'True']
+    assert fresh_python(code) == ['False', 'True', 'True', 'True']

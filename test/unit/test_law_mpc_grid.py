@@ -1,10 +1,6 @@
 """Grid-search MPC: the grid, the closed-form cost against a step-by-step rollout, argmin."""
 from __future__ import annotations
 
-import os
-import subprocess
-import sys
-
 import numpy as np
 import pytest
 
@@ -14,6 +10,7 @@ from pkblc_ros.core.laws.mpc_grid import grid_offsets, MpcGridParams
 from pkblc_ros.core.robot import integrate_arc
 from pkblc_ros.core.trajectories import make_trajectory
 from pkblc_ros.errors import ConfigError
+from fresh_process import loaded_by_prepare  # noqa: I100 (test-local module)
 
 DT = 0.02
 
@@ -129,12 +126,6 @@ def test_prepare_loads_the_compiled_choice_before_the_first_step():
     (in a fresh process, it is not before)."""
     if mpc_grid_kernel.numba is None:
         pytest.skip('numba is not installed')
-    code = ('from pkblc_ros.core.laws import make_law, mpc_grid_kernel as k\n'
-            'from pkblc_ros.core.trajectories import make_trajectory\n'
-            'before = bool(k.best_candidate.signatures)\n'
-            "make_law('mpc_grid').prepare(make_trajectory('circle'), 0.02)\n"
-            'print(before, bool(k.best_candidate.signatures))\n')
-    out = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
-                         timeout=120, env={**os.environ, 'PKBLC_NUMBA': '1'})
-    assert out.returncode == 0, out.stderr
-    assert out.stdout.split() == ['False', 'True']
+    before, after = loaded_by_prepare('mpc_grid', 'pkblc_ros.core.laws.mpc_grid_kernel',
+                                      ['best_candidate'])
+    assert before == [False] and after == [True]

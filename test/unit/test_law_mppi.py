@@ -2,10 +2,6 @@
 timed reference tracked."""
 from __future__ import annotations
 
-import os
-import subprocess
-import sys
-
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -18,6 +14,7 @@ from pkblc_ros.core.laws.mppi import bound_commands, NOISE_KEPT
 from pkblc_ros.core.robot import RobotParams, saturate
 from pkblc_ros.core.sim import initial_pose, LoopParams, simulate
 from pkblc_ros.core.trajectories import make_trajectory
+from fresh_process import loaded_by_prepare  # noqa: I100 (test-local module)
 
 SMALL = {'samples': 64, 'horizon': 15}
 
@@ -238,14 +235,6 @@ def test_prepare_loads_the_compiled_loops_before_the_first_step():
     fresh process, none is before)."""
     if compiled.numba is None:
         pytest.skip('numba is not installed')
-    code = ('from pkblc_ros.core.laws import make_law, mppi_kernels as k\n'
-            'from pkblc_ros.core.trajectories import make_trajectory\n'
-            'ks = (k.samples, k.costs, k.noise_inputs, k.noise_finish)\n'
-            'before = [bool(f.signatures) for f in ks]\n'
-            "make_law('mppi').prepare(make_trajectory('circle'), 0.02)\n"
-            'print(before, [bool(f.signatures) for f in ks])\n')
-    out = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
-                         timeout=120, env={**os.environ, 'PKBLC_NUMBA': '1'})
-    assert out.returncode == 0, out.stderr
-    assert out.stdout.split() == ['[False,', 'False,', 'False,', 'False]', '[True,', 'True,',
-                                  'True,', 'True]']
+    before, after = loaded_by_prepare('mppi', 'pkblc_ros.core.laws.mppi_kernels',
+                                      ['samples', 'costs', 'noise_inputs', 'noise_finish'])
+    assert before == [False] * 4 and after == [True] * 4

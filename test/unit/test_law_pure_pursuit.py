@@ -1,10 +1,6 @@
 """Pure pursuit, and what the geometric laws share: progress, speed, the clock, path end."""
 from __future__ import annotations
 
-import os
-import subprocess
-import sys
-
 import numpy as np
 import pytest
 
@@ -14,6 +10,7 @@ from pkblc_ros.core.metrics import sim_metrics
 from pkblc_ros.core.robot import integrate_arc
 from pkblc_ros.core.sim import initial_pose, LoopParams, n_steps, simulate
 from pkblc_ros.core.trajectories import make_trajectory, window_kernel
+from fresh_process import loaded_by_prepare  # noqa: I100 (test-local module)
 
 DT = 0.02
 TIMED = ['pure_pursuit', 'adaptive_pure_pursuit', 'stanley']
@@ -251,14 +248,7 @@ def test_prepare_loads_the_compiled_path_queries_before_the_first_step(initial_s
     (in a fresh process, none is before), whatever the first step's search."""
     if window_kernel.numba is None:
         pytest.skip('numba is not installed')
-    code = ('from pkblc_ros.core.laws import make_law\n'
-            'from pkblc_ros.core.trajectories import make_trajectory, window_kernel as k\n'
-            'ks = (k.window_closest, k.at_arclength)\n'
-            'before = [bool(f.signatures) for f in ks]\n'
-            f"law = make_law('pure_pursuit', {{'initial_search': {initial_search!r}}})\n"
-            "law.prepare(make_trajectory('circle'), 0.02)\n"
-            'print(before, [bool(f.signatures) for f in ks])\n')
-    out = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
-                         timeout=120, env={**os.environ, 'PKBLC_NUMBA': '1'})
-    assert out.returncode == 0, out.stderr
-    assert out.stdout.split() == ['[False,', 'False]', '[True,', 'True]']
+    before, after = loaded_by_prepare('pure_pursuit', 'pkblc_ros.core.trajectories.window_kernel',
+                                      ['window_closest', 'at_arclength'],
+                                      {'initial_search': initial_search})
+    assert before == [False, False] and after == [True, True]
