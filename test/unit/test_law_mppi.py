@@ -211,8 +211,8 @@ def test_the_compiled_bound_acts_where_the_numpy_bound_acts(monkeypatch):
         seen = {}
         update = law._update
 
-        def spy(rows, eps, dt):
-            new = update(rows, eps, dt)
+        def spy(rows, eps, dt, kernels):
+            new = update(rows, eps, dt, kernels)
             seen['vw'] = mppi._scratch('vw', (2, 1, 6, 200)).copy()
             return new
         law._update = spy

@@ -364,13 +364,14 @@ class Mppi(Law[MppiParams]):
         counts = state['count']
         new = np.empty((n, h, 2))
         calls = np.unique(counts)
+        kernels = _kernels()                      # the switch, read once a call
+        chunk = CHUNK_ROWS if kernels is None else COMPILED_ROWS
         for c in calls:                           # one noise draw per call number
             rows = np.flatnonzero(counts == c)
             eps = self._noise_kept(int(c), keep=calls.size > 1)
-            chunk = CHUNK_ROWS if _kernels() is None else COMPILED_ROWS
             for lo in range(0, len(rows), chunk):
                 r = rows[lo:lo + chunk]
-                new[r] = self._update(rows32.take(r), eps, dt)
+                new[r] = self._update(rows32.take(r), eps, dt, kernels)
         cmd = stack_cmd(new[:, 0, 0].copy(), new[:, 0, 1].copy())
         shifted = np.empty_like(new)
         shifted[:, :-1] = new[:, 1:]
@@ -425,13 +426,14 @@ class Mppi(Law[MppiParams]):
         return _Rows(u=u, ref=ref, head=head, quad=None if quad is None else quad[..., None],
                      last=last.T.astype(f32)[..., None])
 
-    def _update(self, rows: _Rows, eps: npt.NDArray[np.float32], dt: float) -> FloatArray:
-        """The new nominal sequences ``(m, H, 2)`` of m robots sharing the noise ``eps``."""
+    def _update(self, rows: _Rows, eps: npt.NDArray[np.float32], dt: float,
+                kernels: Any) -> FloatArray:
+        """The new nominal sequences ``(m, H, 2)`` of m robots sharing the noise ``eps``, from the
+        compiled loops ``kernels`` (:func:`_kernels`) or, None, the numpy stages."""
         p = self.params
         u = rows.u
         m = u.shape[1]
         shape = (2, m, p.horizon, p.samples)
-        kernels = _kernels()
         if kernels is not None:
             vw, cost = self._compiled(kernels, rows, eps, dt)
         else:
@@ -454,6 +456,13 @@ class Mppi(Law[MppiParams]):
         new[:, :, 1] = mean[1]
         return new
 
+    def _coefficients(self, dt: float) -> tuple[np.float32, np.float32]:
+        """The float32 factors of the position and smoothness terms in units of :attr:`_unit`:
+        ``w_pos dt^2`` (the rollout sums are in units of dt) and ``w_smooth / dt``."""
+        p = self.params
+        unit = self._unit
+        return np.float32(p.w_pos * dt * dt / unit), np.float32(p.w_smooth / dt / unit)
+
     def _compiled(self, kernels: Any, rows: _Rows, eps: npt.NDArray[np.float32],
                   dt: float) -> tuple[npt.NDArray[np.float32], FloatArray]:
         """:meth:`_update`'s bounded samples ``(2, m, H, K)`` and horizon costs ``(m, K)`` from
@@ -464,7 +473,6 @@ class Mppi(Law[MppiParams]):
         f32 = np.float32
         rb = self.robot
         m, h, k = rows.u.shape[1], p.horizon, p.samples
-        unit = self._unit
         vw = _scratch('vw', (2, m, h, k))
         cs = _scratch('b', (2, m, h, k))
         head = cs[0]
@@ -479,10 +487,10 @@ class Mppi(Law[MppiParams]):
                         vw, head)
         np.sin(head, out=cs[1])
         np.cos(head, out=cs[0])
+        c_pos, c_smooth = self._coefficients(dt)
         kernels.costs(vw, cs, rows.ref[..., 0], none if rows.head is None else rows.head[..., 0],
                       none if rows.quad is None else rows.quad[..., 0], rows.last[..., 0],
-                      f32(p.w_pos * dt * dt / unit),
-                      f32(p.w_smooth / dt / unit) if p.w_smooth > 0.0 else f32(0.0), mode, cost)
+                      c_pos, c_smooth if p.w_smooth > 0.0 else f32(0.0), mode, cost)
         return vw, cost
 
     def _stage(self, rows: _Rows, vw: npt.NDArray[np.float32],
@@ -493,7 +501,6 @@ class Mppi(Law[MppiParams]):
         (float32)."""
         p = self.params
         f32 = np.float32
-        unit = self._unit
         shape = vw.shape
         v, w = vw[0], vw[1]
         a = _scratch('a', shape)
@@ -513,7 +520,8 @@ class Mppi(Law[MppiParams]):
         xy -= rows.ref
         xy *= xy
         stage: npt.NDArray[np.float32] = np.add(xy[0], xy[1], out=_scratch('stage', shape[1:]))
-        stage *= f32(p.w_pos * dt * dt / unit)
+        c_pos, c_smooth = self._coefficients(dt)
+        stage *= c_pos
         if rows.head is not None:                       # w_theta (1 - cos) without the 1
             b *= rows.head                              # -w_theta cos(theta_mid - theta_d(mid))
             stage += b[0]
@@ -532,7 +540,7 @@ class Mppi(Law[MppiParams]):
             np.subtract(vw[:, :, 0], rows.last, out=rate[:, :, 0])
             rate *= rate
             np.add(rate[0], rate[1], out=rate[0])
-            rate[0] *= f32(p.w_smooth / dt / unit)
+            rate[0] *= c_smooth
             stage += rate[0]
         return stage
 
