@@ -376,18 +376,6 @@ def timing_csv(result: StudyResult) -> str:
     return _csv(header, body)
 
 
-def timing_by_law(result: StudyResult) -> list[dict[str, Any]]:
-    out = []
-    for spec in result.config.laws:
-        ts = [t for t in result.timing if t['law'] == spec.label]
-        law_s = sum(t['law_seconds'] for t in ts)
-        wall = sum(t['wall_seconds'] for t in ts)
-        rs = sum(t['simulated_rows'] * t['steps'] for t in ts)
-        out.append({'law': spec.label, 'law_seconds': law_s, 'wall_seconds': wall,
-                    'robot_steps': rs, 'law_us_per_robot_step': 1e6 * law_s / max(rs, 1)})
-    return out
-
-
 def versions(config: StudyConfig) -> dict[str, Any]:
     import matplotlib
     import scipy
