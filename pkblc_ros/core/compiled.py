@@ -34,7 +34,7 @@ ENABLED = (os.environ.get('PKBLC_NUMBA', '1') != '0'
            and importlib.util.find_spec('numba') is not None)
 """True when the compiled loops run (numba installed and ``PKBLC_NUMBA`` is not ``0``)."""
 
-__all__ = ['ENABLED', 'for_run', 'IMPORT_STEPS', 'jit']
+__all__ = ['ENABLED', 'for_run', 'IMPORT_STEPS', 'jit', 'loops']
 
 F = Callable[..., Any]
 
@@ -57,6 +57,25 @@ def __getattr__(name: str) -> Any:
     if name == 'numba':
         return _numba()
     raise AttributeError(f'module {__name__!r} has no attribute {name!r}')
+
+
+_LOOPS: dict[str, Any] = {}
+"""The imported modules of loops by name."""
+
+
+def loops(module: str, compiled: bool | None, what: str) -> Any:
+    """The module of loops ``module`` for ``compiled`` True, or None when the loops run
+    (:data:`ENABLED`, read now); else None (the numpy path). Imported once, on first use (so
+    numba's import is paid only by a process that runs those loops); without numba a
+    ``RuntimeError`` saying that ``what`` needs it."""
+    if compiled is False or (compiled is None and not ENABLED):
+        return None
+    found = _LOOPS.get(module)
+    if found is None:
+        found = _LOOPS[module] = importlib.import_module(module)
+    if _numba() is None:
+        raise RuntimeError(f'{what} needs numba')
+    return found
 
 
 IMPORT_STEPS = 30_000

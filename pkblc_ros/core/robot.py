@@ -119,11 +119,10 @@ def saturator(robot: RobotParams, *, compiled: bool | None = None) -> Saturator:
 
 def _make_saturator(robot: RobotParams, compiled: bool) -> Saturator:
     """The function :func:`saturator` hands out."""
-    if not compiled:
+    robot_kernel = _compiled.loops('pkblc_ros.core.robot_kernel', compiled,
+                                   'the compiled saturation')
+    if robot_kernel is None:
         return functools.partial(saturate, robot=robot)
-    from pkblc_ros.core import robot_kernel
-    if robot_kernel.numba is None:
-        raise RuntimeError('the compiled saturation needs numba')
     kernel = robot_kernel.saturate
     limits = (robot.v_max, robot.omega_max, robot.wheel_separation, robot.wheel_radius,
               2.0 * robot.wheel_radius, robot.wheel_speed_max)
@@ -273,12 +272,11 @@ def arc_integrator(dt: float, *, compiled: bool | None = None) -> Integrator:
     numpy's sines and cosines (``compiled`` True, or None when the loops run:
     :data:`pkblc_ros.core.compiled.ENABLED`, read now) for float64 ``(N, 3)`` poses and
     ``(N, 2)`` commands, else :func:`integrate_arc` itself. Both give the same values."""
-    if not (_compiled.ENABLED if compiled is None else compiled):
+    robot_kernel = _compiled.loops('pkblc_ros.core.robot_kernel', compiled,
+                                   'the compiled integration')
+    if robot_kernel is None:
         numpy_path: Integrator = functools.partial(integrate_arc, dt=dt)
         return numpy_path
-    from pkblc_ros.core import robot_kernel
-    if robot_kernel.numba is None:
-        raise RuntimeError('the compiled integration needs numba')
     start, finish = robot_kernel.arc_start, robot_kernel.arc_finish
     half_dt = 0.5 * dt
     eps = float(np.finfo(np.float64).eps)

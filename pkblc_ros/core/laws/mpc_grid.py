@@ -107,15 +107,9 @@ def grid_offsets(n: int, span: float, power: float) -> FloatArray:
 
 def _kernel(compiled: bool | None) -> Any:
     """:mod:`.mpc_grid_kernel` for ``compiled`` True (an error without numba) or None when its
-    loop runs (:data:`pkblc_ros.core.compiled.ENABLED`, read now); else None (numpy). Imported
-    on first use: numba's import is paid only by a process that runs this law with the loops
-    switched on."""
-    if compiled is False or (compiled is None and not _compiled.ENABLED):
-        return None
-    from pkblc_ros.core.laws import mpc_grid_kernel
-    if mpc_grid_kernel.numba is None:
-        raise RuntimeError('the compiled grid search needs numba')
-    return mpc_grid_kernel
+    loop runs (:data:`pkblc_ros.core.compiled.ENABLED`, read now); else None (numpy)."""
+    return _compiled.loops('pkblc_ros.core.laws.mpc_grid_kernel', compiled,
+                           'the compiled grid search')
 
 
 class MpcGrid(Law[MpcGridParams]):

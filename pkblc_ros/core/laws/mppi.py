@@ -147,10 +147,7 @@ def _kernels() -> Any:
     not switched off), else None (the numpy stages). Imported on first use: numba's import is
     paid only by a process that runs MPPI."""
     from pkblc_ros.core import compiled
-    if not compiled.ENABLED:
-        return None
-    from pkblc_ros.core.laws import mppi_kernels
-    return mppi_kernels
+    return compiled.loops('pkblc_ros.core.laws.mppi_kernels', None, "MPPI's compiled loops")
 
 
 def _scratch(name: str, shape: tuple[int, ...]) -> npt.NDArray[np.float32]:

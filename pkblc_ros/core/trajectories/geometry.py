@@ -40,24 +40,11 @@ _COLUMNS = (_A_X, _A_Y, _D_X, _D_Y, _S, _LEN, _LEN_FLOOR, _T, _DT, _HEADING, _CO
 """The column indices in the order :mod:`.window_kernel`'s loops take them."""
 
 
-_KERNEL: list[Any] = []
-"""The imported :mod:`.window_kernel` (empty until first use)."""
-
-
 def _window_kernel(compiled: bool | None) -> Any:
     """:mod:`.window_kernel` for ``compiled`` True (an error without numba) or None when its
-    loops run (:data:`pkblc_ros.core.compiled.ENABLED`, read now); else None (the numpy path).
-    Imported on first use: numba's import is paid only by a process that queries a path per
-    step with the loops switched on."""
-    if compiled is False or (compiled is None and not _compiled.ENABLED):
-        return None
-    if not _KERNEL:
-        from pkblc_ros.core.trajectories import window_kernel
-        _KERNEL.append(window_kernel)
-    kernel = _KERNEL[0]
-    if compiled and kernel.numba is None:
-        raise RuntimeError('the compiled path queries need numba')
-    return kernel
+    loops run (:data:`pkblc_ros.core.compiled.ENABLED`, read now); else None (the numpy path)."""
+    return _compiled.loops('pkblc_ros.core.trajectories.window_kernel', compiled,
+                           'the compiled path queries')
 
 
 class PathGeometry:
