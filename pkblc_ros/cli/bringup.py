@@ -430,8 +430,6 @@ def run(args: argparse.Namespace, extras: Sequence[Extra] = ()) -> int:
             t0 = time.monotonic()
             failed = _wait_sim(procs, t0 + timeout)
             wall = time.monotonic() - t0
-            if not failed and plan.mode == 'lockstep' and getattr(args, 'record', None):
-                _drain_recorder(Path(args.record), steps)
     finally:
         origin = collector.origin()   # the latched path, while its publisher is still up
         codes = procs.stop_all(last=[e.name for e in extras])
@@ -519,30 +517,6 @@ def _wait_ready(procs: Processes, collector: Collector, extras: Sequence[Extra])
             return ''
         time.sleep(0.05)
     return 'processes not ready within the timeout'
-
-
-def _drain_recorder(bag: Path, steps: int, timeout: float = 10.0, quiet: float = 1.0) -> None:
-    """Before the controller is stopped: until the recorder has received its per-step topics
-    (``~/tracking`` and ``cmd_vel``) of all ``steps`` lock-step steps, or its received counts
-    have not grown for ``quiet`` s, at most ``timeout`` s. A lock-step run outpaces a recorder on
-    a loaded machine, and what the controller's writers still hold for it when the controller
-    exits is lost (the simulator waits for its own topics to be acknowledged before it exits)."""
-    from pkblc_ros.offline.stats import read_progress
-    names = [f'/{topics.TRACKING}', f'/{topics.CMD_VEL}']
-    end = time.monotonic() + timeout
-    last: dict[str, int] | None = None
-    since = time.monotonic()
-    while time.monotonic() < end:
-        counts = read_progress(bag)
-        if counts is not None:
-            got = [counts[n] for n in names if n in counts]
-            if got and min(got) >= steps:
-                return
-            if counts != last:
-                last, since = counts, time.monotonic()
-            elif time.monotonic() - since >= quiet:
-                return
-        time.sleep(0.02)
 
 
 def _wait_sim(procs: Processes, deadline: float) -> str:

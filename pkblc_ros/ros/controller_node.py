@@ -97,6 +97,9 @@ _IN = {name: i for i, name in enumerate(TRACKING_INPUTS)}
 ACK_WAIT = 0.05
 """Longest wait at exit for the final zero to be acknowledged (s): it is published first, and a
 reader that does not acknowledge (best-effort, or gone) must not hold the exit up."""
+LOCKSTEP_ACK_WAIT = 5.0
+"""At the end of a lock-step run, the longest wait for the reliable subscribers' acknowledgements
+of the tracking rows and commands (s): a recorder lags a lock-step run on a loaded machine."""
 SWITCH_INTERVAL = 0.0005
 """The interpreter's thread switch interval in the controller (s)."""
 PLL_GAIN = 0.05
@@ -1014,6 +1017,9 @@ class Controller(LifecycleNodeMixin, PkblcNode):
             what = 'stopped with a zero command'
         else:
             what = 'stopped (not active: no command)'
+        if self.lockstep:
+            self.wait_acknowledged([self.tracking_pub, self.cmd_pub, self.wheel_pub],
+                                   LOCKSTEP_ACK_WAIT)
         if self._worker is not None:
             self._worker.close()
         receiver, self._receiver = self._receiver, None

@@ -56,7 +56,6 @@ from typing import Any
 from geometry_msgs.msg import PoseWithCovarianceStamped, Twist, TwistStamped
 from nav_msgs.msg import Odometry, Path
 import numpy as np
-from rclpy.duration import Duration
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy)
 from rclpy.qos_overriding_options import QoSOverridingOptions
@@ -452,7 +451,8 @@ class KinematicSim(PkblcNode):
             self._run_lockstep(executor, stop)
         self.loop_s = time.monotonic() - self._loop_start
         if self.k >= self.steps:
-            self._wait_acknowledged()
+            self.wait_acknowledged([self.odom_pub, self.truth_pub, self.imu_pub, self.fix_pub,
+                                    self.clock_pub], END_ACK_WAIT)
             self._finish()
         if self.cfg.exit_on_end:
             self.done = True
@@ -705,18 +705,6 @@ class KinematicSim(PkblcNode):
             self._publish_step(self.k, self.start_ns + seconds_to_ns(self.k * self.dt))
 
     # ---- end ------------------------------------------------------------------------------
-    def _wait_acknowledged(self) -> None:
-        """Until every reliable subscriber has acknowledged what was published (a recorder that
-        lags the run gets its tail before this node exits), at most END_ACK_WAIT."""
-        pubs = [self.odom_pub, self.truth_pub, self.imu_pub, self.fix_pub, self.clock_pub]
-        end = time.monotonic() + END_ACK_WAIT
-        for pub in pubs:
-            if pub is not None and not pub.wait_for_all_acked(
-                    Duration(seconds=max(end - time.monotonic(), 0.0))):
-                self.get_logger().warning(f'{pub.topic_name}: not every subscriber acknowledged '
-                                          f'the run within {END_ACK_WAIT} s')
-                return
-
     def _finish(self) -> None:
         self.get_logger().info(
             f'done: {self.steps} steps in {self.loop_s:.3f} s, resent {self.resent}, missed '

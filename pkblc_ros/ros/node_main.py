@@ -20,11 +20,13 @@ import os
 import signal
 import sys
 import threading
+import time
 from collections.abc import Callable, Sequence
 from typing import Any
 
 import rclpy
 from rclpy.clock import Clock, ClockType
+from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
@@ -63,6 +65,20 @@ class PkblcNode(Node):
 
     def on_stop(self) -> None:
         """Last words before the node is destroyed (context still valid)."""
+
+    def wait_acknowledged(self, publishers: Sequence[Any], limit: float) -> bool:
+        """Until every reliable subscriber of ``publishers`` (None entries skipped) has
+        acknowledged what they published, at most ``limit`` s in all: a recorder that lags a
+        lock-step run gets its tail before this node exits (a writer's unacknowledged samples go
+        with it). False, with a warning, when one has not."""
+        end = time.monotonic() + limit
+        for pub in publishers:
+            if pub is not None and not pub.wait_for_all_acked(
+                    Duration(seconds=max(end - time.monotonic(), 0.0))):
+                self.get_logger().warning(f'{pub.topic_name}: not every subscriber acknowledged '
+                                          f'the run within {limit} s')
+                return False
+        return True
 
 
 def exit_now(code: int) -> None:

@@ -1,17 +1,12 @@
 """pkblc-bringup argument errors and the reference node's waypoint files (no DDS needed)."""
 from __future__ import annotations
 
-import threading
-import time
 from pathlib import Path
 
 import pytest
 
-from pkblc_ros import topics
-from pkblc_ros.cli import bringup
 from pkblc_ros.cli.bringup import main
 from pkblc_ros.errors import ConfigError
-from pkblc_ros.offline.stats import ProgressFile, read_progress
 from pkblc_ros.ros.reference_node import load_waypoints
 
 
@@ -57,32 +52,3 @@ def test_waypoint_files_csv_and_yaml(tmp_path: Path) -> None:
     broken.write_text('waypoints:\n  - {t: 0.0, x: 0.0}\n')
     with pytest.raises(ConfigError, match='broken.yaml:2:5: waypoint needs t, x, y'):
         load_waypoints(str(broken))
-
-
-def test_a_lockstep_bringup_waits_for_the_recorder_to_have_every_step(tmp_path):
-    """Before it stops the controller, the bring-up waits until the recorder has received the
-    controller's rows of every step (its progress counts), or they stopped growing."""
-    progress = ProgressFile(tmp_path)
-    rows = [progress.slot(f'/{topics.TRACKING}'), progress.slot(f'/{topics.CMD_VEL}')]
-    for slot in rows:
-        progress.set(slot, 10)
-
-    def catch_up():                  # the recorder receives the last rows a little later
-        for n in range(11, 31):
-            time.sleep(0.01)
-            for slot in rows:
-                progress.set(slot, n)
-    worker = threading.Thread(target=catch_up)
-    t0 = time.monotonic()
-    worker.start()
-    bringup._drain_recorder(tmp_path, 30, timeout=10.0, quiet=3.0)
-    at_return = read_progress(tmp_path)
-    waited = time.monotonic() - t0
-    worker.join()
-    # it returned because the counts reached the steps (not after the quiet time or the timeout)
-    assert at_return == {f'/{topics.TRACKING}': 30, f'/{topics.CMD_VEL}': 30}
-    assert waited < 10.0
-    t0 = time.monotonic()
-    bringup._drain_recorder(tmp_path, 40, timeout=10.0, quiet=0.3)   # rows lost for good
-    assert 0.3 <= time.monotonic() - t0 < 10.0     # given up once the counts stopped growing
-    progress.remove()
