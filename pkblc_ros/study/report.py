@@ -371,7 +371,7 @@ def timing_csv(result: StudyResult) -> str:
         rs = t['simulated_rows'] * t['steps']
         body.append([t['law'], t['trajectory'], t['scenarios'], t['rows'], t['simulated_rows'],
                      t['steps'], f'{t["law_seconds"]:.6f}', f'{t["wall_seconds"]:.6f}',
-                     f'{1e6 * t["law_seconds"] / max(rs, 1):.3f}',
+                     f'{1e6 * t["law_seconds"] / rs:.3f}',
                      f'{1e3 * t["law_seconds"] / t["steps"]:.4f}'])
     return _csv(header, body)
 

@@ -73,11 +73,13 @@ def test_deterministic_rows_simulated_once_equal_single_core_runs(small_data, tm
     assert [runner.deterministic(s.params, s.plant) for s in cfg.scenarios] == [
         True, False, False]
     res = run_study(cfg, workers=1, progress=False)
-    # 3 scenarios x 3 trials per (law, trajectory) in sub-batches of 2: the ideal block's three
-    # runs are simulated once per sub-batch they fall in, the timing says so
+    # 3 scenarios x 3 trials per (law, trajectory) in sub-batches of 2, rows (scenario, trial)
+    # in order: the ideal block's three runs fall in two sub-batches (2 + 1 rows) and are
+    # simulated once in each, 8 simulated rows of 9; the timing says so
     runs = sum(t['rows'] for t in res.timing)
     simulated = sum(t['simulated_rows'] for t in res.timing)
-    assert runs == len(res.table) and simulated < runs
+    pairs = len(cfg.laws) * len(cfg.trajectories)
+    assert runs == len(res.table) == 9 * pairs and simulated == 8 * pairs
     for law_name in ('pid', 'stanley'):
         law = make_law(law_name, cfg.law(law_name).params, cfg.robot)
         for spec in cfg.trajectories:

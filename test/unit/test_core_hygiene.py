@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import ast
 import pathlib
-import subprocess
-import sys
+
+from fresh_process import fresh_python  # noqa: I100 (test-local module)
 
 CORE = pathlib.Path(__file__).resolve().parents[2] / 'pkblc_ros' / 'core'
 FORBIDDEN = ('rclpy', 'rosidl', 'rosbags', 'mcap', 'rerun', 'matplotlib')
@@ -41,5 +41,4 @@ def test_importing_every_core_module_and_the_wire_format_loads_no_ros_module():
             'bad = [m for m in sys.modules if m.split(".")[0] == "rclpy" or '
             'm.split(".")[0].endswith("_msgs")]\n'
             'print(",".join(bad))\n')
-    out = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == ''
+    assert fresh_python(code) == []
